@@ -1,0 +1,210 @@
+//! `membrane`: the command-line front end. Builds FMUs, runs scenes directly (without FMI), and
+//! prints the rigid-model figures.
+
+use clap::{Parser, Subcommand};
+use membrane::crease::AnalyticLaw;
+use membrane::fmi::{model_description::model_description, package::build_fmu};
+use membrane::rigid::{jet::Jet, RigidModel};
+use membrane::scene::{Fidelity, Mode, Scene};
+use membrane::simulation::{self, Model};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+#[derive(Parser)]
+#[command(
+    name = "membrane",
+    version,
+    about = "Folded-membrane deployment simulator (ANCF plates + crease springs), FMI 2.0 co-simulation"
+)]
+struct Cli {
+    #[command(subcommand)]
+    cmd: Cmd,
+}
+
+#[derive(Subcommand)]
+enum Cmd {
+    /// Package scenes as FMUs (target/fmu/<name>.fmu).
+    Fmu {
+        scenes: Vec<PathBuf>,
+        /// The compiled FMU library (default: libmembrane.so next to this executable).
+        #[arg(long)]
+        lib: Option<PathBuf>,
+        #[arg(long, default_value = "target/fmu")]
+        out: PathBuf,
+    },
+    /// Print the modelDescription.xml of a scene.
+    ModelDescription { scene: PathBuf },
+    /// Write the default crease law CSV (the analytic law sampled).
+    Law { out: PathBuf },
+    /// Run a scene directly with a linear ramp of its input to full load; CSV to stdout.
+    Run {
+        scene: PathBuf,
+        #[arg(long, value_parser = ["rigid", "flexible"])]
+        fidelity: Option<String>,
+        #[arg(long, value_parser = ["quasistatic", "dynamic"])]
+        mode: Option<String>,
+        /// Ramp duration (s).
+        #[arg(long, default_value_t = 10.0)]
+        time: f64,
+        /// Communication step (s).
+        #[arg(long, default_value_t = 0.01)]
+        step: f64,
+        /// Final input (default: the actuator's full_load).
+        #[arg(long)]
+        load: Option<f64>,
+    },
+    /// Print the rigid model's reference figures (rest state, Eq. 37 force at given gamma1).
+    Rigid {
+        scene: PathBuf,
+        #[arg(long, default_value_t = 4.14)]
+        gamma1_deg: f64,
+    },
+}
+
+fn load_scene(p: &Path) -> Result<Scene, String> {
+    Scene::from_file(p).map_err(|e| e.to_string())
+}
+
+fn default_lib() -> Result<PathBuf, String> {
+    let exe = std::env::current_exe().map_err(|e| e.to_string())?;
+    let dir = exe.parent().ok_or("no executable directory")?;
+    Ok(dir.join("libmembrane.so"))
+}
+
+fn run(cli: Cli) -> Result<(), String> {
+    match cli.cmd {
+        Cmd::Fmu { scenes, lib, out } => {
+            let lib = match lib {
+                Some(l) => l,
+                None => default_lib()?,
+            };
+            for s in scenes {
+                let p = build_fmu(&s, &lib, &out)?;
+                println!("{}", p.display());
+            }
+        }
+        Cmd::ModelDescription { scene } => print!("{}", model_description(&load_scene(&scene)?)),
+        Cmd::Law { out } => {
+            std::fs::write(&out, AnalyticLaw::default().to_csv()).map_err(|e| e.to_string())?
+        }
+        Cmd::Run {
+            scene,
+            fidelity,
+            mode,
+            time,
+            step,
+            load,
+        } => {
+            let mut sc = load_scene(&scene)?;
+            if let Some(f) = fidelity {
+                sc.simulation.fidelity = if f == "rigid" {
+                    Fidelity::Rigid
+                } else {
+                    Fidelity::Flexible
+                };
+            }
+            if let Some(m) = mode {
+                sc.simulation.mode = if m == "dynamic" {
+                    Mode::Dynamic
+                } else {
+                    Mode::Quasistatic
+                };
+            }
+            let full = load.unwrap_or(sc.actuators[0].full_load);
+            let dir = scene.parent().unwrap_or(Path::new("."));
+            let mut model = simulation::build(&sc, dir).map_err(|e| e.to_string())?;
+            let n = (time / step).round() as usize;
+            let o = model.outputs();
+            let head: Vec<String> = (1..=o.theta.len())
+                .map(|i| format!("theta{i}_deg"))
+                .collect();
+            println!(
+                "t,input,rho,d_e,{},E_crease,E_kinetic,E_dissipated,W_ext",
+                head.join(",")
+            );
+            let print = |t: f64, f: f64, m: &dyn Model| {
+                let o = m.outputs();
+                let th: Vec<String> = o
+                    .theta
+                    .iter()
+                    .map(|x| format!("{:.6}", x.to_degrees()))
+                    .collect();
+                println!(
+                    "{t:.4},{f:.6},{:.9},{:.6e},{},{:.6e},{:.6e},{:.6e},{:.6e}",
+                    o.rho,
+                    o.d_e,
+                    th.join(","),
+                    o.e_crease,
+                    o.e_kinetic,
+                    o.e_dissipated,
+                    o.w_ext
+                );
+            };
+            print(0.0, 0.0, model.as_ref());
+            for k in 1..=n {
+                let f = full * (k as f64 / n as f64);
+                model
+                    .step(&[f], step)
+                    .map_err(|e| format!("t = {}: {e}", k as f64 * step))?;
+                print(k as f64 * step, f, model.as_ref());
+            }
+        }
+        Cmd::Rigid { scene, gamma1_deg } => {
+            let sc = load_scene(&scene)?;
+            let dir = scene.parent().unwrap_or(Path::new("."));
+            let law = membrane::crease::CreaseLaw::from_csv_file(&sc.crease_law_path(dir))
+                .map_err(|e| e.to_string())?;
+            let model = RigidModel::new(&sc, law.clone()).map_err(|e| e.to_string())?;
+            let q = model.rest_coordinate();
+            let pose = model.sys.mech.pose(Jet::constant(q));
+            let th: Vec<String> = pose
+                .crease_angles
+                .iter()
+                .map(|t| format!("{:.4}", t.v.to_degrees()))
+                .collect();
+            println!(
+                "rest state: coordinate {:.6} deg, crease angles [{}] deg",
+                q.to_degrees(),
+                th.join(", ")
+            );
+            let o = model.outputs();
+            println!("rest rho = {:.6}, d_e = {:.6e} m", o.rho, o.d_e);
+            if let membrane::scene::Geometry::MiuraUnit {
+                crease_length,
+                sector_angle_deg,
+                ..
+            } = sc.geometry
+            {
+                let g0 = sector_angle_deg.to_radians();
+                let g1 = gamma1_deg.to_radians();
+                // Eq. 20 then Eq. 19: gamma1 -> gamma2 -> theta1.
+                let g2 = (-g0.cos() / g1.cos()).acos();
+                let theta1 = 2.0 * (g2.sin() / g0.sin()).asin();
+                let f = model.sys.equilibrium_load(theta1).unwrap_or(f64::NAN);
+                let mech = membrane::rigid::MiuraUnit::new(crease_length, g0);
+                let f37 = mech.eq37_force(theta1, |t| crease_length * law.moment_theta(t).0);
+                let pose = model.sys.mech.pose(Jet::constant(theta1));
+                let rho = g1.cos() * (theta1 / 2.0).sin();
+                println!(
+                    "gamma1 = {gamma1_deg} deg: theta1 = {:.4} deg, theta2 = {:.4} deg, rho = {:.5}, F1 (virtual work) = {:.4} N, F1 (Eq. 37) = {:.4} N",
+                    theta1.to_degrees(),
+                    pose.crease_angles[1].v.to_degrees(),
+                    rho,
+                    f,
+                    f37
+                );
+            }
+        }
+    }
+    Ok(())
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse()) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => {
+            eprintln!("membrane: {e}");
+            ExitCode::FAILURE
+        }
+    }
+}

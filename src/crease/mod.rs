@@ -1,0 +1,7 @@
+//! Creases: the experimental moment–angle law and (with the flexible model) the torsional spring
+//! between facets.
+
+pub mod law;
+pub mod spring;
+
+pub use law::{AnalyticLaw, CreaseLaw, LawError};

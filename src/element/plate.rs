@@ -1,0 +1,1318 @@
+//! The Dufva–Shabana ANCF thin plate element on a parallelogram.
+//!
+//! # Strain measures
+//!
+//! With `r_x, r_y, r_xx, r_yy, r_xy` the material derivatives of the position
+//! field in the oblique coordinates `(x, y)` (see [`crate::element`]):
+//!
+//! * covariant Green–Lagrange membrane strain
+//!   `E_ab = ½ (r_a·r_b − r0_a·r0_b)`, `a, b ∈ {x, y}`;
+//! * covariant curvature change `b_ab = r_ab·n̂ − r0_ab·n̂0` with
+//!   `n̂ = (r_x × r_y)/|r_x × r_y|` taken from the *current* gradients
+//!   (this is Eq. 18 of Dufva & Shabana 2005 with the typo fixed).
+//!
+//! Both covariant tensors are pulled to an orthonormal in-plane material
+//! frame (`e1 = Â`, `e2 ⊥ e1` in the plane of `A`, `B`) with
+//! `J = ∂(x,y)/∂(X1,X2) = [[1, −cot α], [0, 1/sin α]]`, `T_orth = Jᵀ T J`,
+//! and written in Voigt form `ε = [E11, E22, 2E12]`, `κ = [b11, b22, 2b12]`.
+//! Because the map from the covariant triple `t = [T_xx, T_yy, T_xy]` to the
+//! orthonormal Voigt vector is a constant 3×3 matrix `P`, the element works
+//! internally with `t` and the pulled-back plane-stress matrices
+//! `D_m = h PᵀDP`, `D_b = h³/12 PᵀDP`.
+//!
+//! # Energy
+//!
+//! `U = ∫_A0 ( h/2 εᵀDε + h³/24 κᵀDκ ) dA0`, `dA0 = a b sin α dξ dη`,
+//! with `D` the plane-stress matrix. At a Gauss point the energy density
+//! depends on `g = (r_x, r_y, r_xx, r_yy, r_xy) ∈ R¹⁵`, each block linear in
+//! `e` through a scalar shape-derivative row: `g_p = Σ_k s_p[k] e_k`. Hence
+//! `Q = Σ w Bᵀ ∂W/∂g` and `K = Σ w Bᵀ (∂²W/∂g²) B` with `B = s ⊗ I₃`; the
+//! Kronecker structure is used directly (3×3 blocks) instead of forming `B`.
+
+// Index loops mirror the block/tensor index notation of the formulas above.
+#![allow(clippy::needless_range_loop)]
+
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+use super::quadrature::gauss_legendre_01;
+use super::shape::{Shape12, ShapeFunctions, NODE_XI_ETA};
+
+/// Element coordinate vector (36).
+pub type Vec36 = SVector<f64, 36>;
+/// Element matrix (36×36).
+pub type Mat36 = SMatrix<f64, 36, 36>;
+
+/// Linear-elastic, isotropic plate material (SI units).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PlateMaterial {
+    /// Young's modulus `E` in Pa.
+    pub young: f64,
+    /// Poisson's ratio `ν` (dimensionless).
+    pub poisson: f64,
+    /// Plate thickness `h` in m.
+    pub thickness: f64,
+    /// Mass density `ρ` in kg/m³.
+    pub density: f64,
+}
+
+impl Default for PlateMaterial {
+    /// A 100 µm polyimide-like film: E = 4.8 GPa, ν = 0.3, h = 100 µm, ρ = 1420 kg/m³.
+    fn default() -> Self {
+        PlateMaterial {
+            young: 4.8e9,
+            poisson: 0.3,
+            thickness: 100e-6,
+            density: 1420.0,
+        }
+    }
+}
+
+impl PlateMaterial {
+    /// Plane-stress matrix `D = E/(1−ν²) [[1, ν, 0], [ν, 1, 0], [0, 0, (1−ν)/2]]` (Pa),
+    /// acting on engineering Voigt strains `[ε11, ε22, γ12]`.
+    pub fn plane_stress(&self) -> Matrix3<f64> {
+        let nu = self.poisson;
+        let f = self.young / (1.0 - nu * nu);
+        Matrix3::new(
+            f,
+            f * nu,
+            0.0,
+            f * nu,
+            f,
+            0.0,
+            0.0,
+            0.0,
+            f * 0.5 * (1.0 - nu),
+        )
+    }
+
+    /// Bending stiffness `E h³ / (12 (1 − ν²))` in N·m.
+    pub fn flexural_rigidity(&self) -> f64 {
+        let h = self.thickness;
+        self.young * h * h * h / (12.0 * (1.0 - self.poisson * self.poisson))
+    }
+}
+
+/// Gauss–Legendre orders (points per parameter direction).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Quadrature {
+    /// Points per direction for energy, force, tangent and Gauss-point stresses.
+    ///
+    /// Default 5: the integrand is rational in `e` through `n̂ = c/|c|`, so no
+    /// finite rule is exact in the nonlinear range. In the flat linear limit
+    /// the bending integrand (products of `S_xy`, degree 2 per direction) and the
+    /// membrane integrand (products of `S_x`, up to degree 3 in η) are exact
+    /// with 4 points; 5 points leave margin for the nonlinear terms and match
+    /// the reference implementation this element is validated against.
+    pub stiffness: usize,
+    /// Points per direction for the mass matrix and the consistent loads.
+    ///
+    /// Default 4: `S` is bicubic, so `SᵀS` is of degree 6 per direction and the
+    /// parallelogram Jacobian is constant; a 4-point rule (exact to degree 7)
+    /// integrates the mass matrix exactly.
+    pub mass: usize,
+}
+
+impl Default for Quadrature {
+    fn default() -> Self {
+        Quadrature {
+            stiffness: 5,
+            mass: 4,
+        }
+    }
+}
+
+/// Precomputed data of one stiffness Gauss point.
+#[derive(Clone, Copy, Debug)]
+struct GaussPoint {
+    xi: f64,
+    eta: f64,
+    /// Quadrature weight times `a b sin α`.
+    weight: f64,
+    /// Rows `S_x, S_y, S_xx, S_yy, S_xy`.
+    d: [Shape12; 5],
+    /// Reference `½[r0x·r0x, r0y·r0y, r0x·r0y]`.
+    t0: Vector3<f64>,
+    /// Reference `[r0xx·n̂0, r0yy·n̂0, r0xy·n̂0]`.
+    k0: Vector3<f64>,
+}
+
+/// Hessian of the energy density with respect to `g` in 3×3 blocks.
+type Hess15 = [[Matrix3<f64>; 5]; 5];
+
+/// The Dufva–Shabana thin plate element (4 nodes, 36 coordinates).
+#[derive(Clone, Debug)]
+pub struct ThinPlate {
+    a: f64,
+    b: f64,
+    alpha: f64,
+    e0: Vec36,
+    material: PlateMaterial,
+    quad: Quadrature,
+    shape: ShapeFunctions,
+    /// Covariant `[T_xx, T_yy, T_xy]` → orthonormal Voigt `[T11, T22, 2T12]`.
+    to_voigt: Matrix3<f64>,
+    d_plane: Matrix3<f64>,
+    d_mem: Matrix3<f64>,
+    d_bend: Matrix3<f64>,
+    gauss: Vec<GaussPoint>,
+    /// Scalar mass matrix; the full one is `mass12 ⊗ I₃`.
+    mass12: SMatrix<f64, 12, 12>,
+    /// `(weight · dA0, S)` at the mass/load Gauss points.
+    load_points: Vec<(f64, Shape12)>,
+    /// 1D rule for edge loads (same order as the mass rule, at least 2).
+    edge_rule: (Vec<f64>, Vec<f64>),
+}
+
+/// `[u]×`, so that `[u]× v = u × v`.
+fn skew(u: &Vector3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, -u.z, u.y, u.z, 0.0, -u.x, -u.y, u.x, 0.0)
+}
+
+/// `Σ_k s[k] e_k` for the 3-vectors `e_k = e[3k..3k+3]`.
+#[inline]
+fn gather(e: &Vec36, s: &Shape12) -> Vector3<f64> {
+    let mut r = Vector3::zeros();
+    for k in 0..12 {
+        r += e.fixed_rows::<3>(3 * k) * s[k];
+    }
+    r
+}
+
+/// Flat, stress-free reference of a parallelogram with corner `origin` and
+/// edges `edge_a` (node 1 → 2) and `edge_b` (node 1 → 4), anywhere in 3D.
+///
+/// Returns `(a, b, alpha, e0)` ready for [`ThinPlate::new`]: nodal positions
+/// at the corners and gradients `r_x = Â`, `r_y = B̂` at every node.
+pub fn flat_reference(
+    origin: Vector3<f64>,
+    edge_a: Vector3<f64>,
+    edge_b: Vector3<f64>,
+) -> (f64, f64, f64, Vec36) {
+    let (a, b) = (edge_a.norm(), edge_b.norm());
+    let (ah, bh) = (edge_a / a, edge_b / b);
+    let alpha = ah.dot(&bh).clamp(-1.0, 1.0).acos();
+    let mut e0 = Vec36::zeros();
+    for (node, &(xi, eta)) in NODE_XI_ETA.iter().enumerate() {
+        let p = origin + edge_a * xi + edge_b * eta;
+        e0.fixed_rows_mut::<3>(9 * node).copy_from(&p);
+        e0.fixed_rows_mut::<3>(9 * node + 3).copy_from(&ah);
+        e0.fixed_rows_mut::<3>(9 * node + 6).copy_from(&bh);
+    }
+    (a, b, alpha, e0)
+}
+
+impl ThinPlate {
+    /// Builds an element with edge lengths `a`, `b` (m), skew angle `alpha`
+    /// (rad, between edges A and B, `π/2` for rectangles) and reference
+    /// nodal coordinates `e0` (the stress-free state; e.g. from
+    /// [`flat_reference`], but curved references are allowed).
+    ///
+    /// All shape-derivative tables, reference strains and the mass matrix
+    /// are computed here so that force and tangent evaluation never allocate.
+    ///
+    /// # Panics
+    /// If `a`, `b` are not positive, `alpha ∉ (0, π)`, a quadrature order is
+    /// zero, or the reference is degenerate (`r0_x ∥ r0_y` at a Gauss point).
+    pub fn new(
+        a: f64,
+        b: f64,
+        alpha: f64,
+        e0: &Vec36,
+        material: PlateMaterial,
+        quad: Quadrature,
+    ) -> ThinPlate {
+        assert!(a > 0.0 && b > 0.0, "edge lengths must be positive");
+        assert!(
+            alpha > 0.0 && alpha < std::f64::consts::PI,
+            "skew angle must lie in (0, π)"
+        );
+        assert!(
+            quad.stiffness > 0 && quad.mass > 0,
+            "quadrature orders must be >= 1"
+        );
+        let shape = ShapeFunctions::new(a, b);
+        let (s, c) = alpha.sin_cos();
+        let cot = c / s;
+        // Rows: E11 = T_xx; E22 = cot² T_xx + T_yy/sin² − 2 cot/sin T_xy;
+        // 2E12 = −2 cot T_xx + 2/sin T_xy (from Jᵀ T J).
+        #[rustfmt::skip]
+        let to_voigt = Matrix3::new(
+            1.0, 0.0, 0.0,
+            cot * cot, 1.0 / (s * s), -2.0 * cot / s,
+            -2.0 * cot, 0.0, 2.0 / s,
+        );
+        let d_plane = material.plane_stress();
+        let pdp = to_voigt.transpose() * d_plane * to_voigt;
+        let h = material.thickness;
+        let d_mem = pdp * h;
+        let d_bend = pdp * (h * h * h / 12.0);
+        let jac = a * b * s;
+
+        let (xs, ws) = gauss_legendre_01(quad.stiffness);
+        let mut gauss = Vec::with_capacity(xs.len() * xs.len());
+        for (i, &xi) in xs.iter().enumerate() {
+            for (j, &eta) in xs.iter().enumerate() {
+                let sd = shape.eval(xi, eta);
+                let d = [sd.x, sd.y, sd.xx, sd.yy, sd.xy];
+                let (t0, k0) = Self::covariant_raw(e0, &d, &Vector3::zeros(), &Vector3::zeros());
+                gauss.push(GaussPoint {
+                    xi,
+                    eta,
+                    weight: ws[i] * ws[j] * jac,
+                    d,
+                    t0,
+                    k0,
+                });
+            }
+        }
+
+        let (xm, wm) = gauss_legendre_01(quad.mass);
+        let mut mass12 = SMatrix::<f64, 12, 12>::zeros();
+        let mut load_points = Vec::with_capacity(xm.len() * xm.len());
+        for (i, &xi) in xm.iter().enumerate() {
+            for (j, &eta) in xm.iter().enumerate() {
+                let n = shape.values(xi, eta);
+                let w = wm[i] * wm[j] * jac;
+                mass12 += n * n.transpose() * (w * material.density * h);
+                load_points.push((w, n));
+            }
+        }
+
+        ThinPlate {
+            a,
+            b,
+            alpha,
+            e0: *e0,
+            material,
+            quad,
+            shape,
+            to_voigt,
+            d_plane,
+            d_mem,
+            d_bend,
+            gauss,
+            mass12,
+            load_points,
+            edge_rule: gauss_legendre_01(quad.mass.max(2)),
+        }
+    }
+
+    /// Edge length `a = |A|` (m).
+    pub fn a(&self) -> f64 {
+        self.a
+    }
+    /// Edge length `b = |B|` (m).
+    pub fn b(&self) -> f64 {
+        self.b
+    }
+    /// Skew angle `α` (rad).
+    pub fn alpha(&self) -> f64 {
+        self.alpha
+    }
+    /// Reference nodal coordinates `e0`.
+    pub fn reference(&self) -> &Vec36 {
+        &self.e0
+    }
+    /// Material data.
+    pub fn material(&self) -> &PlateMaterial {
+        &self.material
+    }
+    /// Quadrature orders.
+    pub fn quadrature(&self) -> Quadrature {
+        self.quad
+    }
+    /// Scalar shape functions of this element.
+    pub fn shape(&self) -> &ShapeFunctions {
+        &self.shape
+    }
+    /// Reference area `a b sin α` (m²).
+    pub fn area(&self) -> f64 {
+        self.a * self.b * self.alpha.sin()
+    }
+
+    /// Covariant membrane triple `½[r_x·r_x, r_y·r_y, r_x·r_y] − t0` and
+    /// curvature triple `[r_xx·n̂, r_yy·n̂, r_xy·n̂] − k0` from derivative rows `d`.
+    fn covariant_raw(
+        e: &Vec36,
+        d: &[Shape12; 5],
+        t0: &Vector3<f64>,
+        k0: &Vector3<f64>,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let g = [
+            gather(e, &d[0]),
+            gather(e, &d[1]),
+            gather(e, &d[2]),
+            gather(e, &d[3]),
+            gather(e, &d[4]),
+        ];
+        let c = g[0].cross(&g[1]);
+        let cn = c.norm();
+        assert!(cn > 0.0, "degenerate configuration: r_x parallel to r_y");
+        let n = c / cn;
+        let t = Vector3::new(
+            0.5 * g[0].dot(&g[0]),
+            0.5 * g[1].dot(&g[1]),
+            0.5 * g[0].dot(&g[1]),
+        ) - t0;
+        let k = Vector3::new(g[2].dot(&n), g[3].dot(&n), g[4].dot(&n)) - k0;
+        (t, k)
+    }
+
+    /// Energy density `W(g)` (per unit reference area), its gradient and,
+    /// optionally, its Hessian with respect to `g = (r_x, r_y, r_xx, r_yy, r_xy)`.
+    fn density(
+        &self,
+        g: &[Vector3<f64>; 5],
+        t0: &Vector3<f64>,
+        k0: &Vector3<f64>,
+        hess: Option<&mut Hess15>,
+    ) -> (f64, [Vector3<f64>; 5]) {
+        let (rx, ry) = (g[0], g[1]);
+        let c = rx.cross(&ry);
+        let cn = c.norm();
+        let n = c / cn;
+        let t = Vector3::new(0.5 * rx.dot(&rx), 0.5 * ry.dot(&ry), 0.5 * rx.dot(&ry)) - t0;
+        let k = Vector3::new(g[2].dot(&n), g[3].dot(&n), g[4].dot(&n)) - k0;
+        let sm = self.d_mem * t;
+        let sb = self.d_bend * k;
+        let w = 0.5 * (t.dot(&sm) + k.dot(&sb));
+
+        // All bending dependence on (r_x, r_y) is through v·n̂ with
+        // v = Σ σb_ab r_ab held fixed; ∂(v·n̂)/∂c = (I − n̂n̂ᵀ) v / |c|.
+        let v = g[2] * sb[0] + g[3] * sb[1] + g[4] * sb[2];
+        let proj = Matrix3::identity() - n * n.transpose();
+        let wc = proj * v / cn;
+        // c = r_x × r_y: ∂c/∂r_x = −[r_y]×, ∂c/∂r_y = [r_x]×.
+        let grad = [
+            rx * sm[0] + ry * (0.5 * sm[2]) + ry.cross(&wc),
+            ry * sm[1] + rx * (0.5 * sm[2]) + wc.cross(&rx),
+            n * sb[0],
+            n * sb[1],
+            n * sb[2],
+        ];
+
+        if let Some(hm) = hess {
+            for row in hm.iter_mut() {
+                for blk in row.iter_mut() {
+                    *blk = Matrix3::zeros();
+                }
+            }
+            let z = Vector3::zeros();
+            let id = Matrix3::identity();
+            // Membrane: Gtᵀ D_m Gt + Σ σm_i ∂²t_i.
+            let gt = [[rx, z], [z, ry], [ry * 0.5, rx * 0.5]];
+            for p in 0..2 {
+                for q in 0..2 {
+                    let mut blk = Matrix3::zeros();
+                    for i in 0..3 {
+                        let mut u = Vector3::zeros();
+                        for j in 0..3 {
+                            u += gt[j][q] * self.d_mem[(i, j)];
+                        }
+                        blk += gt[i][p] * u.transpose();
+                    }
+                    hm[p][q] += blk;
+                }
+            }
+            hm[0][0] += id * sm[0];
+            hm[1][1] += id * sm[1];
+            hm[0][1] += id * (0.5 * sm[2]);
+            hm[1][0] += id * (0.5 * sm[2]);
+
+            // Bending: Gkᵀ D_b Gk + Σ σb_i ∂²k_i.
+            let jcx = -skew(&ry);
+            let jcy = skew(&rx);
+            let nx = proj * jcx / cn; // ∂n̂/∂r_x
+            let ny = proj * jcy / cn; // ∂n̂/∂r_y
+            let (nxt, nyt) = (nx.transpose(), ny.transpose());
+            let mut gk = [[Vector3::zeros(); 5]; 3];
+            for i in 0..3 {
+                gk[i][0] = nxt * g[2 + i];
+                gk[i][1] = nyt * g[2 + i];
+                gk[i][2 + i] = n;
+            }
+            for p in 0..5 {
+                for q in 0..5 {
+                    let mut blk = Matrix3::zeros();
+                    for i in 0..3 {
+                        let mut u = Vector3::zeros();
+                        for j in 0..3 {
+                            u += gk[j][q] * self.d_bend[(i, j)];
+                        }
+                        blk += gk[i][p] * u.transpose();
+                    }
+                    hm[p][q] += blk;
+                }
+            }
+            for i in 0..3 {
+                hm[2 + i][0] += nx * sb[i];
+                hm[0][2 + i] += nxt * sb[i];
+                hm[2 + i][1] += ny * sb[i];
+                hm[1][2 + i] += nyt * sb[i];
+            }
+            // Second derivatives of v·n̂(r_x × r_y) with v fixed: chain rule
+            // through c plus the bilinear term of the cross product.
+            let vn = v.dot(&n);
+            let hc =
+                (n * n.transpose() * (3.0 * vn) - id * vn - v * n.transpose() - n * v.transpose())
+                    / (cn * cn);
+            let sw = skew(&wc);
+            hm[0][0] += jcx.transpose() * hc * jcx;
+            hm[0][1] += jcx.transpose() * hc * jcy - sw;
+            hm[1][0] += jcy.transpose() * hc * jcx + sw;
+            hm[1][1] += jcy.transpose() * hc * jcy;
+        }
+        (w, grad)
+    }
+
+    #[inline]
+    fn gather_g(e: &Vec36, d: &[Shape12; 5]) -> [Vector3<f64>; 5] {
+        [
+            gather(e, &d[0]),
+            gather(e, &d[1]),
+            gather(e, &d[2]),
+            gather(e, &d[3]),
+            gather(e, &d[4]),
+        ]
+    }
+
+    /// Strain energy `U(e)` (J).
+    pub fn strain_energy(&self, e: &Vec36) -> f64 {
+        self.gauss
+            .iter()
+            .map(|gp| {
+                let g = Self::gather_g(e, &gp.d);
+                gp.weight * self.density(&g, &gp.t0, &gp.k0, None).0
+            })
+            .sum()
+    }
+
+    /// Elastic force `Q_s = ∂U/∂e` (generalised forces, N for position DOFs),
+    /// written into `out` (overwritten). Allocation-free.
+    pub fn elastic_force_into(&self, e: &Vec36, out: &mut Vec36) {
+        out.fill(0.0);
+        for gp in &self.gauss {
+            let g = Self::gather_g(e, &gp.d);
+            let (_, grad) = self.density(&g, &gp.t0, &gp.k0, None);
+            for k in 0..12 {
+                let mut f = Vector3::zeros();
+                for p in 0..5 {
+                    f += grad[p] * gp.d[p][k];
+                }
+                let mut dst = out.fixed_rows_mut::<3>(3 * k);
+                dst += f * gp.weight;
+            }
+        }
+    }
+
+    /// Tangent stiffness `K = ∂Q_s/∂e` (exact, symmetric), written into `out`
+    /// (overwritten). Allocation-free.
+    pub fn tangent_into(&self, e: &Vec36, out: &mut Mat36) {
+        let mut q = Vec36::zeros();
+        self.force_and_tangent_into(e, &mut q, out);
+    }
+
+    /// Elastic force and tangent in one pass (shares the kinematics).
+    pub fn force_and_tangent_into(&self, e: &Vec36, force: &mut Vec36, tangent: &mut Mat36) {
+        force.fill(0.0);
+        tangent.fill(0.0);
+        let mut hm: Hess15 = [[Matrix3::zeros(); 5]; 5];
+        for gp in &self.gauss {
+            let g = Self::gather_g(e, &gp.d);
+            let (_, grad) = self.density(&g, &gp.t0, &gp.k0, Some(&mut hm));
+            let w = gp.weight;
+            for k in 0..12 {
+                let mut f = Vector3::zeros();
+                for p in 0..5 {
+                    f += grad[p] * gp.d[p][k];
+                }
+                let mut dst = force.fixed_rows_mut::<3>(3 * k);
+                dst += f * w;
+            }
+            // K_kl = Σ_pq s_p[k] H_pq s_q[l]; contract p first (12×5 blocks).
+            let mut left = [[Matrix3::zeros(); 5]; 12];
+            for k in 0..12 {
+                for q in 0..5 {
+                    let mut blk = Matrix3::zeros();
+                    for p in 0..5 {
+                        blk += hm[p][q] * gp.d[p][k];
+                    }
+                    left[k][q] = blk * w;
+                }
+            }
+            for k in 0..12 {
+                for l in 0..12 {
+                    let mut blk = Matrix3::zeros();
+                    for q in 0..5 {
+                        blk += left[k][q] * gp.d[q][l];
+                    }
+                    let mut dst = tangent.fixed_view_mut::<3, 3>(3 * k, 3 * l);
+                    dst += blk;
+                }
+            }
+        }
+    }
+
+    /// Consistent mass matrix `M = ρ h ∫ Sᵀ S dA0` (kg), constant.
+    pub fn mass_matrix_into(&self, out: &mut Mat36) {
+        out.fill(0.0);
+        for k in 0..12 {
+            for l in 0..12 {
+                let m = self.mass12[(k, l)];
+                for i in 0..3 {
+                    out[(3 * k + i, 3 * l + i)] = m;
+                }
+            }
+        }
+    }
+
+    /// Consistent mass matrix by value (see [`Self::mass_matrix_into`]).
+    pub fn mass_matrix(&self) -> Mat36 {
+        let mut m = Mat36::zeros();
+        self.mass_matrix_into(&mut m);
+        m
+    }
+
+    /// Consistent generalised force `∫ Sᵀ f dA0` of a fixed-direction
+    /// traction `f` (N/m² of reference area).
+    pub fn surface_load(&self, traction: Vector3<f64>) -> Vec36 {
+        let mut out = Vec36::zeros();
+        for (w, n) in &self.load_points {
+            for k in 0..12 {
+                let mut dst = out.fixed_rows_mut::<3>(3 * k);
+                dst += traction * (w * n[k]);
+            }
+        }
+        out
+    }
+
+    /// Consistent generalised force `∫ Sᵀ f ds` of a fixed-direction line
+    /// load `f` (N/m of reference length) on an edge:
+    /// 0: η = 0 (nodes 1–2), 1: ξ = 1 (2–3), 2: η = 1 (3–4), 3: ξ = 0 (4–1).
+    ///
+    /// # Panics
+    /// If `edge > 3`.
+    pub fn edge_load(&self, edge: usize, force_per_length: Vector3<f64>) -> Vec36 {
+        let (xs, ws) = &self.edge_rule;
+        let len = match edge {
+            0 | 2 => self.a,
+            1 | 3 => self.b,
+            _ => panic!("edge index must be 0..4, got {edge}"),
+        };
+        let mut out = Vec36::zeros();
+        for (&t, &w) in xs.iter().zip(ws) {
+            let (xi, eta) = match edge {
+                0 => (t, 0.0),
+                1 => (1.0, t),
+                2 => (t, 1.0),
+                _ => (0.0, t),
+            };
+            let n = self.shape.values(xi, eta);
+            for k in 0..12 {
+                let mut dst = out.fixed_rows_mut::<3>(3 * k);
+                dst += force_per_length * (w * len * n[k]);
+            }
+        }
+        out
+    }
+
+    /// Position `r(ξ, η)`.
+    pub fn position(&self, e: &Vec36, xi: f64, eta: f64) -> Vector3<f64> {
+        gather(e, &self.shape.values(xi, eta))
+    }
+
+    /// Membrane strain `ε = [E11, E22, 2E12]` and curvature change
+    /// `κ = [b11, b22, 2b12]` (1/m) in the orthonormal material frame.
+    pub fn membrane_strain_and_curvature(
+        &self,
+        e: &Vec36,
+        xi: f64,
+        eta: f64,
+    ) -> (Vector3<f64>, Vector3<f64>) {
+        let sd = self.shape.eval(xi, eta);
+        let d = [sd.x, sd.y, sd.xx, sd.yy, sd.xy];
+        let (t0, k0) = Self::covariant_raw(&self.e0, &d, &Vector3::zeros(), &Vector3::zeros());
+        let (t, k) = Self::covariant_raw(e, &d, &t0, &k0);
+        (self.to_voigt * t, self.to_voigt * k)
+    }
+
+    /// Von Mises stress of `σ = D(ε + zκ)` maximised over `z = ±h/2`.
+    fn von_mises_from(&self, eps: &Vector3<f64>, kap: &Vector3<f64>) -> f64 {
+        let hh = 0.5 * self.material.thickness;
+        let vm =
+            |s: Vector3<f64>| (s[0] * s[0] - s[0] * s[1] + s[1] * s[1] + 3.0 * s[2] * s[2]).sqrt();
+        let top = vm(self.d_plane * (eps + kap * hh));
+        let bot = vm(self.d_plane * (eps - kap * hh));
+        top.max(bot)
+    }
+
+    /// Plane-stress von Mises stress (Pa) at `(ξ, η)`, the larger of the two
+    /// surfaces `z = ±h/2`.
+    pub fn von_mises_at(&self, e: &Vec36, xi: f64, eta: f64) -> f64 {
+        let (eps, kap) = self.membrane_strain_and_curvature(e, xi, eta);
+        self.von_mises_from(&eps, &kap)
+    }
+
+    /// Largest von Mises stress over the stiffness Gauss points and where it occurs.
+    pub fn von_mises_gauss_max(&self, e: &Vec36) -> (f64, (f64, f64)) {
+        let mut best = (f64::NEG_INFINITY, (0.0, 0.0));
+        for gp in &self.gauss {
+            let (t, k) = Self::covariant_raw(e, &gp.d, &gp.t0, &gp.k0);
+            let vm = self.von_mises_from(&(self.to_voigt * t), &(self.to_voigt * k));
+            if vm > best.0 {
+                best = (vm, (gp.xi, gp.eta));
+            }
+        }
+        best
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{DMatrix, DVector, Rotation3, Unit};
+    use std::f64::consts::PI;
+
+    struct XorShift(u64);
+    impl XorShift {
+        fn next_f64(&mut self) -> f64 {
+            self.0 ^= self.0 << 13;
+            self.0 ^= self.0 >> 7;
+            self.0 ^= self.0 << 17;
+            (self.0 >> 11) as f64 / (1u64 << 53) as f64
+        }
+        fn range(&mut self, lo: f64, hi: f64) -> f64 {
+            lo + (hi - lo) * self.next_f64()
+        }
+        fn unit(&mut self) -> Vector3<f64> {
+            loop {
+                let v = Vector3::new(
+                    self.range(-1.0, 1.0),
+                    self.range(-1.0, 1.0),
+                    self.range(-1.0, 1.0),
+                );
+                let n = v.norm();
+                if n > 0.1 && n < 1.0 {
+                    return v / n;
+                }
+            }
+        }
+        fn rotation(&mut self) -> Rotation3<f64> {
+            let axis = Unit::new_normalize(self.unit());
+            Rotation3::from_axis_angle(&axis, self.range(0.3, 3.0))
+        }
+    }
+
+    /// Rotated flat parallelogram with edges a·Â, b·B̂ at angle α.
+    fn make_plate(
+        a: f64,
+        b: f64,
+        alpha_deg: f64,
+        rot: &Rotation3<f64>,
+        origin: Vector3<f64>,
+        mat: PlateMaterial,
+    ) -> ThinPlate {
+        let al = alpha_deg.to_radians();
+        let ea = rot * Vector3::new(a, 0.0, 0.0);
+        let eb = rot * Vector3::new(b * al.cos(), b * al.sin(), 0.0);
+        let (a1, b1, al1, e0) = flat_reference(origin, ea, eb);
+        assert!((a1 - a).abs() < 1e-12 && (b1 - b).abs() < 1e-12 && (al1 - al).abs() < 1e-12);
+        ThinPlate::new(a1, b1, al1, &e0, mat, Quadrature::default())
+    }
+
+    fn perturbed(rng: &mut XorShift, e0: &Vec36, size: f64) -> Vec36 {
+        // Position DOFs perturbed by 0.05–0.2 of the element size, gradients by 0.05–0.2.
+        let mut e = *e0;
+        for i in 0..36 {
+            let is_pos = (i % 9) < 3;
+            let amp = rng.range(0.05, 0.2) * if is_pos { size } else { 1.0 };
+            e[i] += amp * if rng.next_f64() < 0.5 { -1.0 } else { 1.0 };
+        }
+        e
+    }
+
+    const ANGLES: [f64; 4] = [90.0, 76.0, 104.0, 60.0];
+
+    fn materials() -> [PlateMaterial; 2] {
+        // Default thin film (membrane dominated) and a thick one so that the
+        // bending terms carry a visible share of force and tangent.
+        [
+            PlateMaterial::default(),
+            PlateMaterial {
+                thickness: 0.3,
+                ..PlateMaterial::default()
+            },
+        ]
+    }
+
+    #[test]
+    fn force_is_gradient_of_energy() {
+        let mut rng = XorShift(0xDEADBEEF);
+        for mat in materials() {
+            for &al in &ANGLES {
+                let rot = rng.rotation();
+                let p = make_plate(1.2, 0.8, al, &rot, Vector3::new(0.3, -0.2, 0.5), mat);
+                for _ in 0..2 {
+                    let e = perturbed(&mut rng, p.reference(), 1.0);
+                    let mut q = Vec36::zeros();
+                    p.elastic_force_into(&e, &mut q);
+                    let h = 1e-6;
+                    let mut qfd = Vec36::zeros();
+                    for i in 0..36 {
+                        let (mut ep, mut em) = (e, e);
+                        ep[i] += h;
+                        em[i] -= h;
+                        qfd[i] = (p.strain_energy(&ep) - p.strain_energy(&em)) / (2.0 * h);
+                    }
+                    let rel = (qfd - q).norm() / q.norm();
+                    println!(
+                        "FD force  alpha={al:>5} h={:<6} rel err {rel:.2e}",
+                        mat.thickness
+                    );
+                    assert!(rel < 1e-6, "alpha={al} h={} rel={rel:e}", mat.thickness);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn tangent_is_jacobian_of_force() {
+        let mut rng = XorShift(0x1234_5678_9ABC);
+        for mat in materials() {
+            for &al in &ANGLES {
+                let rot = rng.rotation();
+                let p = make_plate(0.9, 1.4, al, &rot, Vector3::new(-1.0, 2.0, 0.1), mat);
+                for _ in 0..2 {
+                    let e = perturbed(&mut rng, p.reference(), 1.0);
+                    let (mut q, mut k) = (Vec36::zeros(), Mat36::zeros());
+                    p.force_and_tangent_into(&e, &mut q, &mut k);
+                    let mut q2 = Vec36::zeros();
+                    p.elastic_force_into(&e, &mut q2);
+                    assert!((q - q2).norm() <= 1e-12 * q.norm());
+                    let h = 1e-6;
+                    let mut kfd = Mat36::zeros();
+                    let (mut qp, mut qm) = (Vec36::zeros(), Vec36::zeros());
+                    for j in 0..36 {
+                        let (mut ep, mut em) = (e, e);
+                        ep[j] += h;
+                        em[j] -= h;
+                        p.elastic_force_into(&ep, &mut qp);
+                        p.elastic_force_into(&em, &mut qm);
+                        kfd.set_column(j, &((qp - qm) / (2.0 * h)));
+                    }
+                    let rel = (kfd - k).norm() / k.norm();
+                    println!(
+                        "FD tangent alpha={al:>5} h={:<6} rel err {rel:.2e}",
+                        mat.thickness
+                    );
+                    assert!(rel < 1e-6, "alpha={al} h={} rel={rel:e}", mat.thickness);
+                    let asym = (k - k.transpose()).norm() / k.norm();
+                    assert!(asym < 1e-12, "asymmetry {asym:e}");
+                }
+            }
+        }
+    }
+
+    /// The energy is `h·U_m + h³·U_b`, so two thicknesses isolate the bending
+    /// part exactly: `X_b = (X(h2) − (h2/h1) X(h1)) / (h2³ − h2 h1²)` for
+    /// `X ∈ {U, Q, K}`. Checking `Q_b`, `K_b` by finite differences makes sure
+    /// the curvature terms (Hessian of n̂) are verified on their own and not
+    /// hidden below the membrane part in a norm-relative measure.
+    #[test]
+    fn bending_terms_checked_in_isolation() {
+        let mut rng = XorShift(99);
+        let (h1, h2) = (0.1, 0.2);
+        let m1 = PlateMaterial {
+            thickness: h1,
+            ..PlateMaterial::default()
+        };
+        let m2 = PlateMaterial {
+            thickness: h2,
+            ..PlateMaterial::default()
+        };
+        let den = h2 * h2 * h2 - h2 * h1 * h1;
+        for &al in &ANGLES {
+            let rot = rng.rotation();
+            let origin = Vector3::new(0.2, 0.1, -0.3);
+            let p1 = make_plate(1.0, 0.9, al, &rot, origin, m1);
+            let p2 = make_plate(1.0, 0.9, al, &rot, origin, m2);
+            let e = perturbed(&mut rng, p1.reference(), 1.0);
+            let ub = |x: &Vec36| (p2.strain_energy(x) - h2 / h1 * p1.strain_energy(x)) / den;
+            let qb = |x: &Vec36| {
+                let (mut q1, mut q2) = (Vec36::zeros(), Vec36::zeros());
+                p1.elastic_force_into(x, &mut q1);
+                p2.elastic_force_into(x, &mut q2);
+                (q2 - q1 * (h2 / h1)) / den
+            };
+            let (mut q1, mut q2, mut k1, mut k2) = (
+                Vec36::zeros(),
+                Vec36::zeros(),
+                Mat36::zeros(),
+                Mat36::zeros(),
+            );
+            p1.force_and_tangent_into(&e, &mut q1, &mut k1);
+            p2.force_and_tangent_into(&e, &mut q2, &mut k2);
+            let kb = (k2 - k1 * (h2 / h1)) / den;
+            let q = qb(&e);
+            assert!(ub(&e) > 0.0 && q.norm() > 0.0);
+            let h = 1e-6;
+            let mut qfd = Vec36::zeros();
+            let mut kfd = Mat36::zeros();
+            for j in 0..36 {
+                let (mut ep, mut em) = (e, e);
+                ep[j] += h;
+                em[j] -= h;
+                qfd[j] = (ub(&ep) - ub(&em)) / (2.0 * h);
+                kfd.set_column(j, &((qb(&ep) - qb(&em)) / (2.0 * h)));
+            }
+            let rel_q = (qfd - q).norm() / q.norm();
+            let rel_k = (kfd - kb).norm() / kb.norm();
+            println!(
+                "FD bending part alone alpha={al:>5}: force rel err {rel_q:.2e}, tangent rel err {rel_k:.2e}"
+            );
+            assert!(
+                rel_q < 1e-6 && rel_k < 1e-6,
+                "alpha={al}: {rel_q:e} {rel_k:e}"
+            );
+        }
+    }
+
+    #[test]
+    fn rigid_motions_are_strain_free() {
+        let mut rng = XorShift(4242);
+        for &al in &ANGLES {
+            let mat = PlateMaterial::default();
+            let rot = rng.rotation();
+            let p = make_plate(1.0, 0.7, al, &rot, Vector3::new(1.0, 2.0, 3.0), mat);
+            let e0 = *p.reference();
+            let scale_f = mat.young * mat.thickness; // force for unit strain over unit length
+            let scale_u = scale_f * p.area();
+            // Translation.
+            let c = Vector3::new(0.3, -1.7, 2.2);
+            let mut et = e0;
+            for node in 0..4 {
+                let mut blk = et.fixed_rows_mut::<3>(9 * node);
+                blk += c;
+            }
+            // Finite rotation of 1 rad about a random axis through a random point.
+            let axis = Unit::new_normalize(rng.unit());
+            let r = Rotation3::from_axis_angle(&axis, 1.0);
+            let pivot = Vector3::new(-0.4, 0.9, 0.2);
+            let mut er = e0;
+            for node in 0..4 {
+                let x = e0.fixed_rows::<3>(9 * node).into_owned();
+                er.fixed_rows_mut::<3>(9 * node)
+                    .copy_from(&(r * (x - pivot) + pivot + c));
+                for kind in 1..3 {
+                    let gvec = e0.fixed_rows::<3>(9 * node + 3 * kind).into_owned();
+                    er.fixed_rows_mut::<3>(9 * node + 3 * kind)
+                        .copy_from(&(r * gvec));
+                }
+            }
+            for e in [&e0, &et, &er] {
+                let u = p.strain_energy(e);
+                let mut q = Vec36::zeros();
+                p.elastic_force_into(e, &mut q);
+                assert!(u.abs() < 1e-24 * scale_u, "alpha={al} U={u:e}");
+                assert!(q.norm() < 1e-12 * scale_f, "alpha={al} |Q|={:e}", q.norm());
+                let mut k = Mat36::zeros();
+                p.tangent_into(e, &mut k);
+                assert!((k - k.transpose()).norm() < 1e-12 * k.norm());
+                let (eps, kap) = p.membrane_strain_and_curvature(e, 0.37, 0.81);
+                assert!(eps.norm() < 1e-14 && kap.norm() < 1e-12);
+                assert!(p.von_mises_gauss_max(e).0 < 1e-12 * mat.young);
+            }
+            // And a genuinely strained state must not be strain-free (the test can fail).
+            let ed = perturbed(&mut rng, &e0, 1.0);
+            assert!(p.strain_energy(&ed) > 1e-6 * scale_u);
+        }
+    }
+
+    #[test]
+    fn mass_matrix_total_mass_and_first_moments() {
+        let mut rng = XorShift(31337);
+        for &al in &ANGLES {
+            let mat = PlateMaterial::default();
+            let rot = rng.rotation();
+            let origin = Vector3::new(0.5, -0.25, 1.0);
+            let (a, b) = (1.3, 0.6);
+            let p = make_plate(a, b, al, &rot, origin, mat);
+            let m = p.mass_matrix();
+            assert!((m - m.transpose()).norm() < 1e-15 * m.norm());
+            let mass = mat.density * mat.thickness * a * b * al.to_radians().sin();
+            let c = rng.unit();
+            let mut ut = Vec36::zeros();
+            for node in 0..4 {
+                ut.fixed_rows_mut::<3>(9 * node).copy_from(&c);
+            }
+            let mt = (ut.transpose() * m * ut)[0];
+            assert!((mt - mass).abs() < 1e-13 * mass, "{mt} vs {mass}");
+            // First moment: uᵀ M e0 = m c·x_centroid.
+            let e0 = p.reference();
+            let al_r = al.to_radians();
+            let centroid = origin
+                + rot
+                    * (Vector3::new(a, 0.0, 0.0)
+                        + Vector3::new(b * al_r.cos(), b * al_r.sin(), 0.0))
+                    * 0.5;
+            let m1 = (ut.transpose() * m * e0)[0];
+            assert!((m1 - mass * c.dot(&centroid)).abs() < 1e-12 * mass * centroid.norm());
+            // Second moment about the centroid (exact integral needs ≥ cubic accuracy).
+            let mut ec = *e0;
+            for node in 0..4 {
+                let mut blk = ec.fixed_rows_mut::<3>(9 * node);
+                blk -= centroid;
+            }
+            let j = (ec.transpose() * m * ec)[0];
+            // ∫|X|² dA over a parallelogram centred at 0: A (|A|² + |B|²)/12.
+            let j_exact = mass * (a * a + b * b) / 12.0;
+            assert!((j - j_exact).abs() < 1e-12 * j_exact, "{j} vs {j_exact}");
+        }
+    }
+
+    #[test]
+    fn consistent_loads_resultants() {
+        let mut rng = XorShift(777);
+        for &al in &ANGLES {
+            let rot = rng.rotation();
+            let origin = Vector3::new(0.1, 0.2, 0.3);
+            let (a, b) = (0.8, 1.1);
+            let p = make_plate(a, b, al, &rot, origin, PlateMaterial::default());
+            let e0 = p.reference();
+            let f = Vector3::new(1.0, -2.0, 0.5);
+            let area = p.area();
+            let ar = al.to_radians();
+            let ea = rot * Vector3::new(a, 0.0, 0.0);
+            let eb = rot * Vector3::new(b * ar.cos(), b * ar.sin(), 0.0);
+            let fs = p.surface_load(f);
+            let mut total = Vector3::zeros();
+            for node in 0..4 {
+                total += fs.fixed_rows::<3>(9 * node);
+            }
+            assert!((total - f * area).norm() < 1e-13);
+            // Virtual work on the reference positions: f·centroid·A.
+            let centroid = origin + (ea + eb) * 0.5;
+            assert!((fs.dot(e0) - f.dot(&centroid) * area).abs() < 1e-13);
+            let edges = [
+                (origin, ea, a),
+                (origin + ea, eb, b),
+                (origin + eb, ea, a),
+                (origin, eb, b),
+            ];
+            for (edge, &(start, dir, len)) in edges.iter().enumerate() {
+                let fe = p.edge_load(edge, f);
+                let mut total = Vector3::zeros();
+                for node in 0..4 {
+                    total += fe.fixed_rows::<3>(9 * node);
+                }
+                assert!((total - f * len).norm() < 1e-13, "edge {edge}");
+                let mid = start + dir * 0.5;
+                assert!(
+                    (fe.dot(e0) - f.dot(&mid) * len).abs() < 1e-13,
+                    "edge {edge}"
+                );
+            }
+        }
+    }
+
+    /// Nodal coordinates of a field r(X) given in the orthonormal material
+    /// frame of a reference with edges a·(1,0), b·(cos α, sin α); `field`
+    /// returns (r, ∂r/∂X1, ∂r/∂X2).
+    fn nodal_from_field(
+        a: f64,
+        b: f64,
+        alpha: f64,
+        field: &dyn Fn(f64, f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>),
+    ) -> Vec36 {
+        let mut e = Vec36::zeros();
+        for (node, &(xi, eta)) in NODE_XI_ETA.iter().enumerate() {
+            let (x, y) = (a * xi, b * eta);
+            let (r, r1, r2) = field(x + y * alpha.cos(), y * alpha.sin());
+            // ∂X/∂x = (1, 0), ∂X/∂y = (cos α, sin α).
+            e.fixed_rows_mut::<3>(9 * node).copy_from(&r);
+            e.fixed_rows_mut::<3>(9 * node + 3).copy_from(&r1);
+            e.fixed_rows_mut::<3>(9 * node + 6)
+                .copy_from(&(r1 * alpha.cos() + r2 * alpha.sin()));
+        }
+        e
+    }
+
+    #[test]
+    fn constant_strain_patch_on_skewed_element() {
+        let mut rng = XorShift(2024);
+        for &al in &[76.0f64, 104.0, 60.0] {
+            let alpha = al.to_radians();
+            let (a, b) = (1.0, 0.7);
+            let reference =
+                |x1: f64, x2: f64| (Vector3::new(x1, x2, 0.0), Vector3::x(), Vector3::y());
+            let e0 = nodal_from_field(a, b, alpha, &reference);
+            let p = ThinPlate::new(
+                a,
+                b,
+                alpha,
+                &e0,
+                PlateMaterial::default(),
+                Quadrature::default(),
+            );
+            // Uniform stretch + shear, then a rotation and a translation.
+            let f = nalgebra::Matrix3x2::new(
+                1.0 + rng.range(-0.2, 0.2),
+                rng.range(-0.2, 0.2),
+                rng.range(-0.2, 0.2),
+                1.0 + rng.range(-0.2, 0.2),
+                0.0,
+                0.0,
+            );
+            let q = rng.rotation();
+            let g = q.matrix() * f;
+            let c = Vector3::new(0.4, 0.1, -0.3);
+            let (g1, g2) = (g.column(0).into_owned(), g.column(1).into_owned());
+            let field = move |x1: f64, x2: f64| (c + g1 * x1 + g2 * x2, g1, g2);
+            let e = nodal_from_field(a, b, alpha, &field);
+            let cg = g.transpose() * g;
+            let exact = Vector3::new(
+                0.5 * (cg[(0, 0)] - 1.0),
+                0.5 * (cg[(1, 1)] - 1.0),
+                cg[(0, 1)],
+            );
+            for _ in 0..10 {
+                let (xi, eta) = (rng.next_f64(), rng.next_f64());
+                let (eps, kap) = p.membrane_strain_and_curvature(&e, xi, eta);
+                assert!((eps - exact).norm() < 1e-12, "alpha={al}: {eps} vs {exact}");
+                assert!(kap.norm() < 1e-10, "alpha={al}: kappa {kap}");
+            }
+            // Uniform state: the von Mises stress is the same at every Gauss point.
+            let sig = p.material().plane_stress() * exact;
+            let vm = (sig[0] * sig[0] - sig[0] * sig[1] + sig[1] * sig[1] + 3.0 * sig[2] * sig[2])
+                .sqrt();
+            assert!((p.von_mises_gauss_max(&e).0 - vm).abs() < 1e-9 * vm);
+            assert!((p.von_mises_at(&e, 0.2, 0.9) - vm).abs() < 1e-9 * vm);
+        }
+    }
+
+    #[test]
+    fn cylindrical_bending_patch_on_skewed_element() {
+        let mut rng = XorShift(55);
+        for &al in &[76.0f64, 104.0, 60.0] {
+            let alpha = al.to_radians();
+            let (a, b) = (1.0, 0.8);
+            let reference =
+                |x1: f64, x2: f64| (Vector3::new(x1, x2, 0.0), Vector3::x(), Vector3::y());
+            let e0 = nodal_from_field(a, b, alpha, &reference);
+            let p = ThinPlate::new(
+                a,
+                b,
+                alpha,
+                &e0,
+                PlateMaterial::default(),
+                Quadrature::default(),
+            );
+            let theta = rng.range(0.0, PI);
+            let d = Vector3::new(theta.cos(), theta.sin(), 0.0);
+            let dp = Vector3::new(-theta.sin(), theta.cos(), 0.0);
+            let mut errs = Vec::new();
+            // Same sample points for every radius so the error ratios are clean.
+            let pts: Vec<(f64, f64)> = (0..20).map(|_| (rng.next_f64(), rng.next_f64())).collect();
+            for &radius in &[10.0f64, 20.0, 40.0, 80.0] {
+                // Isometric bending about the in-plane axis d⊥: zero membrane strain,
+                // curvature tensor (1/R) d dᵀ in the material frame.
+                let field = move |x1: f64, x2: f64| {
+                    let u = x1 * d.x + x2 * d.y;
+                    let v = x1 * dp.x + x2 * dp.y;
+                    let (s, c) = (u / radius).sin_cos();
+                    let r = d * (radius * s) + dp * v + Vector3::z() * (radius * (1.0 - c));
+                    let ru = d * c + Vector3::z() * s;
+                    (r, ru * d.x + dp * dp.x, ru * d.y + dp * dp.y)
+                };
+                let e = nodal_from_field(a, b, alpha, &field);
+                let exact = Vector3::new(d.x * d.x, d.y * d.y, 2.0 * d.x * d.y) / radius;
+                let mut worst: f64 = 0.0;
+                let mut worst_eps: f64 = 0.0;
+                for &(xi, eta) in &pts {
+                    let (eps, kap) = p.membrane_strain_and_curvature(&e, xi, eta);
+                    worst = worst.max((kap - exact).norm() * radius);
+                    worst_eps = worst_eps.max(eps.norm());
+                }
+                println!(
+                    "cylindrical bending alpha={al} R={radius}: rel curvature err {worst:.3e}, |eps| {worst_eps:.3e}"
+                );
+                // Adini contains all cubics: second-derivative error O((L/R)²) relative.
+                assert!(
+                    worst < 0.5 / (radius * radius),
+                    "alpha={al} R={radius}: {worst:e}"
+                );
+                errs.push(worst);
+            }
+            // Second-order convergence in L/R: observed order tends to 2.
+            let orders: Vec<f64> = errs.windows(2).map(|w| (w[0] / w[1]).log2()).collect();
+            println!("cylindrical bending alpha={al}: observed orders {orders:.3?}");
+            assert!(orders.iter().all(|&o| (o - 2.0).abs() < 0.1), "{orders:?}");
+        }
+    }
+
+    // ---------------------------------------------------------------------
+    // Kirchhoff plate validation with a small dense assembly.
+    // ---------------------------------------------------------------------
+
+    /// Centre deflection (along the rotated z axis) of a unit square plate,
+    /// n×n mesh, uniform pressure, linear solve at the reference state. The
+    /// whole problem is rotated by `rot`; the constraints are imposed on the
+    /// components in the rotated frame, so the answer must not depend on `rot`.
+    fn square_plate_centre_deflection(
+        n: usize,
+        clamped: bool,
+        rot: &Rotation3<f64>,
+        q: f64,
+    ) -> (f64, DVector<f64>) {
+        let mat = PlateMaterial {
+            young: 1e6,
+            poisson: 0.3,
+            thickness: 0.01,
+            density: 1.0,
+        };
+        let side = 1.0;
+        let hlen = side / n as f64;
+        let nn = n + 1;
+        let ndof = 9 * nn * nn;
+        let rm = *rot.matrix();
+        let mut kg = DMatrix::<f64>::zeros(ndof, ndof);
+        let mut fg = DVector::<f64>::zeros(ndof);
+        // Element-level frame change: local = Rᵀ global for every 3-vector.
+        let mut t = Mat36::zeros();
+        for blk in 0..12 {
+            t.fixed_view_mut::<3, 3>(3 * blk, 3 * blk).copy_from(&rm);
+        }
+        let mut ke = Mat36::zeros();
+        let mut qe = Vec36::zeros();
+        for j in 0..n {
+            for i in 0..n {
+                let origin = rm * Vector3::new(i as f64 * hlen, j as f64 * hlen, 0.0);
+                let (a, b, al, e0) = flat_reference(
+                    origin,
+                    rm * Vector3::new(hlen, 0.0, 0.0),
+                    rm * Vector3::new(0.0, hlen, 0.0),
+                );
+                let el = ThinPlate::new(a, b, al, &e0, mat, Quadrature::default());
+                el.force_and_tangent_into(&e0, &mut qe, &mut ke);
+                assert!(qe.norm() < 1e-12);
+                let kl = t.transpose() * ke * t;
+                let fl = t.transpose() * el.surface_load(rm * Vector3::new(0.0, 0.0, q));
+                let nodes = [
+                    j * nn + i,
+                    j * nn + i + 1,
+                    (j + 1) * nn + i + 1,
+                    (j + 1) * nn + i,
+                ];
+                for (la, &ga) in nodes.iter().enumerate() {
+                    for da in 0..9 {
+                        fg[9 * ga + da] += fl[9 * la + da];
+                        for (lb, &gb) in nodes.iter().enumerate() {
+                            for db in 0..9 {
+                                kg[(9 * ga + da, 9 * gb + db)] += kl[(9 * la + da, 9 * lb + db)];
+                            }
+                        }
+                    }
+                }
+            }
+        }
+        // Offsets inside a node: r = 0..3, r_x = 3..6, r_y = 6..9; component 2 is out of plane.
+        let mut fixed = vec![false; ndof];
+        for j in 0..nn {
+            for i in 0..nn {
+                let base = 9 * (j * nn + i);
+                // The linear problem decouples; remove all in-plane DOFs.
+                for off in [0, 1, 3, 4, 6, 7] {
+                    fixed[base + off] = true;
+                }
+                let on_x_edge = i == 0 || i == n; // edges x = const: along-edge is y
+                let on_y_edge = j == 0 || j == n; // edges y = const: along-edge is x
+                if on_x_edge || on_y_edge {
+                    fixed[base + 2] = true;
+                }
+                if on_x_edge {
+                    fixed[base + 8] = true;
+                    if clamped {
+                        fixed[base + 5] = true;
+                    }
+                }
+                if on_y_edge {
+                    fixed[base + 5] = true;
+                    if clamped {
+                        fixed[base + 8] = true;
+                    }
+                }
+            }
+        }
+        let free: Vec<usize> = (0..ndof).filter(|&d| !fixed[d]).collect();
+        let nf = free.len();
+        let kr = DMatrix::from_fn(nf, nf, |r, c| kg[(free[r], free[c])]);
+        let fr = DVector::from_fn(nf, |r, _| fg[free[r]]);
+        let ur = kr
+            .lu()
+            .solve(&fr)
+            .expect("reduced stiffness must be regular");
+        let mut u = DVector::zeros(ndof);
+        for (r, &d) in free.iter().enumerate() {
+            u[d] = ur[r];
+        }
+        let centre = (n / 2) * nn + n / 2;
+        (u[9 * centre + 2], u)
+    }
+
+    #[test]
+    fn kirchhoff_square_plate_matches_reference_errors() {
+        let mat_d = {
+            let m = PlateMaterial {
+                young: 1e6,
+                poisson: 0.3,
+                thickness: 0.01,
+                density: 1.0,
+            };
+            m.flexural_rigidity()
+        };
+        let q = 1e-3;
+        let id = Rotation3::identity();
+        // (n, clamped, coefficient, expected error in % from the reference implementation)
+        let cases = [
+            (4, false, 0.0040624, 6.54),
+            (8, false, 0.0040624, 1.65),
+            (4, true, 0.0012653, 10.9),
+            (8, true, 0.0012653, 3.05),
+        ];
+        for &(n, clamped, coef, expected) in &cases {
+            let (w, _) = square_plate_centre_deflection(n, clamped, &id, q);
+            let w_ref = coef * q / mat_d;
+            let err = 100.0 * (w - w_ref) / w_ref;
+            println!(
+                "{} {n}x{n}: w_centre = {w:.6e}, Kirchhoff = {w_ref:.6e}, error = {err:+.3}% (reference impl {expected:+.2}%)",
+                if clamped {
+                    "clamped"
+                } else {
+                    "simply supported"
+                }
+            );
+            assert!(
+                (err - expected).abs() < 0.05,
+                "error {err:.4}% vs expected {expected}%"
+            );
+        }
+    }
+
+    #[test]
+    fn kirchhoff_plate_invariant_under_3d_rotation() {
+        let mut rng = XorShift(8080);
+        let q = 1e-3;
+        let (w0, u0) = square_plate_centre_deflection(4, false, &Rotation3::identity(), q);
+        for _ in 0..2 {
+            let rot = rng.rotation();
+            let (w, u) = square_plate_centre_deflection(4, false, &rot, q);
+            let rel = (w - w0).abs() / w0.abs();
+            let rel_u = (&u - &u0).norm() / u0.norm();
+            println!(
+                "rotated SS 4x4: w = {w:.12e} vs {w0:.12e}, rel {rel:.2e}, field rel {rel_u:.2e}"
+            );
+            assert!(rel < 1e-9 && rel_u < 1e-9);
+        }
+    }
+}

@@ -1,0 +1,464 @@
+//! One FMU instance: the FMI 2.0 co-simulation state machine as data, parameter and input handling
+//! through the variable table, and stepping a [`Model`]. Safe Rust only: the `extern "C"` layer in
+//! [`super::ffi`] converts pointers and catches panics, this module never sees either.
+
+use super::model_description::guid;
+use super::variables::{
+    get_output, get_param, set_param, table, Binding, Causality, Value, VarType, Variable,
+};
+use crate::scene::Scene;
+use crate::simulation::{self, Model, Outputs, State, StepError};
+use std::path::{Path, PathBuf};
+
+/// fmi2Status values.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord)]
+#[repr(i32)]
+pub enum Status {
+    Ok = 0,
+    Warning = 1,
+    Discard = 2,
+    Error = 3,
+    Fatal = 4,
+    Pending = 5,
+}
+
+/// Log categories declared in the model description.
+pub const LOG_CATEGORIES: &[(&str, &str)] = &[
+    ("logEvents", "initialization, steps and state changes"),
+    ("logStatusWarning", "warnings"),
+    ("logStatusDiscard", "steps that could not be completed"),
+    (
+        "logStatusError",
+        "errors: illegal calls, bad arguments, failed initialization",
+    ),
+    ("logAll", "everything"),
+];
+
+/// States of the FMI 2.0 co-simulation state machine, one bit each so that the allowed states of
+/// a function are a mask.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[repr(u32)]
+pub enum FmiState {
+    Instantiated = 1 << 0,
+    InitializationMode = 1 << 1,
+    StepComplete = 1 << 2,
+    StepFailed = 1 << 3,
+    StepCanceled = 1 << 4,
+    Terminated = 1 << 5,
+    Error = 1 << 6,
+    Fatal = 1 << 7,
+}
+
+/// The functions whose calls the state machine checks.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Func {
+    SetDebugLogging,
+    FreeInstance,
+    SetupExperiment,
+    EnterInitializationMode,
+    ExitInitializationMode,
+    Terminate,
+    Reset,
+    GetValue,
+    SetValue,
+    FmuState,
+    GetDirectionalDerivative,
+    SetRealInputDerivatives,
+    GetRealOutputDerivatives,
+    DoStep,
+    CancelStep,
+    GetStatus,
+}
+
+const INST: u32 = FmiState::Instantiated as u32;
+const INIT: u32 = FmiState::InitializationMode as u32;
+const DONE: u32 = FmiState::StepComplete as u32;
+const FAIL: u32 = FmiState::StepFailed as u32;
+const CANC: u32 = FmiState::StepCanceled as u32;
+const TERM: u32 = FmiState::Terminated as u32;
+const ERR: u32 = FmiState::Error as u32;
+
+/// Allowed states per function (FMI 2.0 standard, §4.3.1 state machine of a co-simulation slave).
+pub const fn allowed_states(f: Func) -> u32 {
+    match f {
+        Func::SetDebugLogging | Func::FreeInstance | Func::Reset | Func::FmuState => {
+            INST | INIT | DONE | FAIL | CANC | TERM | ERR
+        }
+        Func::SetupExperiment | Func::EnterInitializationMode => INST,
+        Func::ExitInitializationMode => INIT,
+        Func::Terminate => DONE | FAIL,
+        Func::GetValue | Func::GetDirectionalDerivative => INIT | DONE | FAIL | CANC | TERM | ERR,
+        Func::SetValue | Func::SetRealInputDerivatives => INST | INIT | DONE,
+        Func::GetRealOutputDerivatives => DONE | FAIL | CANC | TERM | ERR,
+        Func::DoStep => DONE,
+        Func::CancelStep => CANC,
+        Func::GetStatus => DONE | FAIL | CANC | TERM,
+    }
+}
+
+/// Host logger: (status, category, message).
+pub type LogFn = Box<dyn Fn(Status, &str, &str) + Send>;
+
+/// A saved FMU state: everything needed to repeat a step bit for bit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Saved {
+    fingerprint: String,
+    fmi_state: FmiState,
+    inputs: Vec<f64>,
+    model: State,
+}
+
+impl Saved {
+    const MAGIC: &'static [u8; 8] = b"MEMFMUS1";
+
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out = Vec::new();
+        out.extend_from_slice(Self::MAGIC);
+        let fp = self.fingerprint.as_bytes();
+        out.extend_from_slice(&(fp.len() as u64).to_le_bytes());
+        out.extend_from_slice(fp);
+        out.extend_from_slice(&(self.fmi_state as u32 as u64).to_le_bytes());
+        out.extend_from_slice(&(self.inputs.len() as u64).to_le_bytes());
+        for x in &self.inputs {
+            out.extend_from_slice(&x.to_bits().to_le_bytes());
+        }
+        out.extend_from_slice(&self.model.to_bytes());
+        out
+    }
+
+    pub fn from_bytes(b: &[u8]) -> Option<Saved> {
+        let word = |i: usize| -> Option<u64> {
+            Some(u64::from_le_bytes(b.get(i..i + 8)?.try_into().ok()?))
+        };
+        if b.get(..8)? != Self::MAGIC {
+            return None;
+        }
+        let nfp = word(8)? as usize;
+        let fp_end = 16usize.checked_add(nfp)?;
+        let fingerprint = String::from_utf8(b.get(16..fp_end)?.to_vec()).ok()?;
+        let st = word(fp_end)? as u32;
+        let fmi_state = [
+            FmiState::Instantiated,
+            FmiState::InitializationMode,
+            FmiState::StepComplete,
+            FmiState::StepFailed,
+            FmiState::StepCanceled,
+            FmiState::Terminated,
+            FmiState::Error,
+        ]
+        .into_iter()
+        .find(|s| *s as u32 == st)?;
+        let ni = word(fp_end + 8)? as usize;
+        let mut p = fp_end + 16;
+        let mut inputs = Vec::new();
+        for _ in 0..ni {
+            inputs.push(f64::from_bits(word(p)?));
+            p += 8;
+        }
+        let model = State::from_bytes(b.get(p..)?)?;
+        Some(Saved {
+            fingerprint,
+            fmi_state,
+            inputs,
+            model,
+        })
+    }
+}
+
+/// One instance of the FMU.
+pub struct Instance {
+    pub name: String,
+    logger: LogFn,
+    pub logging_on: bool,
+    pub state: FmiState,
+    /// The scene as shipped (for fmi2Reset) and as parameterized now.
+    original: Scene,
+    scene: Scene,
+    scene_dir: PathBuf,
+    vars: Vec<Variable>,
+    model: Option<Box<dyn Model>>,
+    inputs: Vec<f64>,
+    outputs: Outputs,
+    start_time: f64,
+    last_successful_time: f64,
+}
+
+impl Instance {
+    /// Reads `scene.toml` from the resources folder and checks the GUID against it.
+    pub fn new(
+        name: &str,
+        guid_given: &str,
+        resources: &Path,
+        logger: LogFn,
+        logging_on: bool,
+    ) -> Result<Instance, String> {
+        let path = resources.join("scene.toml");
+        let scene = Scene::from_file(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let expected = guid(&scene);
+        if guid_given != expected {
+            return Err(format!(
+                "GUID {guid_given:?} does not match this FMU's model description (expected {expected})"
+            ));
+        }
+        let vars = table(&scene);
+        let n_in = scene.actuators.len();
+        Ok(Instance {
+            name: name.into(),
+            logger,
+            logging_on,
+            state: FmiState::Instantiated,
+            original: scene.clone(),
+            scene,
+            scene_dir: resources.to_path_buf(),
+            vars,
+            model: None,
+            inputs: vec![0.0; n_in],
+            outputs: Outputs::default(),
+            start_time: 0.0,
+            last_successful_time: 0.0,
+        })
+    }
+
+    pub fn log(&self, status: Status, category: &str, msg: &str) {
+        // Errors and discards always reach the host; the rest only with debug logging on.
+        if self.logging_on || status >= Status::Discard {
+            (self.logger)(status, category, msg);
+        }
+    }
+
+    /// Logs an error and enters the error state.
+    pub fn fail(&mut self, msg: &str) -> Status {
+        self.log(Status::Error, "logStatusError", msg);
+        self.state = FmiState::Error;
+        Status::Error
+    }
+
+    /// Checks that `f` may be called now.
+    pub fn check_call(&mut self, f: Func, fname: &str) -> Result<(), Status> {
+        if allowed_states(f) & (self.state as u32) == 0 {
+            let msg = format!("{fname}: illegal call in state {:?}", self.state);
+            return Err(self.fail(&msg));
+        }
+        Ok(())
+    }
+
+    fn ensure_model(&mut self) -> Result<(), String> {
+        if self.model.is_none() {
+            let mut m =
+                simulation::build(&self.scene, &self.scene_dir).map_err(|e| e.to_string())?;
+            let mut s = m.state().clone();
+            s.time = self.start_time;
+            m.set_state(s)?;
+            self.outputs = m.outputs();
+            self.last_successful_time = self.start_time;
+            self.model = Some(m);
+        }
+        Ok(())
+    }
+
+    fn variable(&self, vr: u32) -> Option<&Variable> {
+        self.vars.get((vr as usize).checked_sub(1)?)
+    }
+
+    pub fn setup_experiment(&mut self, start: f64) -> Status {
+        if !start.is_finite() {
+            return self.fail("fmi2SetupExperiment: startTime must be finite");
+        }
+        self.start_time = start;
+        self.model = None;
+        Status::Ok
+    }
+
+    pub fn enter_initialization_mode(&mut self) -> Status {
+        self.state = FmiState::InitializationMode;
+        Status::Ok
+    }
+
+    pub fn exit_initialization_mode(&mut self) -> Status {
+        if let Err(e) = self.ensure_model() {
+            return self.fail(&format!("fmi2ExitInitializationMode: {e}"));
+        }
+        self.state = FmiState::StepComplete;
+        self.log(Status::Ok, "logEvents", "initialized: rest state computed");
+        Status::Ok
+    }
+
+    pub fn terminate(&mut self) -> Status {
+        self.state = FmiState::Terminated;
+        Status::Ok
+    }
+
+    pub fn reset(&mut self) -> Status {
+        self.scene = self.original.clone();
+        self.model = None;
+        self.inputs = vec![0.0; self.scene.actuators.len()];
+        self.outputs = Outputs::default();
+        self.start_time = 0.0;
+        self.last_successful_time = 0.0;
+        self.state = FmiState::Instantiated;
+        Status::Ok
+    }
+
+    /// Reads a value of the expected type class.
+    fn get_value(&mut self, vr: u32, want: VarType) -> Result<Value, String> {
+        let v = self
+            .variable(vr)
+            .ok_or_else(|| format!("unknown value reference {vr}"))?
+            .clone();
+        let class_ok = match (v.ty, want) {
+            (VarType::Enumeration(_), VarType::Integer) => true,
+            (a, b) => a == b,
+        };
+        if !class_ok {
+            return Err(format!("{} (vr {vr}) is not of type {want:?}", v.name));
+        }
+        Ok(match v.binding {
+            Binding::Input(i) => Value::Real(self.inputs[i]),
+            Binding::Param(k) => get_param(&self.scene, k),
+            Binding::Output(k) => {
+                self.ensure_model()?;
+                Value::Real(get_output(&self.outputs, k))
+            }
+        })
+    }
+
+    pub fn get(&mut self, vrs: &[u32], want: VarType) -> Result<Vec<Value>, String> {
+        vrs.iter().map(|&vr| self.get_value(vr, want)).collect()
+    }
+
+    /// Writes values; all are checked before any is written.
+    pub fn set(&mut self, vrs: &[u32], values: &[Value]) -> Result<(), String> {
+        let mut scene = self.scene.clone();
+        let mut inputs = self.inputs.clone();
+        let mut params_changed = false;
+        for (&vr, val) in vrs.iter().zip(values) {
+            let v = self
+                .variable(vr)
+                .ok_or_else(|| format!("unknown value reference {vr}"))?
+                .clone();
+            let type_ok = matches!(
+                (v.ty, val),
+                (VarType::Real, Value::Real(_))
+                    | (
+                        VarType::Integer | VarType::Enumeration(_),
+                        Value::Integer(_)
+                    )
+                    | (VarType::String, Value::String(_))
+            );
+            if !type_ok {
+                return Err(format!("{} (vr {vr}) is of type {:?}", v.name, v.ty));
+            }
+            match (v.causality, v.binding) {
+                (Causality::Input, Binding::Input(i)) => {
+                    let Value::Real(x) = val else { unreachable!() };
+                    if !x.is_finite() {
+                        return Err(format!("input {} must be finite, got {x}", v.name));
+                    }
+                    inputs[i] = *x;
+                }
+                (Causality::Parameter, Binding::Param(k)) => {
+                    if !matches!(
+                        self.state,
+                        FmiState::Instantiated | FmiState::InitializationMode
+                    ) {
+                        return Err(format!(
+                            "parameter {} has variability fixed: it can only be set before fmi2ExitInitializationMode",
+                            v.name
+                        ));
+                    }
+                    if let Value::Real(x) = val {
+                        if !x.is_finite() {
+                            return Err(format!("parameter {} must be finite, got {x}", v.name));
+                        }
+                    }
+                    set_param(&mut scene, &v.name, k, val)?;
+                    params_changed = true;
+                }
+                _ => {
+                    return Err(format!(
+                        "{} (vr {vr}) cannot be set: it is an output",
+                        v.name
+                    ))
+                }
+            }
+        }
+        self.inputs = inputs;
+        if params_changed {
+            self.scene = scene;
+            self.model = None;
+        }
+        Ok(())
+    }
+
+    pub fn do_step(&mut self, t: f64, h: f64) -> Status {
+        if !(h > 0.0 && h.is_finite()) {
+            return self.fail(&format!(
+                "fmi2DoStep: communicationStepSize must be positive and finite, got {h}"
+            ));
+        }
+        let Some(model) = self.model.as_mut() else {
+            return self.fail("fmi2DoStep: no model (initialization did not complete)");
+        };
+        let now = model.state().time;
+        if !t.is_finite() || (t - now).abs() > 1e-9 * now.abs().max(1.0) {
+            let msg = format!(
+                "fmi2DoStep: currentCommunicationPoint {t} does not match the FMU time {now}"
+            );
+            return self.fail(&msg);
+        }
+        match model.step(&self.inputs, h) {
+            Ok(()) => {
+                self.outputs = model.outputs();
+                self.last_successful_time = model.state().time;
+                Status::Ok
+            }
+            Err(StepError::BadArgument(m)) => self.fail(&format!("fmi2DoStep: {m}")),
+            Err(e) => {
+                self.state = FmiState::StepFailed;
+                self.log(
+                    Status::Discard,
+                    "logStatusDiscard",
+                    &format!("fmi2DoStep at t = {t}, h = {h}: {e}; the state is unchanged"),
+                );
+                Status::Discard
+            }
+        }
+    }
+
+    pub fn last_successful_time(&self) -> f64 {
+        self.last_successful_time
+    }
+
+    fn fingerprint(&self) -> String {
+        guid(&self.scene)
+    }
+
+    pub fn save(&mut self) -> Result<Saved, String> {
+        self.ensure_model()?;
+        let model = self.model.as_ref().expect("built").state().clone();
+        Ok(Saved {
+            fingerprint: self.fingerprint(),
+            fmi_state: self.state,
+            inputs: self.inputs.clone(),
+            model,
+        })
+    }
+
+    pub fn restore(&mut self, s: &Saved) -> Result<(), String> {
+        if s.fingerprint != self.fingerprint() {
+            return Err("the FMU state was saved with other parameters or another model".into());
+        }
+        self.ensure_model()?;
+        let m = self.model.as_mut().expect("built");
+        m.set_state(s.model.clone())?;
+        self.outputs = m.outputs();
+        self.last_successful_time = s.model.time;
+        self.inputs = s.inputs.clone();
+        // Restoring a state saved after a completed step makes stepping legal again.
+        self.state = match s.fmi_state {
+            FmiState::StepFailed | FmiState::StepCanceled => FmiState::StepComplete,
+            other => other,
+        };
+        Ok(())
+    }
+}

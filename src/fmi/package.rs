@@ -1,0 +1,87 @@
+//! Writes a `.fmu` archive: modelDescription.xml, binaries/linux64/<modelIdentifier>.so (the
+//! cdylib renamed: Cargo names it lib<crate>.so, importers look for the modelIdentifier),
+//! resources/ (the scene as written and its crease law) and documentation/index.html.
+
+use super::model_description::model_description;
+use super::variables::table;
+use crate::scene::Scene;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+fn html_escape(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+}
+
+/// A short HTML page describing the model and its variables.
+pub fn documentation(scene: &Scene) -> String {
+    let mut rows = String::new();
+    for v in table(scene) {
+        rows.push_str(&format!(
+            "<tr><td><code>{}</code></td><td>{:?}</td><td>{}</td><td>{}</td></tr>\n",
+            html_escape(&v.name),
+            v.causality,
+            v.unit.unwrap_or("1"),
+            html_escape(&v.description)
+        ));
+    }
+    format!(
+        "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n\
+<h1>{name}</h1>\n<p>{desc}</p>\n\
+<p>Deployment of a folded membrane after Wang et al. (2022): creases are nonlinear torsional springs with the \
+moment&ndash;angle law in <code>resources/{law}</code>. Fidelity <code>rigid</code>: rigid panels (one-DOF \
+mechanism); <code>flexible</code>: ANCF thin plate facets. Mode <code>quasistatic</code>: each step goes to the \
+equilibrium for the input held over the step (fmi2Discard, state unchanged, at a limit point); \
+<code>dynamic</code>: the equations of motion are integrated. SI units throughout.</p>\n\
+<table border=\"1\"><tr><th>name</th><th>causality</th><th>unit</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
+        name = html_escape(&scene.name),
+        desc = html_escape(&scene.description),
+        law = html_escape(&scene.crease_law.file),
+    )
+}
+
+/// Builds `<out_dir>/<name>.fmu` from a scene file and the compiled library.
+pub fn build_fmu(scene_path: &Path, library: &Path, out_dir: &Path) -> Result<PathBuf, String> {
+    let text = std::fs::read_to_string(scene_path)
+        .map_err(|e| format!("cannot read {}: {e}", scene_path.display()))?;
+    let scene = Scene::from_toml_str(&text).map_err(|e| e.to_string())?;
+    let dir = scene_path.parent().unwrap_or(Path::new("."));
+    let law_path = scene.crease_law_path(dir);
+    // Check the law loads before shipping it.
+    crate::crease::CreaseLaw::from_csv_file(&law_path).map_err(|e| e.to_string())?;
+    let law =
+        std::fs::read(&law_path).map_err(|e| format!("cannot read {}: {e}", law_path.display()))?;
+    let lib = std::fs::read(library)
+        .map_err(|e| format!("cannot read the FMU library {}: {e}", library.display()))?;
+    std::fs::create_dir_all(out_dir).map_err(|e| e.to_string())?;
+    let out = out_dir.join(format!("{}.fmu", scene.name));
+    let file = std::fs::File::create(&out).map_err(|e| format!("{}: {e}", out.display()))?;
+    let mut zip = zip::ZipWriter::new(file);
+    let opts = zip::write::SimpleFileOptions::default()
+        .compression_method(zip::CompressionMethod::Deflated)
+        .unix_permissions(0o644);
+    let exe = opts.unix_permissions(0o755);
+    let entries: Vec<(String, Vec<u8>, zip::write::SimpleFileOptions)> = vec![
+        (
+            "modelDescription.xml".into(),
+            model_description(&scene).into_bytes(),
+            opts,
+        ),
+        (format!("binaries/linux64/{}.so", scene.name), lib, exe),
+        ("resources/scene.toml".into(), text.into_bytes(), opts),
+        (format!("resources/{}", scene.crease_law.file), law, opts),
+        (
+            "documentation/index.html".into(),
+            documentation(&scene).into_bytes(),
+            opts,
+        ),
+    ];
+    for (name, bytes, o) in entries {
+        zip.start_file(name.as_str(), o)
+            .map_err(|e| e.to_string())?;
+        zip.write_all(&bytes).map_err(|e| e.to_string())?;
+    }
+    zip.finish().map_err(|e| e.to_string())?;
+    Ok(out)
+}

@@ -1,0 +1,591 @@
+//! The one table of model variables per scene: names, value references, causality, variability,
+//! initial, start, unit, description, and what each is bound to. The model description, the
+//! get/set dispatch of the FMI shim and the documentation are all generated from it.
+
+use crate::scene::{Fidelity, Geometry, Mode, Scene};
+use crate::simulation::Outputs;
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum VarType {
+    Real,
+    Integer,
+    String,
+    /// An Enumeration of the named type (accessed through fmi2Get/SetInteger).
+    Enumeration(&'static str),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Variability {
+    Fixed,
+    Continuous,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Initial {
+    Exact,
+    Calculated,
+}
+
+/// What a variable reads or writes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Binding {
+    Input(usize),
+    Output(OutputKey),
+    Param(ParamKey),
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum OutputKey {
+    Rho,
+    De,
+    Theta(usize),
+    Phi,
+    Disp(usize),
+    ECrease,
+    EStrain,
+    EKinetic,
+    EDissipated,
+    WExt,
+    SigmaVmMax,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum ParamKey {
+    Fidelity,
+    Mode,
+    Young,
+    Nu,
+    Thickness,
+    Density,
+    CreaseLength,
+    SectorAngle,
+    FacetLength,
+    FacetWidth,
+    Mesh,
+    MeshX,
+    MeshY,
+    CreaseLawFile,
+    Tolerance,
+    MaxIterations,
+}
+
+/// A value as held by a variable.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Value {
+    Real(f64),
+    Integer(i32),
+    String(String),
+}
+
+/// One row of the table.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Variable {
+    pub name: String,
+    pub vr: u32,
+    pub ty: VarType,
+    pub causality: Causality,
+    pub variability: Variability,
+    pub initial: Option<Initial>,
+    pub unit: Option<&'static str>,
+    pub display_unit: Option<&'static str>,
+    pub description: String,
+    pub binding: Binding,
+}
+
+/// A unit: name, SI base-unit exponents (kg, m, s, rad), display units (name, factor).
+pub type UnitDef = (&'static str, [i32; 4], &'static [(&'static str, f64)]);
+
+pub const UNITS: &[UnitDef] = &[
+    ("m", [0, 1, 0, 0], &[("mm", 1000.0)]),
+    ("N", [1, 1, -2, 0], &[]),
+    ("N/m", [1, 0, -2, 0], &[("N/mm", 0.001)]),
+    ("rad", [0, 0, 0, 1], &[("deg", 57.29577951308232)]),
+    ("J", [1, 2, -2, 0], &[]),
+    ("Pa", [1, -1, -2, 0], &[("MPa", 1e-6)]),
+    ("kg/m3", [1, -3, 0, 0], &[]),
+];
+
+/// Enumeration types: name, items (name, description), values 1, 2, …
+pub const ENUMS: &[(&str, &[(&str, &str)])] = &[
+    (
+        "Fidelity",
+        &[
+            ("rigid", "rigid panels with crease springs"),
+            ("flexible", "ANCF thin plate facets"),
+        ],
+    ),
+    (
+        "Mode",
+        &[
+            (
+                "quasistatic",
+                "equilibrium for the input held over each step",
+            ),
+            ("dynamic", "equations of motion integrated over each step"),
+        ],
+    ),
+];
+
+struct TableBuilder {
+    vars: Vec<Variable>,
+}
+
+impl TableBuilder {
+    fn push(
+        &mut self,
+        name: &str,
+        ty: VarType,
+        causality: Causality,
+        unit: Option<&'static str>,
+        description: &str,
+        binding: Binding,
+    ) {
+        let (variability, initial) = match causality {
+            Causality::Input => (Variability::Continuous, None),
+            Causality::Output => (Variability::Continuous, Some(Initial::Calculated)),
+            Causality::Parameter => (Variability::Fixed, Some(Initial::Exact)),
+            Causality::CalculatedParameter => (Variability::Fixed, Some(Initial::Calculated)),
+        };
+        let display_unit = match unit {
+            Some("rad") => Some("deg"),
+            Some("N/m") => Some("N/mm"),
+            _ => None,
+        };
+        let vr = self.vars.len() as u32 + 1;
+        self.vars.push(Variable {
+            name: name.into(),
+            vr,
+            ty,
+            causality,
+            variability,
+            initial,
+            unit,
+            display_unit,
+            description: description.into(),
+            binding,
+        });
+    }
+}
+
+/// The variable table of a scene.
+pub fn table(scene: &Scene) -> Vec<Variable> {
+    use Causality::*;
+    use VarType::*;
+    let mut t = TableBuilder { vars: Vec::new() };
+    for (i, a) in scene.actuators.iter().enumerate() {
+        let (unit, desc) = match a.pattern {
+            crate::scene::LoadPattern::DiagonalCorners => (
+                "N",
+                "dragging force F1 at corners F and G along the facet diagonals in the deployment plane; F4 = F1*tan(gamma0/2) at E and H",
+            ),
+            crate::scene::LoadPattern::FreeEdges => (
+                "N/m",
+                "dragging load per unit length on both free edges, in the deployment plane, perpendicular to the crease",
+            ),
+        };
+        t.push(&a.name, Real, Input, Some(unit), desc, Binding::Input(i));
+    }
+    t.push(
+        "rho",
+        Real,
+        Output,
+        None,
+        "deployment ratio: projected area on the deployment plane / flat area",
+        Binding::Output(OutputKey::Rho),
+    );
+    t.push(
+        "d_e",
+        Real,
+        Output,
+        Some("m"),
+        "deployment error: largest distance of the structure from the deployment plane",
+        Binding::Output(OutputKey::De),
+    );
+    let nc = scene.geometry.n_creases();
+    for c in 0..nc {
+        t.push(
+            &format!("theta[{}]", c + 1),
+            Real,
+            Output,
+            Some("rad"),
+            &format!(
+                "bilateral fold angle of crease {} (pi = flat; length-weighted mean along the crease)",
+                c + 1
+            ),
+            Binding::Output(OutputKey::Theta(c)),
+        );
+    }
+    match &scene.geometry {
+        Geometry::MiuraUnit { .. } => {
+            t.push(
+                "u1",
+                Real,
+                Output,
+                Some("m"),
+                "displacement of corner F along F1 from the rest state (G moves alike)",
+                Binding::Output(OutputKey::Disp(0)),
+            );
+            t.push(
+                "u4",
+                Real,
+                Output,
+                Some("m"),
+                "displacement of corner E along F4 from the rest state (H moves alike)",
+                Binding::Output(OutputKey::Disp(1)),
+            );
+        }
+        Geometry::Zfold { .. } => {
+            t.push(
+                "phi",
+                Real,
+                Output,
+                Some("rad"),
+                "unilateral deployment angle theta/2 at the crease",
+                Binding::Output(OutputKey::Phi),
+            );
+            t.push(
+                "u",
+                Real,
+                Output,
+                Some("m"),
+                "displacement of a loaded edge along its load from the rest state",
+                Binding::Output(OutputKey::Disp(0)),
+            );
+        }
+    }
+    for (name, key, desc) in [
+        (
+            "E_crease",
+            OutputKey::ECrease,
+            "energy stored in the creases, relative to the zero-moment angle",
+        ),
+        (
+            "E_strain",
+            OutputKey::EStrain,
+            "strain energy of the facets (0 for rigid panels)",
+        ),
+        ("E_kinetic", OutputKey::EKinetic, "kinetic energy"),
+        (
+            "E_dissipated",
+            OutputKey::EDissipated,
+            "energy dissipated since initialization (hard stops; quasi-static steps)",
+        ),
+        (
+            "W_ext",
+            OutputKey::WExt,
+            "work done by the actuators since initialization",
+        ),
+    ] {
+        t.push(name, Real, Output, Some("J"), desc, Binding::Output(key));
+    }
+    t.push(
+        "sigma_vm_max",
+        Real,
+        Output,
+        Some("Pa"),
+        "largest von Mises stress in the facets (0 for rigid panels)",
+        Binding::Output(OutputKey::SigmaVmMax),
+    );
+    t.push(
+        "fidelity",
+        Enumeration("Fidelity"),
+        Parameter,
+        None,
+        "facet model",
+        Binding::Param(ParamKey::Fidelity),
+    );
+    t.push(
+        "mode",
+        Enumeration("Mode"),
+        Parameter,
+        None,
+        "quasi-static equilibrium per step or dynamics",
+        Binding::Param(ParamKey::Mode),
+    );
+    t.push(
+        "E",
+        Real,
+        Parameter,
+        Some("Pa"),
+        "Young's modulus of the membrane",
+        Binding::Param(ParamKey::Young),
+    );
+    t.push(
+        "nu",
+        Real,
+        Parameter,
+        None,
+        "Poisson's ratio of the membrane",
+        Binding::Param(ParamKey::Nu),
+    );
+    t.push(
+        "h",
+        Real,
+        Parameter,
+        Some("m"),
+        "membrane thickness",
+        Binding::Param(ParamKey::Thickness),
+    );
+    t.push(
+        "density",
+        Real,
+        Parameter,
+        Some("kg/m3"),
+        "membrane density",
+        Binding::Param(ParamKey::Density),
+    );
+    match &scene.geometry {
+        Geometry::MiuraUnit { .. } => {
+            t.push(
+                "L",
+                Real,
+                Parameter,
+                Some("m"),
+                "crease length (side of the rhombic facets)",
+                Binding::Param(ParamKey::CreaseLength),
+            );
+            t.push(
+                "gamma0",
+                Real,
+                Parameter,
+                Some("rad"),
+                "obtuse sector angle of the facets",
+                Binding::Param(ParamKey::SectorAngle),
+            );
+            t.push(
+                "mesh",
+                Integer,
+                Parameter,
+                None,
+                "flexible model: elements along each facet edge",
+                Binding::Param(ParamKey::Mesh),
+            );
+        }
+        Geometry::Zfold { .. } => {
+            t.push(
+                "facet_length",
+                Real,
+                Parameter,
+                Some("m"),
+                "facet length in the deployment direction",
+                Binding::Param(ParamKey::FacetLength),
+            );
+            t.push(
+                "facet_width",
+                Real,
+                Parameter,
+                Some("m"),
+                "facet width along the crease (crease length)",
+                Binding::Param(ParamKey::FacetWidth),
+            );
+            t.push(
+                "mesh_x",
+                Integer,
+                Parameter,
+                None,
+                "flexible model: elements per facet along the deployment direction",
+                Binding::Param(ParamKey::MeshX),
+            );
+            t.push(
+                "mesh_y",
+                Integer,
+                Parameter,
+                None,
+                "flexible model: elements per facet along the crease",
+                Binding::Param(ParamKey::MeshY),
+            );
+        }
+    }
+    t.push(
+        "crease_law_file",
+        String,
+        Parameter,
+        None,
+        "crease law CSV in the FMU resources (phi in deg, M in N*m/m)",
+        Binding::Param(ParamKey::CreaseLawFile),
+    );
+    t.push(
+        "tolerance",
+        Real,
+        Parameter,
+        None,
+        "relative tolerance of equilibrium solves and of the time integrator",
+        Binding::Param(ParamKey::Tolerance),
+    );
+    t.push(
+        "max_iterations",
+        Integer,
+        Parameter,
+        None,
+        "maximum Newton iterations per solve",
+        Binding::Param(ParamKey::MaxIterations),
+    );
+    t.vars
+}
+
+/// Reads a parameter from the scene.
+pub fn get_param(scene: &Scene, key: ParamKey) -> Value {
+    use Value::*;
+    let g = &scene.geometry;
+    match key {
+        ParamKey::Fidelity => Integer(match scene.simulation.fidelity {
+            Fidelity::Rigid => 1,
+            Fidelity::Flexible => 2,
+        }),
+        ParamKey::Mode => Integer(match scene.simulation.mode {
+            Mode::Quasistatic => 1,
+            Mode::Dynamic => 2,
+        }),
+        ParamKey::Young => Real(scene.material.young),
+        ParamKey::Nu => Real(scene.material.nu),
+        ParamKey::Thickness => Real(scene.material.h),
+        ParamKey::Density => Real(scene.material.density),
+        ParamKey::CreaseLength => match g {
+            Geometry::MiuraUnit { crease_length, .. } => Real(*crease_length),
+            _ => Real(f64::NAN),
+        },
+        ParamKey::SectorAngle => match g {
+            Geometry::MiuraUnit {
+                sector_angle_deg, ..
+            } => Real(sector_angle_deg.to_radians()),
+            _ => Real(f64::NAN),
+        },
+        ParamKey::FacetLength => match g {
+            Geometry::Zfold { facet_length, .. } => Real(*facet_length),
+            _ => Real(f64::NAN),
+        },
+        ParamKey::FacetWidth => match g {
+            Geometry::Zfold { facet_width, .. } => Real(*facet_width),
+            _ => Real(f64::NAN),
+        },
+        ParamKey::Mesh => Integer(scene.mesh.n as i32),
+        ParamKey::MeshX => Integer(scene.mesh.nx as i32),
+        ParamKey::MeshY => Integer(scene.mesh.ny as i32),
+        ParamKey::CreaseLawFile => String(scene.crease_law.file.clone()),
+        ParamKey::Tolerance => Real(scene.solver.tolerance),
+        ParamKey::MaxIterations => Integer(scene.solver.max_iterations as i32),
+    }
+}
+
+/// Writes a parameter into the scene, then validates the scene; on any problem the scene is left
+/// unchanged and the message names the variable and the accepted range.
+pub fn set_param(scene: &mut Scene, name: &str, key: ParamKey, v: &Value) -> Result<(), String> {
+    let mut s = scene.clone();
+    let bad = || format!("{name}: wrong value type {v:?}");
+    match (key, v) {
+        (ParamKey::Fidelity, Value::Integer(i)) => {
+            s.simulation.fidelity = match i {
+                1 => Fidelity::Rigid,
+                2 => Fidelity::Flexible,
+                _ => {
+                    return Err(format!(
+                        "{name}: {i} is not an item of Fidelity (1 rigid, 2 flexible)"
+                    ))
+                }
+            }
+        }
+        (ParamKey::Mode, Value::Integer(i)) => {
+            s.simulation.mode = match i {
+                1 => Mode::Quasistatic,
+                2 => Mode::Dynamic,
+                _ => {
+                    return Err(format!(
+                        "{name}: {i} is not an item of Mode (1 quasistatic, 2 dynamic)"
+                    ))
+                }
+            }
+        }
+        (ParamKey::Young, Value::Real(x)) => s.material.young = *x,
+        (ParamKey::Nu, Value::Real(x)) => s.material.nu = *x,
+        (ParamKey::Thickness, Value::Real(x)) => s.material.h = *x,
+        (ParamKey::Density, Value::Real(x)) => s.material.density = *x,
+        (ParamKey::CreaseLength, Value::Real(x)) => match &mut s.geometry {
+            Geometry::MiuraUnit { crease_length, .. } => *crease_length = *x,
+            _ => return Err(bad()),
+        },
+        (ParamKey::SectorAngle, Value::Real(x)) => match &mut s.geometry {
+            Geometry::MiuraUnit {
+                sector_angle_deg, ..
+            } => *sector_angle_deg = x.to_degrees(),
+            _ => return Err(bad()),
+        },
+        (ParamKey::FacetLength, Value::Real(x)) => match &mut s.geometry {
+            Geometry::Zfold { facet_length, .. } => *facet_length = *x,
+            _ => return Err(bad()),
+        },
+        (ParamKey::FacetWidth, Value::Real(x)) => match &mut s.geometry {
+            Geometry::Zfold { facet_width, .. } => *facet_width = *x,
+            _ => return Err(bad()),
+        },
+        (
+            ParamKey::Mesh | ParamKey::MeshX | ParamKey::MeshY | ParamKey::MaxIterations,
+            Value::Integer(i),
+        ) => {
+            if *i < 1 {
+                return Err(format!("{name}: {i} must be at least 1"));
+            }
+            let u = *i as u32;
+            match key {
+                ParamKey::Mesh => s.mesh.n = u,
+                ParamKey::MeshX => s.mesh.nx = u,
+                ParamKey::MeshY => s.mesh.ny = u,
+                _ => s.solver.max_iterations = u,
+            }
+        }
+        (ParamKey::CreaseLawFile, Value::String(f)) => {
+            if f.contains("..") || f.starts_with('/') || f.contains('\\') {
+                return Err(format!(
+                    "{name}: {f:?} must be a file name inside the FMU resources"
+                ));
+            }
+            s.crease_law.file = f.clone()
+        }
+        (ParamKey::Tolerance, Value::Real(x)) => s.solver.tolerance = *x,
+        _ => return Err(bad()),
+    }
+    s.validate().map_err(|e| format!("{name}: {}", e.message))?;
+    *scene = s;
+    Ok(())
+}
+
+/// Reads an output.
+pub fn get_output(o: &Outputs, key: OutputKey) -> f64 {
+    match key {
+        OutputKey::Rho => o.rho,
+        OutputKey::De => o.d_e,
+        OutputKey::Theta(i) => o.theta.get(i).copied().unwrap_or(f64::NAN),
+        OutputKey::Phi => 0.5 * o.theta.first().copied().unwrap_or(f64::NAN),
+        OutputKey::Disp(i) => o.actuator_disp.get(i).copied().unwrap_or(f64::NAN),
+        OutputKey::ECrease => o.e_crease,
+        OutputKey::EStrain => o.e_strain,
+        OutputKey::EKinetic => o.e_kinetic,
+        OutputKey::EDissipated => o.e_dissipated,
+        OutputKey::WExt => o.w_ext,
+        OutputKey::SigmaVmMax => o.sigma_vm_max,
+    }
+}
+
+/// Markdown documentation of a table (for the FMU's documentation and the README).
+pub fn markdown(vars: &[Variable]) -> String {
+    let mut s =
+        String::from("| name | causality | type | unit | description |\n|---|---|---|---|---|\n");
+    for v in vars {
+        s.push_str(&format!(
+            "| `{}` | {:?} | {:?} | {} | {} |\n",
+            v.name,
+            v.causality,
+            v.ty,
+            v.unit.unwrap_or("1"),
+            v.description
+        ));
+    }
+    s
+}

@@ -1,0 +1,383 @@
+//! Analytic rigid-panel models of the built-in scenes (fidelity = rigid): the Miura-ori unit of
+//! §3.1/§4.2.1 and the single-crease Z-fold of §4.1, both one-DOF mechanisms with crease springs.
+
+pub mod jet;
+pub mod mechanism;
+pub mod miura;
+pub mod zfold;
+
+use crate::crease::CreaseLaw;
+use crate::scene::{Assignment, Geometry, Mode, Scene, SceneError};
+use crate::simulation::{BuildError, Model, Outputs, State, StepError};
+use jet::Jet;
+use mechanism::{max_distance, projected_area, Mechanism, RigidSystem, StaticError};
+pub use miura::MiuraUnit;
+pub use zfold::ZFold;
+
+/// The supports each rigid model's kinematics builds in; a scene must state exactly these.
+fn check_supports(scene: &Scene, expected: &[(&str, &str)]) -> Result<(), SceneError> {
+    let mut got: Vec<(String, String)> = scene
+        .supports
+        .iter()
+        .flat_map(|s| s.fix.iter().map(move |c| (s.at.clone(), c.clone())))
+        .collect();
+    got.sort();
+    got.dedup();
+    let mut want: Vec<(String, String)> = expected
+        .iter()
+        .map(|(a, c)| (a.to_string(), c.to_string()))
+        .collect();
+    want.sort();
+    if got != want {
+        return Err(SceneError {
+            key: "supports".into(),
+            message: format!(
+                "the rigid model's kinematics assumes exactly the supports {expected:?} (point, component), the scene has {got:?}"
+            ),
+        });
+    }
+    Ok(())
+}
+
+/// Builds the mechanism of a scene's geometry.
+pub fn mechanism_of(scene: &Scene) -> Result<Box<dyn Mechanism>, SceneError> {
+    match &scene.geometry {
+        Geometry::MiuraUnit {
+            crease_length,
+            sector_angle_deg,
+            assignment,
+        } => {
+            check_supports(
+                scene,
+                &[
+                    ("o", "x"),
+                    ("o", "y"),
+                    ("o", "z"),
+                    ("A", "y"),
+                    ("C", "y"),
+                    ("B", "z"),
+                ],
+            )?;
+            let m = MiuraUnit::new(*crease_length, sector_angle_deg.to_radians());
+            // The kinematics folds x3 against the other three; the sheet may be seen from either side.
+            let like = m.folds_like_x1();
+            let ok = (0..4).all(|k| (assignment[k] == assignment[0]) == like[k]);
+            if !ok
+                || assignment
+                    .iter()
+                    .filter(|a| **a == Assignment::Mountain)
+                    .count()
+                    == 0
+            {
+                return Err(SceneError {
+                    key: "geometry.assignment".into(),
+                    message: format!(
+                        "{assignment:?} is not rigidly foldable with this kinematics: x3 must be the single crease folded opposite to x1, x2, x4 ([valley, valley, mountain, valley] or its mirror)"
+                    ),
+                });
+            }
+            Ok(Box::new(m))
+        }
+        Geometry::Zfold {
+            facet_length,
+            facet_width,
+            ..
+        } => {
+            check_supports(scene, &[("crease", "x"), ("edge1", "z"), ("edge2", "z")])?;
+            Ok(Box::new(ZFold {
+                a: *facet_length,
+                b: *facet_width,
+            }))
+        }
+    }
+}
+
+/// A rigid-panel model in either mode.
+#[derive(Debug)]
+pub struct RigidModel {
+    pub sys: RigidSystem,
+    mode: Mode,
+    tol: f64,
+    /// Rest configuration and its actuator displacements (outputs are relative to it).
+    q_rest: f64,
+    disp_rest: Vec<f64>,
+    /// Angular frequency scale of small oscillations about rest (rad/s), for integrator tolerances.
+    omega: f64,
+    state: State,
+}
+
+impl RigidModel {
+    pub fn new(scene: &Scene, law: CreaseLaw) -> Result<RigidModel, BuildError> {
+        let mech = mechanism_of(scene)?;
+        let areal = scene.material.density * scene.material.h;
+        let sys = RigidSystem::new(mech, law, areal);
+        let q_rest = sys
+            .rest_state()
+            .map_err(|e| BuildError::Initial(format!("no rest state of the crease law: {e:?}")))?;
+        let pose = sys.mech.pose(Jet::variable(q_rest));
+        let disp_rest = pose.actuator_disp.iter().map(|u| u.v).collect();
+        let (_, dq) = sys.generalized_force(q_rest, 0.0);
+        let (j, _) = sys.inertia(&pose);
+        let omega = (dq.abs() / j).sqrt().max(1.0);
+        let state = State {
+            time: 0.0,
+            q: vec![q_rest],
+            v: vec![0.0],
+            inputs: vec![0.0; scene.actuators.len()],
+            w_ext: 0.0,
+            e_dissipated: 0.0,
+        };
+        Ok(RigidModel {
+            sys,
+            mode: scene.simulation.mode,
+            tol: scene.solver.tolerance,
+            q_rest,
+            disp_rest,
+            omega,
+            state,
+        })
+    }
+
+    pub fn rest_coordinate(&self) -> f64 {
+        self.q_rest
+    }
+
+    fn work_conjugate(&self, q: f64) -> f64 {
+        self.sys.mech.pose(Jet::constant(q)).work_conjugate.v
+    }
+
+    /// One Dormand–Prince 5(4) step of (q, v)' = (v, a(q, v)): (q5, v5, error estimate).
+    fn dopri_step(&self, q: f64, v: f64, load: f64, h: f64) -> (f64, f64, f64) {
+        const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
+        const A: [[f64; 6]; 7] = [
+            [0.0; 6],
+            [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [3.0 / 40.0, 9.0 / 40.0, 0.0, 0.0, 0.0, 0.0],
+            [44.0 / 45.0, -56.0 / 15.0, 32.0 / 9.0, 0.0, 0.0, 0.0],
+            [
+                19372.0 / 6561.0,
+                -25360.0 / 2187.0,
+                64448.0 / 6561.0,
+                -212.0 / 729.0,
+                0.0,
+                0.0,
+            ],
+            [
+                9017.0 / 3168.0,
+                -355.0 / 33.0,
+                46732.0 / 5247.0,
+                49.0 / 176.0,
+                -5103.0 / 18656.0,
+                0.0,
+            ],
+            [
+                35.0 / 384.0,
+                0.0,
+                500.0 / 1113.0,
+                125.0 / 192.0,
+                -2187.0 / 6784.0,
+                11.0 / 84.0,
+            ],
+        ];
+        const E: [f64; 7] = [
+            71.0 / 57600.0,
+            0.0,
+            -71.0 / 16695.0,
+            71.0 / 1920.0,
+            -17253.0 / 339200.0,
+            22.0 / 525.0,
+            -1.0 / 40.0,
+        ];
+        let _ = C;
+        let mut kq = [0.0; 7];
+        let mut kv = [0.0; 7];
+        for s in 0..7 {
+            let mut qs = q;
+            let mut vs = v;
+            for r in 0..s {
+                qs += h * A[s][r] * kq[r];
+                vs += h * A[s][r] * kv[r];
+            }
+            kq[s] = vs;
+            kv[s] = self.sys.acceleration(qs, vs, load);
+        }
+        let mut q5 = q;
+        let mut v5 = v;
+        let mut eq = 0.0;
+        let mut ev = 0.0;
+        for s in 0..7 {
+            q5 += h * A[6][s.min(5)] * kq[s] * if s < 6 { 1.0 } else { 0.0 };
+            v5 += h * A[6][s.min(5)] * kv[s] * if s < 6 { 1.0 } else { 0.0 };
+            eq += h * E[s] * kq[s];
+            ev += h * E[s] * kv[s];
+        }
+        let err = (eq.abs() / (self.tol + self.tol * q.abs()))
+            .max(ev.abs() / (self.tol * self.omega + self.tol * v.abs()));
+        (q5, v5, err)
+    }
+
+    /// Integrates over [0, h] with the load held; inelastic hard stops at the ends of the range.
+    fn integrate(
+        &self,
+        mut q: f64,
+        mut v: f64,
+        load: f64,
+        h: f64,
+    ) -> Result<(f64, f64, f64), StepError> {
+        let (qmin, qmax) = self.sys.mech.q_range();
+        let mut t = 0.0;
+        let mut dt = (0.05 / self.omega).min(h);
+        let mut lost = 0.0;
+        let mut steps = 0usize;
+        while t < h {
+            steps += 1;
+            if steps > 50_000_000 {
+                return Err(StepError::NotConverged {
+                    detail: "time integration needs too many substeps".into(),
+                });
+            }
+            // Resting on a stop while the load presses into it: stays there.
+            let at_stop = v == 0.0 && (q == qmax || q == qmin);
+            if at_stop {
+                let (f, _) = self.sys.generalized_force(q, load);
+                if (q == qmax && f >= 0.0) || (q == qmin && f <= 0.0) {
+                    break;
+                }
+            }
+            let hh = dt.min(h - t);
+            let (q1, v1, err) = self.dopri_step(q, v, load, hh);
+            if !(err.is_finite()) || err > 1.0 {
+                dt = hh * (0.9 * err.powf(-0.2)).clamp(0.1, 0.9);
+                if !err.is_finite() {
+                    dt = hh * 0.1;
+                }
+                if dt < 1e-14 * h.max(1.0) {
+                    return Err(StepError::NotConverged {
+                        detail: format!("step size underflow at q = {q}"),
+                    });
+                }
+                continue;
+            }
+            if q1 > qmax || q1 < qmin {
+                // Find the arrival at the stop by bisection on the substep length.
+                let bound = if q1 > qmax { qmax } else { qmin };
+                let (mut lo, mut hi) = (0.0, hh);
+                let mut vb = v;
+                for _ in 0..200 {
+                    let mid = 0.5 * (lo + hi);
+                    let (qm, vm, _) = self.dopri_step(q, v, load, mid);
+                    if (qm - bound) * (q - bound) > 0.0 {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                        vb = vm;
+                    }
+                    if hi - lo < 1e-15 * h.max(1e-3) {
+                        break;
+                    }
+                }
+                let (_, vm, _) = self.dopri_step(q, v, load, hi);
+                let _ = vb;
+                lost += self.sys.kinetic_energy(bound, vm);
+                q = bound;
+                v = 0.0;
+                t += hi;
+                continue;
+            }
+            q = q1;
+            v = v1;
+            t += hh;
+            dt = hh * (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
+        }
+        Ok((q, v, lost))
+    }
+}
+
+impl Model for RigidModel {
+    fn state(&self) -> &State {
+        &self.state
+    }
+
+    fn set_state(&mut self, s: State) -> Result<(), String> {
+        if s.q.len() != 1 || s.v.len() != 1 || s.inputs.len() != self.state.inputs.len() {
+            return Err("state does not belong to this model".into());
+        }
+        self.state = s;
+        Ok(())
+    }
+
+    fn n_inputs(&self) -> usize {
+        self.state.inputs.len()
+    }
+
+    fn step(&mut self, inputs: &[f64], h: f64) -> Result<(), StepError> {
+        if inputs.len() != self.n_inputs() || inputs.iter().any(|x| !x.is_finite()) {
+            return Err(StepError::BadArgument(format!(
+                "inputs must be {} finite numbers, got {inputs:?}",
+                self.n_inputs()
+            )));
+        }
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(StepError::BadArgument(format!(
+                "step size must be positive and finite, got {h}"
+            )));
+        }
+        let load = inputs[0];
+        let (q0, v0) = (self.state.q[0], self.state.v[0]);
+        let u0 = self.work_conjugate(q0);
+        let (q1, v1, lost) = match self.mode {
+            Mode::Quasistatic => {
+                let q1 = self
+                    .sys
+                    .follow_equilibrium(q0, self.state.inputs[0], load)
+                    .map_err(|e| match e {
+                        StaticError::LimitPoint { load: l, .. } => StepError::LimitPoint {
+                            input: load,
+                            limit_input: l,
+                        },
+                        StaticError::NoEquilibrium => StepError::NotConverged {
+                            detail: format!("no equilibrium for input {load}"),
+                        },
+                    })?;
+                // The load is applied at the start of the step and held: the work F·ΔU exceeds
+                // the stored energy by what the quasi-static assumption damps out.
+                let de = self.sys.crease_energy(q1) - self.sys.crease_energy(q0);
+                let w = load * (self.work_conjugate(q1) - u0);
+                (q1, 0.0, w - de)
+            }
+            Mode::Dynamic => self.integrate(q0, v0, load, h)?,
+        };
+        let u1 = self.work_conjugate(q1);
+        let s = &mut self.state;
+        s.w_ext += load * (u1 - u0);
+        s.e_dissipated += lost;
+        s.q[0] = q1;
+        s.v[0] = v1;
+        s.inputs.copy_from_slice(inputs);
+        s.time += h;
+        Ok(())
+    }
+
+    fn outputs(&self) -> Outputs {
+        let (q, v) = (self.state.q[0], self.state.v[0]);
+        let pose = self.sys.mech.pose(Jet::variable(q));
+        let (p0, n) = self.sys.mech.deployment_plane();
+        Outputs {
+            rho: projected_area(&pose.outline, n) / self.sys.mech.flat_area(),
+            d_e: max_distance(&pose.profile, p0, n),
+            theta: pose.crease_angles.iter().map(|t| t.v).collect(),
+            actuator_disp: pose
+                .actuator_disp
+                .iter()
+                .zip(&self.disp_rest)
+                .map(|(u, r)| u.v - r)
+                .collect(),
+            e_crease: self.sys.crease_energy(q),
+            e_strain: 0.0,
+            e_kinetic: 0.5 * self.sys.inertia(&pose).0 * v * v,
+            e_dissipated: self.state.e_dissipated,
+            w_ext: self.state.w_ext,
+            sigma_vm_max: 0.0,
+        }
+    }
+}

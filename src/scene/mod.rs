@@ -1,0 +1,525 @@
+//! Scene descriptions: what to simulate, read from TOML with serde.
+//!
+//! Units are SI (m, N, Pa, rad, s); a key ending in `_deg` is in degrees. Unknown keys are
+//! rejected by serde (`deny_unknown_fields`) and out-of-range values by [`Scene::validate`], both
+//! with a message naming the key.
+//!
+//! The geometry is a template with its parameters (the facets, creases and named points of the
+//! paper's structures follow from them), so that geometry is tunable from the FMU's parameters.
+
+use serde::{Deserialize, Serialize};
+use std::fmt;
+use std::path::{Path, PathBuf};
+
+/// Which model represents the facets.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Fidelity {
+    /// Rigid panels with crease springs: the analytic one-DOF models of §3.1 and §4.1.
+    #[default]
+    Rigid,
+    /// ANCF thin plate facets (§2.3).
+    Flexible,
+}
+
+/// How a communication step advances the state.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum Mode {
+    /// Each step goes from the last converged equilibrium to the equilibrium for the input held
+    /// over the step.
+    #[default]
+    Quasistatic,
+    /// The equations of motion are integrated to the end of the step.
+    Dynamic,
+}
+
+/// Mountain or valley fold, as drawn on the flat sheet seen from +z.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Assignment {
+    Mountain,
+    Valley,
+}
+
+/// Geometry templates.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case", deny_unknown_fields)]
+pub enum Geometry {
+    /// Four-crease Miura-ori unit (§3): rhombic facets of side `crease_length` around the vertex o,
+    /// creases x1…x4 with sector angles γ0 (x1–x2), π−γ0 (x2–x3), π−γ0 (x3–x4), γ0 (x4–x1).
+    /// Named points: o, A…D (crease ends), E = A+B, F = B+C, G = C+D, H = D+A.
+    MiuraUnit {
+        /// Crease length L (m).
+        crease_length: f64,
+        /// Obtuse sector angle γ0 (deg), in (90, 180).
+        sector_angle_deg: f64,
+        /// Assignment of creases x1…x4.
+        assignment: [Assignment; 4],
+    },
+    /// Single-crease Z-fold (§4.1): two rectangular facets joined along one edge, symmetric about
+    /// the plane through the crease; the loaded free edges lie in Σ0.
+    /// Named points: crease, edge1, edge2 (the crease line and the two free edges).
+    Zfold {
+        /// Facet length in the deployment direction (m).
+        facet_length: f64,
+        /// Facet width along the crease = crease length (m).
+        facet_width: f64,
+        assignment: Assignment,
+    },
+}
+
+impl Geometry {
+    /// Names of the points and lines supports and loads can refer to.
+    pub fn point_names(&self) -> &'static [&'static str] {
+        match self {
+            Geometry::MiuraUnit { .. } => &["o", "A", "B", "C", "D", "E", "F", "G", "H"],
+            Geometry::Zfold { .. } => &["crease", "edge1", "edge2"],
+        }
+    }
+    pub fn n_creases(&self) -> usize {
+        match self {
+            Geometry::MiuraUnit { .. } => 4,
+            Geometry::Zfold { .. } => 1,
+        }
+    }
+}
+
+/// Plate material (§4).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Material {
+    /// Young's modulus E (Pa). Default 4.8e9.
+    #[serde(rename = "E")]
+    pub young: f64,
+    /// Poisson's ratio ν. Default 0.3.
+    pub nu: f64,
+    /// Thickness h (m). Default 100e-6.
+    pub h: f64,
+    /// Density (kg/m³). Default 1420.
+    pub density: f64,
+}
+
+impl Default for Material {
+    fn default() -> Self {
+        Material {
+            young: 4.8e9,
+            nu: 0.3,
+            h: 100e-6,
+            density: 1420.0,
+        }
+    }
+}
+
+/// Where the crease law comes from.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct CreaseLawSpec {
+    /// CSV file (φ in degrees, M in N·m/m), relative to the scene file. Default `crease_law.csv`.
+    pub file: String,
+}
+
+impl Default for CreaseLawSpec {
+    fn default() -> Self {
+        CreaseLawSpec {
+            file: "crease_law.csv".into(),
+        }
+    }
+}
+
+/// A support: components of a named point's position held fixed.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Support {
+    /// Named point of the geometry.
+    pub at: String,
+    /// Fixed global components, any of "x", "y", "z".
+    pub fix: Vec<String>,
+}
+
+/// How an actuator's input is distributed over the structure.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LoadPattern {
+    /// Miura-ori dragging forces along the facet diagonals in the deployment plane (Eq. 29–32):
+    /// the input F1 (N) at F and G, F1·tan(γ0/2) at E and H.
+    DiagonalCorners,
+    /// Z-fold dragging load: the input q (N/m) per unit length on both free edges, in Σ0,
+    /// perpendicular to the crease, outward.
+    FreeEdges,
+}
+
+/// A named input of the model.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Actuator {
+    /// Input name (the FMU variable).
+    pub name: String,
+    pub pattern: LoadPattern,
+    /// Full load used by the default experiment and the README job (N or N/m).
+    pub full_load: f64,
+}
+
+/// Default fidelity, mode and experiment.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Simulation {
+    pub fidelity: Fidelity,
+    pub mode: Mode,
+    /// Default experiment stop time (s). Default 10.
+    pub stop_time: f64,
+    /// Default communication step (s). Default 0.01.
+    pub step_size: f64,
+}
+
+impl Default for Simulation {
+    fn default() -> Self {
+        Simulation {
+            fidelity: Fidelity::Rigid,
+            mode: Mode::Quasistatic,
+            stop_time: 10.0,
+            step_size: 0.01,
+        }
+    }
+}
+
+/// Mesh of the flexible model (elements per facet).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Mesh {
+    /// Elements along each facet edge (Miura-ori). Default 8.
+    pub n: u32,
+    /// Elements along the deployment direction (Z-fold). Default 20.
+    pub nx: u32,
+    /// Elements along the crease (Z-fold). Default 10.
+    pub ny: u32,
+}
+
+impl Default for Mesh {
+    fn default() -> Self {
+        Mesh {
+            n: 8,
+            nx: 20,
+            ny: 10,
+        }
+    }
+}
+
+/// Solver settings.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct SolverSettings {
+    /// Relative tolerance of equilibrium solves and of the time integrator. Default 1e-10.
+    pub tolerance: f64,
+    /// Maximum Newton iterations per solve. Default 50.
+    pub max_iterations: u32,
+}
+
+impl Default for SolverSettings {
+    fn default() -> Self {
+        SolverSettings {
+            tolerance: 1e-10,
+            max_iterations: 50,
+        }
+    }
+}
+
+/// A complete scene.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scene {
+    /// Model name; also the FMU's modelIdentifier (letters, digits, underscore).
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    pub geometry: Geometry,
+    #[serde(default)]
+    pub supports: Vec<Support>,
+    pub actuators: Vec<Actuator>,
+    #[serde(default)]
+    pub material: Material,
+    #[serde(default)]
+    pub crease_law: CreaseLawSpec,
+    #[serde(default)]
+    pub simulation: Simulation,
+    #[serde(default)]
+    pub mesh: Mesh,
+    #[serde(default)]
+    pub solver: SolverSettings,
+}
+
+/// A problem with a scene, naming the key.
+#[derive(Clone, Debug, PartialEq)]
+pub struct SceneError {
+    pub key: String,
+    pub message: String,
+}
+
+impl fmt::Display for SceneError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        if self.key.is_empty() {
+            write!(f, "scene: {}", self.message)
+        } else {
+            write!(f, "scene key `{}`: {}", self.key, self.message)
+        }
+    }
+}
+impl std::error::Error for SceneError {}
+
+fn err(key: &str, message: impl Into<String>) -> SceneError {
+    SceneError {
+        key: key.into(),
+        message: message.into(),
+    }
+}
+
+/// Checks lo < v < hi (open) or with closed ends as flagged; names the key and the range.
+fn check_range(
+    key: &str,
+    v: f64,
+    lo: f64,
+    hi: f64,
+    lo_closed: bool,
+    hi_closed: bool,
+) -> Result<(), SceneError> {
+    let ok_lo = if lo_closed { v >= lo } else { v > lo };
+    let ok_hi = if hi_closed { v <= hi } else { v < hi };
+    if v.is_finite() && ok_lo && ok_hi {
+        Ok(())
+    } else {
+        Err(err(
+            key,
+            format!(
+                "{v} is out of range {}{lo}, {hi}{}",
+                if lo_closed { "[" } else { "(" },
+                if hi_closed { "]" } else { ")" }
+            ),
+        ))
+    }
+}
+
+impl Scene {
+    /// Parses and validates a scene.
+    pub fn from_toml_str(text: &str) -> Result<Scene, SceneError> {
+        let scene: Scene = toml::from_str(text).map_err(|e| {
+            let msg = e.message().to_string();
+            // serde names the offending key in its message ("unknown field `x`, expected …").
+            let key = msg
+                .split('`')
+                .nth(1)
+                .filter(|_| msg.contains("field"))
+                .unwrap_or("")
+                .to_string();
+            let at = e
+                .span()
+                .map(|s| {
+                    let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
+                    format!(" (line {line})")
+                })
+                .unwrap_or_default();
+            err(&key, format!("{msg}{at}"))
+        })?;
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    pub fn from_file(path: &Path) -> Result<Scene, SceneError> {
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| err("", format!("cannot read {}: {e}", path.display())))?;
+        Scene::from_toml_str(&text)
+    }
+
+    pub fn to_toml_string(&self) -> String {
+        toml::to_string(self).expect("scene serializes")
+    }
+
+    /// Path of the crease law file, relative to the scene's directory.
+    pub fn crease_law_path(&self, scene_dir: &Path) -> PathBuf {
+        scene_dir.join(&self.crease_law.file)
+    }
+
+    /// Range checks of every value, with the key and the range in the message.
+    pub fn validate(&self) -> Result<(), SceneError> {
+        if self.name.is_empty()
+            || !self
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_')
+            || self.name.starts_with(|c: char| c.is_ascii_digit())
+        {
+            return Err(err(
+                "name",
+                format!(
+                    "{:?} must be a C identifier (letters, digits, underscore)",
+                    self.name
+                ),
+            ));
+        }
+        match &self.geometry {
+            Geometry::MiuraUnit {
+                crease_length,
+                sector_angle_deg,
+                ..
+            } => {
+                check_range(
+                    "geometry.crease_length",
+                    *crease_length,
+                    0.0,
+                    1e3,
+                    false,
+                    true,
+                )?;
+                check_range(
+                    "geometry.sector_angle_deg",
+                    *sector_angle_deg,
+                    90.0,
+                    180.0,
+                    false,
+                    false,
+                )?;
+            }
+            Geometry::Zfold {
+                facet_length,
+                facet_width,
+                ..
+            } => {
+                check_range(
+                    "geometry.facet_length",
+                    *facet_length,
+                    0.0,
+                    1e3,
+                    false,
+                    true,
+                )?;
+                check_range("geometry.facet_width", *facet_width, 0.0, 1e3, false, true)?;
+            }
+        }
+        let m = &self.material;
+        check_range("material.E", m.young, 0.0, 1e13, false, true)?;
+        check_range("material.nu", m.nu, 0.0, 0.5, true, false)?;
+        check_range("material.h", m.h, 0.0, 1.0, false, true)?;
+        check_range("material.density", m.density, 0.0, 1e5, false, true)?;
+        if self.crease_law.file.is_empty() {
+            return Err(err("crease_law.file", "must name a CSV file"));
+        }
+        let names = self.geometry.point_names();
+        for (i, s) in self.supports.iter().enumerate() {
+            if !names.contains(&s.at.as_str()) {
+                return Err(err(
+                    &format!("supports[{i}].at"),
+                    format!("{:?} is not a point of this geometry ({names:?})", s.at),
+                ));
+            }
+            for c in &s.fix {
+                if !["x", "y", "z"].contains(&c.as_str()) {
+                    return Err(err(
+                        &format!("supports[{i}].fix"),
+                        format!("{c:?} is not one of \"x\", \"y\", \"z\""),
+                    ));
+                }
+            }
+        }
+        if self.actuators.is_empty() {
+            return Err(err("actuators", "at least one actuator is needed"));
+        }
+        for (i, a) in self.actuators.iter().enumerate() {
+            let ok = a
+                .name
+                .chars()
+                .all(|c| c.is_ascii_alphanumeric() || c == '_')
+                && !a.name.is_empty();
+            if !ok {
+                return Err(err(
+                    &format!("actuators[{i}].name"),
+                    format!("{:?} must be letters, digits, underscore", a.name),
+                ));
+            }
+            let fits = matches!(
+                (&self.geometry, a.pattern),
+                (Geometry::MiuraUnit { .. }, LoadPattern::DiagonalCorners)
+                    | (Geometry::Zfold { .. }, LoadPattern::FreeEdges)
+            );
+            if !fits {
+                return Err(err(
+                    &format!("actuators[{i}].pattern"),
+                    format!("{:?} does not apply to this geometry", a.pattern),
+                ));
+            }
+            check_range(
+                &format!("actuators[{i}].full_load"),
+                a.full_load,
+                0.0,
+                1e9,
+                true,
+                true,
+            )?;
+        }
+        let s = &self.simulation;
+        check_range("simulation.stop_time", s.stop_time, 0.0, 1e9, false, true)?;
+        check_range("simulation.step_size", s.step_size, 0.0, 1e9, false, true)?;
+        let me = &self.mesh;
+        for (k, v) in [("mesh.n", me.n), ("mesh.nx", me.nx), ("mesh.ny", me.ny)] {
+            check_range(k, v as f64, 1.0, 200.0, true, true)?;
+        }
+        check_range(
+            "solver.tolerance",
+            self.solver.tolerance,
+            1e-15,
+            1e-2,
+            true,
+            true,
+        )?;
+        check_range(
+            "solver.max_iterations",
+            self.solver.max_iterations as f64,
+            1.0,
+            1e4,
+            true,
+            true,
+        )?;
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const MIURA: &str = include_str!("../../fmu/scenes/miura.toml");
+    const ZFOLD: &str = include_str!("../../fmu/scenes/zfold.toml");
+
+    #[test]
+    fn built_in_scenes_parse() {
+        let m = Scene::from_toml_str(MIURA).unwrap();
+        assert_eq!(m.name, "MiuraOri");
+        assert_eq!(m.geometry.n_creases(), 4);
+        let z = Scene::from_toml_str(ZFOLD).unwrap();
+        assert_eq!(z.name, "ZFold");
+        // Round trip through the serializer.
+        assert_eq!(Scene::from_toml_str(&m.to_toml_string()).unwrap(), m);
+    }
+
+    #[test]
+    fn unknown_keys_are_rejected_with_their_name() {
+        let bad = MIURA.replace("density = 1420.0", "density = 1420.0\ncolour = 3");
+        let e = Scene::from_toml_str(&bad).unwrap_err();
+        assert_eq!(e.key, "colour", "{e}");
+        let bad = MIURA.replace("crease_length =", "crease_lenght =");
+        let e = Scene::from_toml_str(&bad).unwrap_err();
+        assert!(e.to_string().contains("crease_lenght"), "{e}");
+    }
+
+    #[test]
+    fn out_of_range_values_name_key_and_range() {
+        let bad = MIURA.replace("nu = 0.3", "nu = 0.7");
+        let e = Scene::from_toml_str(&bad).unwrap_err();
+        assert_eq!(e.key, "material.nu");
+        assert!(e.to_string().contains("[0, 0.5)"), "{e}");
+        let bad = MIURA.replace("sector_angle_deg = 104.0", "sector_angle_deg = 80.0");
+        let e = Scene::from_toml_str(&bad).unwrap_err();
+        assert_eq!(e.key, "geometry.sector_angle_deg", "{e}");
+        let bad = MIURA.replace("at = \"B\"", "at = \"Q\"");
+        let e = Scene::from_toml_str(&bad).unwrap_err();
+        assert!(e.key.starts_with("supports["), "{e}");
+    }
+}

@@ -1,0 +1,206 @@
+//! The simulation interface every model implements, whatever its fidelity: a plain [`State`]
+//! (what FMU-state save/restore copies), a step that advances it by one communication interval for
+//! inputs held over the step, and the [`Outputs`] read off a state. Front ends (FMI shim, command
+//! line) see only this; models know nothing of FMI.
+
+use crate::crease::{CreaseLaw, LawError};
+use crate::rigid;
+use crate::scene::{Fidelity, Mode, Scene, SceneError};
+use std::fmt;
+use std::path::Path;
+
+/// The dynamic state of a model. Workspaces (factorizations, buffers) are not part of it.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct State {
+    /// Simulation time (s).
+    pub time: f64,
+    /// Generalized coordinates (rigid: the mechanism coordinate; flexible: nodal coordinates).
+    pub q: Vec<f64>,
+    /// Generalized velocities.
+    pub v: Vec<f64>,
+    /// Inputs of the last completed step (the load the state is in equilibrium with, quasi-statically).
+    pub inputs: Vec<f64>,
+    /// Work done by the actuators since initialization (J).
+    pub w_ext: f64,
+    /// Energy dissipated since initialization: inelastic hard stops, and quasi-static steps (J).
+    pub e_dissipated: f64,
+}
+
+impl State {
+    const MAGIC: u64 = 0x4d454d4252414e31; // "MEMBRAN1"
+
+    /// Little-endian byte image: magic, counts, then every f64.
+    pub fn to_bytes(&self) -> Vec<u8> {
+        let mut out = Vec::with_capacity(8 * (7 + self.q.len() + self.v.len() + self.inputs.len()));
+        let mut put = |x: u64| out.extend_from_slice(&x.to_le_bytes());
+        put(Self::MAGIC);
+        put(self.q.len() as u64);
+        put(self.v.len() as u64);
+        put(self.inputs.len() as u64);
+        for x in [self.time, self.w_ext, self.e_dissipated]
+            .iter()
+            .chain(&self.q)
+            .chain(&self.v)
+            .chain(&self.inputs)
+        {
+            put(x.to_bits());
+        }
+        out
+    }
+
+    pub fn from_bytes(bytes: &[u8]) -> Option<State> {
+        if !bytes.len().is_multiple_of(8) || bytes.len() < 32 {
+            return None;
+        }
+        let words: Vec<u64> = bytes
+            .chunks_exact(8)
+            .map(|c| u64::from_le_bytes(c.try_into().unwrap()))
+            .collect();
+        if words[0] != Self::MAGIC {
+            return None;
+        }
+        let (nq, nv, ni) = (words[1] as usize, words[2] as usize, words[3] as usize);
+        if words.len() != 7usize.checked_add(nq)?.checked_add(nv)?.checked_add(ni)? {
+            return None;
+        }
+        let f: Vec<f64> = words[4..].iter().map(|w| f64::from_bits(*w)).collect();
+        Some(State {
+            time: f[0],
+            w_ext: f[1],
+            e_dissipated: f[2],
+            q: f[3..3 + nq].to_vec(),
+            v: f[3 + nq..3 + nq + nv].to_vec(),
+            inputs: f[3 + nq + nv..].to_vec(),
+        })
+    }
+}
+
+/// What a model reports about a state.
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct Outputs {
+    /// Deployment ratio ρ = A_f/A_flat.
+    pub rho: f64,
+    /// Deployment error d_e: largest distance of the profile from Σ0 (m).
+    pub d_e: f64,
+    /// Bilateral fold angle of each crease (rad); length-weighted mean along flexible creases.
+    pub theta: Vec<f64>,
+    /// Actuator displacements from the rest state along the loads (m).
+    pub actuator_disp: Vec<f64>,
+    /// Stored crease energy relative to the zero-moment angles (J).
+    pub e_crease: f64,
+    /// Facet strain energy (J); 0 for rigid panels.
+    pub e_strain: f64,
+    pub e_kinetic: f64,
+    pub e_dissipated: f64,
+    pub w_ext: f64,
+    /// Largest von Mises stress in the facets (Pa); 0 for rigid panels.
+    pub sigma_vm_max: f64,
+}
+
+/// Why a step could not be taken. The state is unchanged after any of these.
+#[derive(Clone, Debug, PartialEq)]
+pub enum StepError {
+    /// Quasi-static: the equilibrium path has a limit point before the requested input.
+    LimitPoint { input: f64, limit_input: f64 },
+    /// The solver did not converge.
+    NotConverged { detail: String },
+    /// Arguments the model cannot accept (non-finite input, non-positive step).
+    BadArgument(String),
+}
+
+impl fmt::Display for StepError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            StepError::LimitPoint { input, limit_input } => write!(
+                f,
+                "limit point: the equilibrium path turns back at input {limit_input:.6} before reaching {input:.6} (load control cannot pass it)"
+            ),
+            StepError::NotConverged { detail } => write!(f, "not converged: {detail}"),
+            StepError::BadArgument(m) => write!(f, "{m}"),
+        }
+    }
+}
+impl std::error::Error for StepError {}
+
+/// Why a model could not be built.
+#[derive(Clone, Debug, PartialEq)]
+pub enum BuildError {
+    Scene(SceneError),
+    Law(LawError),
+    /// A fidelity/mode combination that does not exist yet.
+    NotImplemented(String),
+    /// The initial equilibrium could not be found.
+    Initial(String),
+}
+
+impl fmt::Display for BuildError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        match self {
+            BuildError::Scene(e) => write!(f, "{e}"),
+            BuildError::Law(e) => write!(f, "{e}"),
+            BuildError::NotImplemented(m) => write!(f, "not implemented: {m}"),
+            BuildError::Initial(m) => write!(f, "initial equilibrium: {m}"),
+        }
+    }
+}
+impl std::error::Error for BuildError {}
+impl From<SceneError> for BuildError {
+    fn from(e: SceneError) -> Self {
+        BuildError::Scene(e)
+    }
+}
+impl From<LawError> for BuildError {
+    fn from(e: LawError) -> Self {
+        BuildError::Law(e)
+    }
+}
+
+/// A model of a scene at one fidelity and mode.
+pub trait Model: Send {
+    fn state(&self) -> &State;
+    /// Replaces the state; rejects states of the wrong shape.
+    fn set_state(&mut self, s: State) -> Result<(), String>;
+    /// Advances by h (s) with `inputs` held over the step. On error the state is unchanged.
+    fn step(&mut self, inputs: &[f64], h: f64) -> Result<(), StepError>;
+    fn outputs(&self) -> Outputs;
+    fn n_inputs(&self) -> usize;
+}
+
+/// Builds the model of a scene; `scene_dir` resolves the crease law file.
+pub fn build(scene: &Scene, scene_dir: &Path) -> Result<Box<dyn Model>, BuildError> {
+    scene.validate()?;
+    let law = CreaseLaw::from_csv_file(&scene.crease_law_path(scene_dir))?;
+    match scene.simulation.fidelity {
+        Fidelity::Rigid => Ok(Box::new(rigid::RigidModel::new(scene, law)?)),
+        Fidelity::Flexible => Err(BuildError::NotImplemented(format!(
+            "fidelity = flexible (mode = {}) is not available yet; use fidelity = rigid",
+            match scene.simulation.mode {
+                Mode::Quasistatic => "quasistatic",
+                Mode::Dynamic => "dynamic",
+            }
+        ))),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn state_bytes_round_trip_bit_exactly() {
+        let s = State {
+            time: 0.1,
+            q: vec![1.0, f64::MIN_POSITIVE, -0.0],
+            v: vec![3.0],
+            inputs: vec![12.69],
+            w_ext: 1e-300,
+            e_dissipated: 2.5,
+        };
+        let b = s.to_bytes();
+        assert_eq!(State::from_bytes(&b).unwrap(), s);
+        assert!(State::from_bytes(&b[..b.len() - 8]).is_none());
+        let mut bad = b.clone();
+        bad[0] ^= 1;
+        assert!(State::from_bytes(&bad).is_none());
+    }
+}
