@@ -109,7 +109,7 @@ impl AnalyticLaw {
         }
         for g in grid {
             let (m, _) = self.eval(g.to_radians());
-            s.push_str(&format!("{:.6},{:.9}\n", g, m));
+            s.push_str(&format!("{:.6},{:.12}\n", g, m));
         }
         s
     }

@@ -462,3 +462,80 @@ impl Instance {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The allowed-state table against the FMI 2.0 co-simulation state machine (§4.3.1, Fig. 10):
+    /// (function, states where the call is legal).
+    #[test]
+    fn state_masks_follow_the_fmi2_cosimulation_state_machine() {
+        use FmiState::*;
+        let all = [
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            StepFailed,
+            StepCanceled,
+            Terminated,
+            Error,
+            Fatal,
+        ];
+        let table: &[(Func, &[FmiState])] = &[
+            (Func::SetupExperiment, &[Instantiated]),
+            (Func::EnterInitializationMode, &[Instantiated]),
+            (Func::ExitInitializationMode, &[InitializationMode]),
+            (Func::DoStep, &[StepComplete]),
+            (Func::CancelStep, &[StepCanceled]),
+            (Func::Terminate, &[StepComplete, StepFailed]),
+            (
+                Func::SetValue,
+                &[Instantiated, InitializationMode, StepComplete],
+            ),
+            (
+                Func::GetValue,
+                &[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error],
+            ),
+            (
+                Func::GetStatus,
+                &[StepComplete, StepFailed, StepCanceled, Terminated],
+            ),
+            (
+                Func::Reset,
+                &[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error],
+            ),
+        ];
+        for (f, ok) in table {
+            for s in all {
+                let allowed = allowed_states(*f) & (s as u32) != 0;
+                assert_eq!(allowed, ok.contains(&s), "{f:?} in {s:?}");
+            }
+        }
+        // Nothing is legal after a fatal error.
+        for f in [Func::FreeInstance, Func::FmuState, Func::SetDebugLogging] {
+            assert_eq!(allowed_states(f) & (Fatal as u32), 0);
+        }
+    }
+
+    #[test]
+    fn saved_state_bytes_round_trip_and_reject_garbage() {
+        let s = Saved {
+            fingerprint: "{abc}".into(),
+            fmi_state: FmiState::StepComplete,
+            inputs: vec![1.5],
+            model: State {
+                time: 2.0,
+                q: vec![0.3],
+                v: vec![-0.1],
+                inputs: vec![1.5],
+                w_ext: 0.25,
+                e_dissipated: 0.0,
+            },
+        };
+        let b = s.to_bytes();
+        assert_eq!(Saved::from_bytes(&b), Some(s));
+        assert_eq!(Saved::from_bytes(&b[..b.len() - 3]), None);
+        assert_eq!(Saved::from_bytes(b"garbage!"), None);
+    }
+}
