@@ -125,8 +125,11 @@ def plot(path: Path, res, f1, fidelity: str):
     styles = {1: ("C0", "-"), 2: ("C1", "-"), 3: ("C2", "--"), 4: ("C4", ":")}
     for i in range(1, 5):
         c, ls = styles[i]
-        ax_th.plot(t, np.degrees(res[f"theta[{i}]"]), color=c, ls=ls, lw=1.6,
-                   label=rf"$\theta_{i}$")
+        label = rf"$\theta_{i}$"
+        twin = i - 2  # symmetry of the unit: theta3 = theta1, theta4 = theta2
+        if twin >= 1 and np.allclose(res[f"theta[{i}]"], res[f"theta[{twin}]"], atol=1e-12):
+            label += rf" ($=\theta_{twin}$)"
+        ax_th.plot(t, np.degrees(res[f"theta[{i}]"]), color=c, ls=ls, lw=1.6, label=label)
     ax_th.set_ylabel(r"crease angle $\theta_i$ [deg]")
     ax_th.set_ylim(0.0, 185.0)
     ax_th.axhline(180.0, color="0.6", lw=0.8)

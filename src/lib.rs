@@ -8,12 +8,17 @@
 //! [`simulation`] (the state/step/outputs interface) → front ends ([`fmi`], the `membrane` tool).
 //! Units are SI throughout; degrees appear only in scene keys ending in `_deg` and in display units.
 
+pub mod assembly;
 pub mod crease;
 pub mod element;
 pub mod fmi;
+pub mod mesh;
+pub mod problem;
 pub mod rigid;
 pub mod scene;
 pub mod simulation;
+pub mod solve;
+pub mod verify;
 
 pub use scene::Scene;
 pub use simulation::{Model, Outputs, State};

@@ -92,7 +92,10 @@ fn c_header_is_generated_by_cbindgen_and_committed() {
         .write(&mut buf);
     let generated = String::from_utf8(buf).unwrap();
     for f in FMI2_FUNCTIONS {
-        assert!(generated.contains(&format!("{f}(")), "{f} missing from the header");
+        assert!(
+            generated.contains(&format!("{f}(")),
+            "{f} missing from the header"
+        );
     }
     let path = root().join("include/membrane_fmi2.h");
     if std::env::var_os("MEMBRANE_BLESS").is_some() {

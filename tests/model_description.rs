@@ -11,7 +11,9 @@ use quick_xml::Reader;
 fn check(scene_file: &str) {
     let scene = Scene::from_file(&root().join("fmu/scenes").join(scene_file)).unwrap();
     let xml = model_description(&scene);
-    let path = root().join("modelDescription").join(format!("{}.xml", scene.name));
+    let path = root()
+        .join("modelDescription")
+        .join(format!("{}.xml", scene.name));
     if std::env::var_os("MEMBRANE_BLESS").is_some() {
         std::fs::write(&path, &xml).unwrap();
     }

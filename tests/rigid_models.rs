@@ -36,7 +36,11 @@ fn rest_state_is_the_eq28_equilibrium() {
     let m = miura(Mode::Quasistatic);
     let o = m.outputs();
     let (t1, t2) = (o.theta[0], o.theta[1]);
-    println!("rest: theta1 = {:.5} deg, theta2 = {:.5} deg", t1.to_degrees(), t2.to_degrees());
+    println!(
+        "rest: theta1 = {:.5} deg, theta2 = {:.5} deg",
+        t1.to_degrees(),
+        t2.to_degrees()
+    );
     assert!((t1.to_degrees() - 11.0403).abs() < 1e-3);
     assert!((t2.to_degrees() - 2.6787).abs() < 1e-3);
     assert!((o.theta[2] - t1).abs() < 1e-12 && (o.theta[3] - t2).abs() < 1e-12);
@@ -57,8 +61,14 @@ fn kinematics_agree_with_eq19_to_eq24() {
         let pose = mech.pose(Jet::variable(th1));
         let (g1, _) = gammas(th1, g0);
         let cos_t2 = (g0.cos().powi(2) - (2.0 * g1).cos()) / g0.sin().powi(2);
-        assert!((pose.crease_angles[0].v - th1).abs() < 1e-12, "θ1 from normals");
-        assert!((pose.crease_angles[1].v.cos() - cos_t2).abs() < 1e-12, "Eq. 24 at {th1}");
+        assert!(
+            (pose.crease_angles[0].v - th1).abs() < 1e-12,
+            "θ1 from normals"
+        );
+        assert!(
+            (pose.crease_angles[1].v.cos() - cos_t2).abs() < 1e-12,
+            "Eq. 24 at {th1}"
+        );
         let rho = projected_area(&pose.outline, [0.0, 0.0, 1.0]) / mech.flat_area();
         assert!((rho - g1.cos() * (th1 / 2.0).sin()).abs() < 1e-12);
         // Facets stay rigid: unit crease vectors keep their sector angles.
@@ -86,7 +96,10 @@ fn eq37_force_matches_virtual_work_and_the_paper() {
         let th1 = (15.0 + 2.7 * i as f64).to_radians();
         let f = m.sys.equilibrium_load(th1).unwrap();
         let f37 = mech.eq37_force(th1, |t| 0.05 * law.moment_theta(t).0);
-        assert!((f - f37).abs() < 1e-9 * f.abs().max(1e-3), "{th1}: {f} vs {f37}");
+        assert!(
+            (f - f37).abs() < 1e-9 * f.abs().max(1e-3),
+            "{th1}: {f} vs {f37}"
+        );
     }
     // §4.2.1: γ1 = 4.14° gives θ1 = 177.93°, θ2 = 171.5°, ρ = 99.7%, F1 = 12.73 N.
     let g0 = 104_f64.to_radians();
@@ -94,7 +107,10 @@ fn eq37_force_matches_virtual_work_and_the_paper() {
     let g2 = (-g0.cos() / g1.cos()).acos();
     let th1 = 2.0 * (g2.sin() / g0.sin()).asin();
     let f = m.sys.equilibrium_load(th1).unwrap();
-    println!("gamma1 = 4.14 deg: theta1 = {:.4} deg, F1 = {f:.4} N", th1.to_degrees());
+    println!(
+        "gamma1 = 4.14 deg: theta1 = {:.4} deg, F1 = {f:.4} N",
+        th1.to_degrees()
+    );
     assert!((th1.to_degrees() - 177.93).abs() < 0.005);
     assert!((12.72..=12.735).contains(&f), "F1 = {f}");
 }
@@ -124,7 +140,10 @@ fn quasistatic_ramp_reaches_the_paper_states() {
     assert!((th1 - 177.93).abs() < 0.02);
     // The staircase loss of a step on a stable path lies between 0 and ΔF·ΔU; E_kinetic is zero.
     let o = m.outputs();
-    println!("quasi-static: W_ext = {:.6e} J, E_dissipated = {:.6e} J (bound {bound:.6e})", o.w_ext, o.e_dissipated);
+    println!(
+        "quasi-static: W_ext = {:.6e} J, E_dissipated = {:.6e} J (bound {bound:.6e})",
+        o.w_ext, o.e_dissipated
+    );
     assert!(o.e_kinetic == 0.0 && o.e_dissipated >= 0.0 && o.e_dissipated <= bound);
 }
 
@@ -150,7 +169,10 @@ fn dynamic_energy_balance_with_work_from_corner_positions() {
     }
     let o = m.outputs();
     let err = energy_balance(&m, e0);
-    println!("dynamic: W = {w:.9e} J, W_ext = {:.9e}, balance error {err:.2e}", o.w_ext);
+    println!(
+        "dynamic: W = {w:.9e} J, W_ext = {:.9e}, balance error {err:.2e}",
+        o.w_ext
+    );
     assert!((w - o.w_ext).abs() < 1e-9 * w.abs());
     assert!(err < 1e-6, "energy balance error {err}");
     assert!(o.e_kinetic > 0.0);
@@ -168,7 +190,10 @@ fn flat_hard_stop_dissipates_and_keeps_the_state_valid() {
         hit |= m.outputs().e_dissipated > 0.0;
     }
     let err = energy_balance(&m, e0);
-    println!("flat stop: E_dissipated = {:.6e} J, balance error {err:.2e}", m.outputs().e_dissipated);
+    println!(
+        "flat stop: E_dissipated = {:.6e} J, balance error {err:.2e}",
+        m.outputs().e_dissipated
+    );
     assert!(hit, "the stop was never reached");
     assert!(err < 1e-6);
 }
@@ -192,7 +217,11 @@ fn limit_point_is_reported_and_the_state_kept() {
         match m.step(&[f], 0.01) {
             Ok(()) => {}
             Err(StepError::LimitPoint { limit_input, .. }) => {
-                assert_eq!(m.state(), &before, "a failed step must leave the state as it was");
+                assert_eq!(
+                    m.state(),
+                    &before,
+                    "a failed step must leave the state as it was"
+                );
                 limited = Some((f, limit_input));
                 break;
             }
@@ -210,15 +239,26 @@ fn zfold_equilibrium_is_moment_balance() {
     let mut m = RigidModel::new(&scene("zfold.toml"), law.clone()).unwrap();
     let a = 0.025;
     let o = m.outputs();
-    assert!((o.theta[0].to_degrees() - 9.4).abs() < 1e-9, "{}", o.theta[0].to_degrees());
+    assert!(
+        (o.theta[0].to_degrees() - 9.4).abs() < 1e-9,
+        "{}",
+        o.theta[0].to_degrees()
+    );
     for q in [20.0, 50.0, 200.0, 1460.0] {
         m.step(&[q], 0.1).unwrap();
         let o = m.outputs();
         let phi = 0.5 * o.theta[0];
         let mphi = law.eval(phi).0;
-        assert!((mphi - q * a * phi.cos()).abs() < 1e-10 * mphi.abs(), "q = {q}");
+        assert!(
+            (mphi - q * a * phi.cos()).abs() < 1e-10 * mphi.abs(),
+            "q = {q}"
+        );
         assert!((o.d_e - a * phi.cos()).abs() < 1e-12);
         assert!((o.rho - phi.sin()).abs() < 1e-12);
-        println!("q = {q} N/m: phi = {:.4} deg, d_e = {:.4} mm", phi.to_degrees(), o.d_e * 1e3);
+        println!(
+            "q = {q} N/m: phi = {:.4} deg, d_e = {:.4} mm",
+            phi.to_degrees(),
+            o.d_e * 1e3
+        );
     }
 }

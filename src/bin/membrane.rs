@@ -53,6 +53,20 @@ enum Cmd {
         #[arg(long)]
         load: Option<f64>,
     },
+    /// Run the verification benchmarks (plates and shells); non-zero exit status when a case fails.
+    Verify {
+        /// Also the long mesh studies (32×32 plates, Morley's skew plate).
+        #[arg(long)]
+        full: bool,
+        /// One JSON object per line instead of the table.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Timing of assembly, factorization and solve per Newton iteration (release build).
+    Bench {
+        #[arg(long, default_value_t = 5)]
+        repeats: usize,
+    },
     /// Print the rigid model's reference figures (rest state, Eq. 37 force at given gamma1).
     Rigid {
         scene: PathBuf,
@@ -83,6 +97,47 @@ fn run(cli: Cli) -> Result<(), String> {
                 println!("{}", p.display());
             }
         }
+        Cmd::Verify { full, json } => {
+            use membrane::problem::EdgeSupport;
+            use membrane::verify;
+            let meshes: &[usize] = if full {
+                &[2, 4, 8, 16, 32]
+            } else {
+                &[2, 4, 8, 16]
+            };
+            let mut rows = Vec::new();
+            rows.extend(verify::kirchhoff::cases(
+                EdgeSupport::SimplySupported,
+                meshes,
+            ));
+            rows.extend(verify::kirchhoff::cases(EdgeSupport::Clamped, meshes));
+            rows.extend(verify::strip::cases().0);
+            rows.extend(verify::skew::cases(if full {
+                &[4, 8, 16, 32]
+            } else {
+                &[]
+            }));
+            rows.extend(verify::vibration::cases(16));
+            if json {
+                for r in &rows {
+                    println!(
+                        "{}",
+                        serde_json::json!({
+                            "case": r.case, "reference": r.reference, "result": r.result,
+                            "error": r.error, "tolerance": r.tolerance, "pass": r.pass,
+                            "mesh": r.mesh, "seconds": r.seconds,
+                        })
+                    );
+                }
+            } else {
+                verify::print_table(&rows);
+            }
+            let failed = rows.iter().filter(|r| !r.pass).count();
+            if failed > 0 {
+                return Err(format!("{failed} of {} cases failed", rows.len()));
+            }
+        }
+        Cmd::Bench { repeats } => membrane::verify::bench::print_bench(repeats),
         Cmd::ModelDescription { scene } => print!("{}", model_description(&load_scene(&scene)?)),
         Cmd::Law { out } => {
             std::fs::write(&out, AnalyticLaw::default().to_csv()).map_err(|e| e.to_string())?

@@ -495,7 +495,14 @@ mod tests {
             ),
             (
                 Func::GetValue,
-                &[InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error],
+                &[
+                    InitializationMode,
+                    StepComplete,
+                    StepFailed,
+                    StepCanceled,
+                    Terminated,
+                    Error,
+                ],
             ),
             (
                 Func::GetStatus,
@@ -503,7 +510,15 @@ mod tests {
             ),
             (
                 Func::Reset,
-                &[Instantiated, InitializationMode, StepComplete, StepFailed, StepCanceled, Terminated, Error],
+                &[
+                    Instantiated,
+                    InitializationMode,
+                    StepComplete,
+                    StepFailed,
+                    StepCanceled,
+                    Terminated,
+                    Error,
+                ],
             ),
         ];
         for (f, ok) in table {

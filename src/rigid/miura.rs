@@ -137,7 +137,8 @@ impl Mechanism for MiuraUnit {
         }
     }
     fn q_range(&self) -> (f64, f64) {
-        (0.0, PI)
+        // Folded flat (θ1 = 0) is the branch cut of the signed angles: stop just short of it.
+        (1e-6, PI)
     }
     fn crease_lengths(&self) -> Vec<f64> {
         vec![self.l; 4]

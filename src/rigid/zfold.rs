@@ -70,7 +70,8 @@ impl Mechanism for ZFold {
         }
     }
     fn q_range(&self) -> (f64, f64) {
-        (0.0, FRAC_PI_2)
+        // Folded flat (φ = 0) is the branch cut of the signed angle: stop just short of it.
+        (1e-6, FRAC_PI_2)
     }
     fn crease_lengths(&self) -> Vec<f64> {
         vec![self.b]

@@ -1,0 +1,153 @@
+//! One flat parallelogram facet meshed into `nx × ny` parallelogram elements.
+//!
+//! ```text
+//!   origin + B ─────────────── origin + A + B
+//!        /  j = ny                  /
+//!       /   node (i, j) = j·(nx+1) + i
+//!      /                          /
+//!   origin ──────────────────── origin + A      (edge 0, j = 0)
+//! ```
+//! Element `(i, j)` (index `j·nx + i`) has nodes `[(i,j), (i+1,j), (i+1,j+1), (i,j+1)]`,
+//! so its local edge A is `A/nx` and B is `B/ny`: every element of the facet
+//! has the facet's skew angle, and the element's edge numbering
+//! (0: η = 0, 1: ξ = 1, 2: η = 1, 3: ξ = 0) matches the facet's.
+
+use nalgebra::Vector3;
+
+/// Plain-data facet description: a parallelogram `origin + s·A + t·B`, `s, t ∈ [0, 1]`.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Facet {
+    /// Corner 0 (m).
+    pub origin: Vector3<f64>,
+    /// Edge vector A (corner 0 → corner 1).
+    pub a: Vector3<f64>,
+    /// Edge vector B (corner 0 → corner 3).
+    pub b: Vector3<f64>,
+    /// Elements along A.
+    pub nx: usize,
+    /// Elements along B.
+    pub ny: usize,
+}
+
+/// Nodes and elements of one facet with their flat reference coordinates.
+#[derive(Clone, Debug)]
+pub struct FacetMesh {
+    /// The facet this mesh was built from.
+    pub facet: Facet,
+    /// Reference node positions, index `j·(nx+1) + i`.
+    pub positions: Vec<Vector3<f64>>,
+    /// Element connectivity (local node indices), index `j·nx + i`.
+    pub elements: Vec<[usize; 4]>,
+    /// Unit edge directions `Â`, `B̂` (= the reference `r_x`, `r_y` at every node).
+    pub a_hat: Vector3<f64>,
+    /// See [`Self::a_hat`].
+    pub b_hat: Vector3<f64>,
+}
+
+impl FacetMesh {
+    /// Meshes `facet`.
+    ///
+    /// # Panics
+    /// If `nx` or `ny` is zero or the edges are degenerate/parallel.
+    pub fn new(facet: &Facet) -> FacetMesh {
+        assert!(
+            facet.nx > 0 && facet.ny > 0,
+            "facet needs at least one element per direction"
+        );
+        let (la, lb) = (facet.a.norm(), facet.b.norm());
+        assert!(
+            la > 0.0 && lb > 0.0,
+            "facet edges must have positive length"
+        );
+        assert!(
+            facet.a.cross(&facet.b).norm() > 1e-12 * la * lb,
+            "facet edges are parallel"
+        );
+        let (nx, ny) = (facet.nx, facet.ny);
+        let mut positions = Vec::with_capacity((nx + 1) * (ny + 1));
+        for j in 0..=ny {
+            for i in 0..=nx {
+                positions.push(
+                    facet.origin
+                        + facet.a * (i as f64 / nx as f64)
+                        + facet.b * (j as f64 / ny as f64),
+                );
+            }
+        }
+        let mut elements = Vec::with_capacity(nx * ny);
+        for j in 0..ny {
+            for i in 0..nx {
+                let n = |i: usize, j: usize| j * (nx + 1) + i;
+                elements.push([n(i, j), n(i + 1, j), n(i + 1, j + 1), n(i, j + 1)]);
+            }
+        }
+        FacetMesh {
+            facet: facet.clone(),
+            positions,
+            elements,
+            a_hat: facet.a / la,
+            b_hat: facet.b / lb,
+        }
+    }
+
+    /// Number of nodes `(nx+1)(ny+1)`.
+    pub fn num_nodes(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Local node index of grid point `(i, j)`.
+    pub fn node(&self, i: usize, j: usize) -> usize {
+        assert!(i <= self.facet.nx && j <= self.facet.ny);
+        j * (self.facet.nx + 1) + i
+    }
+
+    /// Local node indices on facet edge `edge` (0: j = 0, 1: i = nx, 2: j = ny,
+    /// 3: i = 0), ordered by increasing `i` (edges 0, 2) or `j` (edges 1, 3).
+    pub fn edge_nodes(&self, edge: usize) -> Vec<usize> {
+        let (nx, ny) = (self.facet.nx, self.facet.ny);
+        match edge {
+            0 => (0..=nx).map(|i| self.node(i, 0)).collect(),
+            1 => (0..=ny).map(|j| self.node(nx, j)).collect(),
+            2 => (0..=nx).map(|i| self.node(i, ny)).collect(),
+            3 => (0..=ny).map(|j| self.node(0, j)).collect(),
+            _ => panic!("edge index must be 0..4, got {edge}"),
+        }
+    }
+
+    /// Elements adjacent to facet edge `edge` with the element-local edge index
+    /// (equal to `edge`, since elements are aligned with the facet).
+    pub fn edge_elements(&self, edge: usize) -> Vec<(usize, usize)> {
+        let (nx, ny) = (self.facet.nx, self.facet.ny);
+        let ids: Vec<usize> = match edge {
+            0 => (0..nx).collect(),
+            1 => (0..ny).map(|j| j * nx + nx - 1).collect(),
+            2 => (0..nx).map(|i| (ny - 1) * nx + i).collect(),
+            3 => (0..ny).map(|j| j * nx).collect(),
+            _ => panic!("edge index must be 0..4, got {edge}"),
+        };
+        ids.into_iter().map(|e| (e, edge)).collect()
+    }
+
+    /// Local node at corner `corner` (0: origin, 1: origin + A, 2: origin + A + B, 3: origin + B).
+    pub fn corner_node(&self, corner: usize) -> usize {
+        let (nx, ny) = (self.facet.nx, self.facet.ny);
+        match corner {
+            0 => self.node(0, 0),
+            1 => self.node(nx, 0),
+            2 => self.node(nx, ny),
+            3 => self.node(0, ny),
+            _ => panic!("corner index must be 0..4, got {corner}"),
+        }
+    }
+
+    /// Unit tangent of facet edge `edge` (Â for edges 0, 2; B̂ for 1, 3) and the
+    /// coordinate kind of the along-edge gradient (1 = r_x, 2 = r_y) and of the
+    /// cross-edge gradient.
+    pub fn edge_tangent(&self, edge: usize) -> (Vector3<f64>, usize, usize) {
+        match edge {
+            0 | 2 => (self.a_hat, 1, 2),
+            1 | 3 => (self.b_hat, 2, 1),
+            _ => panic!("edge index must be 0..4, got {edge}"),
+        }
+    }
+}

@@ -1,0 +1,546 @@
+//! Plain-data plate problem description and the static model built from it.
+//!
+//! A [`PlateProblem`] is what a scene file will produce: facets, material,
+//! supports per facet edge, per-node fixes, slot sharing, loads. [`StaticModel`]
+//! turns it into a mesh, a DOF map (elimination), elements, a sparse pattern
+//! and the reduced external load, and evaluates
+//!
+//! `r(x, λ) = Q_s(q(x)) − λ Q_ext`,  `K = ∂r/∂x`,
+//!
+//! with `q(x)` the full slot vector ([`crate::mesh::DofMap::expand_into`]).
+//!
+//! # Supports (per facet edge, at every node of the edge)
+//! Let `z` be the facet normal, which must be a global axis (a flat plate in a
+//! coordinate plane); `t` the edge direction, with along-edge gradient
+//! `g_t` (`r_x` for edges 0, 2; `r_y` for 1, 3) and cross-edge gradient `g_c`.
+//! * `Free`.
+//! * `SimplySupported`: `r·z` and `g_t·z` fixed (w = 0 along the edge ⇒ its
+//!   derivative along the edge vanishes too).
+//! * `Clamped`: additionally `g_c·z` (the slope across the edge). In-plane
+//!   coordinates stay free.
+//! * `FullyFixed`: all 9 coordinates fixed (encastre including the membrane).
+//!
+//! In-plane rigid modes (two translations and the rotation about `z`), which
+//! out-of-plane supports leave free, are removed explicitly by
+//! `remove_inplane_rigid`: the two in-plane components of `r` at corner 0 of
+//! facet 0 and, at corner 1 of facet 0, the in-plane component most
+//! perpendicular to edge A.
+//!
+//! # Loads (all fixed-direction, scaled by λ)
+//! * `Pressure`: traction per reference area, `∫ Sᵀ f dA0`.
+//! * `EdgeForce`: force per reference length on a facet edge, `∫ Sᵀ f ds`.
+//! * `PointForce`: force on the position coordinates of one node.
+//! * `EdgeMoment`: moment per length `m` about the edge tangent `t`
+//!   (vector `m t`, `t = Â` on edges 0, 2 and `B̂` on 1, 3), applied as a
+//!   generalised force on the cross-edge gradient `g_c`: a small rotation `θ`
+//!   about `t` changes `g_c` by `δg_c = θ t × g_c0`, so the virtual work
+//!   `m δθ` per length is `Q·δg_c` with `Q = m (t × g_c0)/|t × g_c0|²`.
+//!   On a skew edge (`g_c0` not ⊥ `t`) the conjugate of `m` is the normal
+//!   slope `(δg_c − (g_c0·t) δg_t)·n̂ / sin α`; since `∫ δg_t ds = δr(end) −
+//!   δr(start)`, the `g_t` part is the exact force pair `±(g_c0·t) Q` on the
+//!   positions of the edge's end nodes (zero on rectangles). The `g_c` part is
+//!   lumped on the cross-edge gradients of the edge nodes with their
+//!   tributary lengths (trapezoidal rule). The "consistent" `∫ ∂S_k/∂c · Q ds`
+//!   is *not* used: the element is non-conforming (Adini), and for the exact
+//!   constant-curvature field its internal forces are exactly the tributary
+//!   lumped values (the inter-element slope jumps feed the boundary nodes), so
+//!   only the lumped load passes the constant-curvature patch test (the
+//!   integrated one gave 70–270 % curvature errors at the corners; see
+//!   `verify::skew`). The moment is exact to first order in the rotation;
+//!   at finite rotation it is a dead generalised force on `g_c`, not a
+//!   follower or an axial moment.
+
+use nalgebra::{DMatrix, Vector3};
+
+use crate::assembly::{SparseMatrix, SparsePattern, StencilId};
+use crate::element::{flat_reference, Mat36, PlateMaterial, Quadrature, ThinPlate, Vec36};
+use crate::mesh::{slot, DofMap, DofMapBuilder, Facet, Mesh};
+use crate::solve::newton::{NonlinearSystem, ResidualNorms};
+
+/// Support condition of a facet edge.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum EdgeSupport {
+    /// No condition.
+    #[default]
+    Free,
+    /// `r_z` and the z-component of the along-edge gradient fixed.
+    SimplySupported,
+    /// Simply supported plus the z-component of the cross-edge gradient.
+    Clamped,
+    /// All 9 coordinates fixed.
+    FullyFixed,
+}
+
+/// A coordinate slot addressed by facet, facet-local node and coordinate `0..9`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct NodeCoord {
+    /// Facet index.
+    pub facet: usize,
+    /// Facet-local node index.
+    pub node: usize,
+    /// `3·kind + component` (kind 0 = r, 1 = r_x, 2 = r_y).
+    pub coord: usize,
+}
+
+/// A load, scaled by the load factor λ.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Load {
+    /// Fixed-direction traction per reference area on a whole facet.
+    Pressure {
+        /// Facet index.
+        facet: usize,
+        /// Traction vector (N/m²).
+        traction: Vector3<f64>,
+    },
+    /// Fixed-direction force per reference length on a facet edge.
+    EdgeForce {
+        /// Facet index.
+        facet: usize,
+        /// Facet edge 0..4.
+        edge: usize,
+        /// Force per length (N/m).
+        force_per_length: Vector3<f64>,
+    },
+    /// Point force on a node position.
+    PointForce {
+        /// Facet index.
+        facet: usize,
+        /// Facet-local node.
+        node: usize,
+        /// Force (N).
+        force: Vector3<f64>,
+    },
+    /// Moment per length about the edge tangent (see the module docs).
+    EdgeMoment {
+        /// Facet index.
+        facet: usize,
+        /// Facet edge 0..4.
+        edge: usize,
+        /// Moment per length (N·m/m) about `t`.
+        moment_per_length: f64,
+    },
+}
+
+/// Plain-data plate problem.
+#[derive(Clone, Debug)]
+pub struct PlateProblem {
+    /// Facets (each meshed structurally).
+    pub facets: Vec<Facet>,
+    /// Material of all facets.
+    pub material: PlateMaterial,
+    /// Element quadrature.
+    pub quadrature: Quadrature,
+    /// Per facet, the support of edges 0..4.
+    pub supports: Vec<[EdgeSupport; 4]>,
+    /// Extra fixed coordinates (held at their reference values).
+    pub fixes: Vec<NodeCoord>,
+    /// Coordinate pairs that are the same unknown (crease couples).
+    pub shares: Vec<(NodeCoord, NodeCoord)>,
+    /// Remove the in-plane rigid modes (see the module docs).
+    pub remove_inplane_rigid: bool,
+    /// Loads.
+    pub loads: Vec<Load>,
+}
+
+impl PlateProblem {
+    /// A single-facet problem with free edges and no loads.
+    pub fn single(facet: Facet, material: PlateMaterial) -> PlateProblem {
+        PlateProblem {
+            facets: vec![facet],
+            material,
+            quadrature: Quadrature::default(),
+            supports: vec![[EdgeSupport::Free; 4]],
+            fixes: Vec::new(),
+            shares: Vec::new(),
+            remove_inplane_rigid: false,
+            loads: Vec::new(),
+        }
+    }
+}
+
+/// Index (0, 1, 2) of the global axis the facet normal is aligned with.
+///
+/// # Panics
+/// If the normal is not a coordinate axis.
+fn normal_axis(f: &Facet) -> usize {
+    let n = f.a.cross(&f.b).normalize();
+    let ax = n.iamax();
+    assert!(
+        n[ax].abs() > 1.0 - 1e-9,
+        "out-of-plane supports need a facet normal along a global axis"
+    );
+    ax
+}
+
+/// Mesh + DOF map + elements + pattern + loads, and the residual/tangent.
+pub struct StaticModel {
+    /// The mesh.
+    pub mesh: Mesh,
+    /// The DOF map.
+    pub dofs: DofMap,
+    /// Elements in mesh order.
+    pub elements: Vec<ThinPlate>,
+    /// Per element its 36 slots.
+    pub element_slots: Vec<[usize; 36]>,
+    /// Per element its 36 global unknowns.
+    pub element_dofs: Vec<[Option<usize>; 36]>,
+    /// Tangent/mass pattern (lower CSC, element stencils have ids 0..n_el).
+    pub pattern: SparsePattern,
+    /// Full-slot external load at λ = 1.
+    pub load_full: Vec<f64>,
+    /// Reduced external load at λ = 1.
+    pub load: Vec<f64>,
+    load_norm: f64,
+    tangent: SparseMatrix,
+    q: Vec<f64>,
+    f_full: Vec<f64>,
+    fe: Vec36,
+    ke: Mat36,
+    diag_max: f64,
+}
+
+impl StaticModel {
+    /// Builds everything from the problem.
+    pub fn new(p: &PlateProblem) -> StaticModel {
+        assert_eq!(
+            p.supports.len(),
+            p.facets.len(),
+            "one support array per facet"
+        );
+        let mesh = Mesh::new(&p.facets);
+        let mut b = DofMapBuilder::new(mesh.reference_coordinates());
+        for (fi, sup) in p.supports.iter().enumerate() {
+            for (edge, s) in sup.iter().enumerate() {
+                if *s == EdgeSupport::Free {
+                    continue;
+                }
+                let fm = &mesh.facets[fi];
+                let (_, kt, kc) = fm.edge_tangent(edge);
+                let mut coords: Vec<usize> = match s {
+                    EdgeSupport::FullyFixed => (0..9).collect(),
+                    _ => {
+                        let ax = normal_axis(&fm.facet);
+                        let mut c = vec![ax, 3 * kt + ax];
+                        if *s == EdgeSupport::Clamped {
+                            c.push(3 * kc + ax);
+                        }
+                        c
+                    }
+                };
+                coords.sort_unstable();
+                for n in mesh.edge_nodes(fi, edge) {
+                    for &c in &coords {
+                        b.fix(slot(n, c));
+                    }
+                }
+            }
+        }
+        for f in &p.fixes {
+            b.fix(slot(mesh.global_node(f.facet, f.node), f.coord));
+        }
+        for (s1, s2) in &p.shares {
+            b.share(
+                slot(mesh.global_node(s1.facet, s1.node), s1.coord),
+                slot(mesh.global_node(s2.facet, s2.node), s2.coord),
+            );
+        }
+        if p.remove_inplane_rigid {
+            let f0 = &p.facets[0];
+            let ax = normal_axis(f0);
+            let inplane: Vec<usize> = (0..3).filter(|c| *c != ax).collect();
+            let n0 = mesh.corner_node(0, 0);
+            for &c in &inplane {
+                b.fix(slot(n0, c));
+            }
+            let n1 = mesh.corner_node(0, 1);
+            let ah = f0.a.normalize();
+            // The component least aligned with A is the one most sensitive to rotation about z.
+            let c = if ah[inplane[0]].abs() < ah[inplane[1]].abs() {
+                inplane[0]
+            } else {
+                inplane[1]
+            };
+            b.fix(slot(n1, c));
+        }
+        let dofs = b.build();
+
+        let mels = mesh.elements();
+        let mut elements = Vec::with_capacity(mels.len());
+        let mut element_slots = Vec::with_capacity(mels.len());
+        let mut element_dofs = Vec::with_capacity(mels.len());
+        for el in &mels {
+            let (o, ea, eb) = mesh.element_geometry(el);
+            let (a, bb, alpha, e0) = flat_reference(o, ea, eb);
+            elements.push(ThinPlate::new(a, bb, alpha, &e0, p.material, p.quadrature));
+            let s = mesh.element_slots(el);
+            element_dofs.push(dofs.element_dofs(&s));
+            element_slots.push(s);
+        }
+        let pattern = SparsePattern::new(dofs.num_free, &element_dofs);
+
+        // External load at λ = 1 on slots.
+        let mut load_full = vec![0.0; mesh.num_slots()];
+        let add_el = |lf: &mut Vec<f64>, ei: usize, v: &Vec36| {
+            for k in 0..36 {
+                lf[element_slots[ei][k]] += v[k];
+            }
+        };
+        for l in &p.loads {
+            match l {
+                Load::Pressure { facet, traction } => {
+                    for loc in 0..mesh.facets[*facet].elements.len() {
+                        let ei = mesh.element_index(*facet, loc);
+                        add_el(&mut load_full, ei, &elements[ei].surface_load(*traction));
+                    }
+                }
+                Load::EdgeForce {
+                    facet,
+                    edge,
+                    force_per_length,
+                } => {
+                    for (loc, le) in mesh.facets[*facet].edge_elements(*edge) {
+                        let ei = mesh.element_index(*facet, loc);
+                        add_el(
+                            &mut load_full,
+                            ei,
+                            &elements[ei].edge_load(le, *force_per_length),
+                        );
+                    }
+                }
+                Load::PointForce { facet, node, force } => {
+                    let g = mesh.global_node(*facet, *node);
+                    for c in 0..3 {
+                        load_full[slot(g, c)] += force[c];
+                    }
+                }
+                Load::EdgeMoment {
+                    facet,
+                    edge,
+                    moment_per_length,
+                } => {
+                    let fm = &mesh.facets[*facet];
+                    let (t, kt, kc) = fm.edge_tangent(*edge);
+                    let gc0 = if kc == 1 { fm.a_hat } else { fm.b_hat };
+                    let txg = t.cross(&gc0);
+                    let qv = txg * (*moment_per_length / txg.norm_squared());
+                    // On a skew edge the normal slope is (g_c − (g_c0·t) g_t)·n̂ / sin α;
+                    // ∫ δg_t ds along the edge = δr(end) − δr(start), so the g_t part
+                    // becomes a force pair on the edge's end positions.
+                    let qt = qv * (-gc0.dot(&t));
+                    // Tributary (trapezoidal) lumping on the cross-edge gradient of
+                    // the edge nodes; see the module docs for why not ∫ S ds.
+                    let nodes = mesh.edge_nodes(*facet, *edge);
+                    let len = if edge % 2 == 0 {
+                        fm.facet.a.norm() / fm.facet.nx as f64
+                    } else {
+                        fm.facet.b.norm() / fm.facet.ny as f64
+                    };
+                    for w in nodes.windows(2) {
+                        for &n in w {
+                            for c in 0..3 {
+                                load_full[slot(n, 3 * kc + c)] += 0.5 * len * qv[c];
+                            }
+                        }
+                    }
+                    let _ = kt;
+                    let (first, last) = (nodes[0], nodes[nodes.len() - 1]);
+                    for c in 0..3 {
+                        load_full[slot(last, c)] += qt[c];
+                        load_full[slot(first, c)] -= qt[c];
+                    }
+                }
+            }
+        }
+        let mut load = vec![0.0; dofs.num_free];
+        dofs.reduce_add(&load_full, &mut load);
+        let load_norm = norm(&load);
+        let tangent = SparseMatrix::zeros(&pattern);
+        let nslots = mesh.num_slots();
+        StaticModel {
+            mesh,
+            dofs,
+            elements,
+            element_slots,
+            element_dofs,
+            pattern,
+            load_full,
+            load,
+            load_norm,
+            tangent,
+            q: vec![0.0; nslots],
+            f_full: vec![0.0; nslots],
+            fe: Vec36::zeros(),
+            ke: Mat36::zeros(),
+            diag_max: 0.0,
+        }
+    }
+
+    /// Initial unknowns (the reference configuration).
+    pub fn initial_state(&self) -> Vec<f64> {
+        self.dofs.initial_unknowns()
+    }
+
+    /// Full slot vector of unknowns `x`.
+    pub fn coordinates(&self, x: &[f64]) -> Vec<f64> {
+        self.dofs.expand(x)
+    }
+
+    /// Current position of a global node.
+    pub fn node_position(&self, x: &[f64], node: usize) -> Vector3<f64> {
+        let q = self.coordinates(x);
+        Vector3::new(q[slot(node, 0)], q[slot(node, 1)], q[slot(node, 2)])
+    }
+
+    /// Mean displacement `r − r0` of a set of global nodes.
+    pub fn mean_displacement(&self, x: &[f64], nodes: &[usize]) -> Vector3<f64> {
+        let q = self.coordinates(x);
+        let mut s = Vector3::zeros();
+        for &n in nodes {
+            let p = Vector3::new(q[slot(n, 0)], q[slot(n, 1)], q[slot(n, 2)]);
+            s += p - self.mesh.reference_position(n);
+        }
+        s / nodes.len() as f64
+    }
+
+    /// Node table for CSV output: `node,facet,x0,y0,z0,x,y,z` per line.
+    pub fn positions_csv(&self, x: &[f64]) -> String {
+        let q = self.coordinates(x);
+        let mut s = String::from("node,facet,x0,y0,z0,x,y,z\n");
+        for (fi, f) in self.mesh.facets.iter().enumerate() {
+            for ln in 0..f.num_nodes() {
+                let g = self.mesh.global_node(fi, ln);
+                let p0 = f.positions[ln];
+                s += &format!(
+                    "{g},{fi},{},{},{},{},{},{}\n",
+                    p0.x,
+                    p0.y,
+                    p0.z,
+                    q[slot(g, 0)],
+                    q[slot(g, 1)],
+                    q[slot(g, 2)]
+                );
+            }
+        }
+        s
+    }
+
+    /// Total strain energy at unknowns `x`.
+    pub fn strain_energy(&self, x: &[f64]) -> f64 {
+        let q = self.coordinates(x);
+        self.elements
+            .iter()
+            .zip(&self.element_slots)
+            .map(|(el, s)| el.strain_energy(&self.mesh.gather(&q, s)))
+            .sum()
+    }
+
+    /// Slot-level elastic force `Q_s(q)` of the full coordinate vector (allocating; tests/outputs).
+    pub fn full_elastic_force(&self, q: &[f64]) -> Vec<f64> {
+        let mut f = vec![0.0; q.len()];
+        let mut fe = Vec36::zeros();
+        for (el, s) in self.elements.iter().zip(&self.element_slots) {
+            el.elastic_force_into(&self.mesh.gather(q, s), &mut fe);
+            for k in 0..36 {
+                f[s[k]] += fe[k];
+            }
+        }
+        f
+    }
+
+    /// Assembled constant mass matrix on the tangent pattern.
+    pub fn mass_matrix(&self) -> SparseMatrix {
+        let mut m = SparseMatrix::zeros(&self.pattern);
+        let mut me = Mat36::zeros();
+        for (ei, el) in self.elements.iter().enumerate() {
+            el.mass_matrix_into(&mut me);
+            m.add(&self.pattern, StencilId(ei), me.as_slice());
+        }
+        m
+    }
+
+    /// Dense tangent at unknowns `x` (small problems: eigenvalues, tests).
+    pub fn dense_tangent(&mut self, x: &[f64]) -> DMatrix<f64> {
+        let mut r = vec![0.0; self.dofs.num_free];
+        self.residual_and_tangent(x, 0.0, &mut r);
+        self.tangent.to_dense(&self.pattern)
+    }
+
+    fn evaluate(
+        &mut self,
+        x: &[f64],
+        lambda: f64,
+        r: &mut [f64],
+        with_tangent: bool,
+    ) -> ResidualNorms {
+        self.dofs.expand_into(x, &mut self.q);
+        self.f_full.iter_mut().for_each(|v| *v = 0.0);
+        if with_tangent {
+            self.tangent.clear();
+        }
+        for ei in 0..self.elements.len() {
+            let s = &self.element_slots[ei];
+            let e = Vec36::from_fn(|i, _| self.q[s[i]]);
+            if with_tangent {
+                self.elements[ei].force_and_tangent_into(&e, &mut self.fe, &mut self.ke);
+                self.pattern.scatter_add(
+                    StencilId(ei),
+                    self.ke.as_slice(),
+                    &mut self.tangent.values,
+                );
+            } else {
+                self.elements[ei].elastic_force_into(&e, &mut self.fe);
+            }
+            for (&slot, f) in s.iter().zip(self.fe.iter()) {
+                self.f_full[slot] += f;
+            }
+        }
+        r.iter_mut().for_each(|v| *v = 0.0);
+        let mut reaction = 0.0;
+        for (s, d) in self.dofs.slot_dof.iter().enumerate() {
+            match d {
+                Some(k) => r[*k] += self.f_full[s],
+                None => reaction += self.f_full[s] * self.f_full[s],
+            }
+        }
+        for (ri, li) in r.iter_mut().zip(&self.load) {
+            *ri -= lambda * li;
+        }
+        if with_tangent {
+            self.diag_max = (0..self.pattern.n)
+                .map(|j| self.tangent.values[self.pattern.col_ptr[j]].abs())
+                .fold(0.0, f64::max);
+        }
+        // Rounding floor: each residual entry sums terms of size ~ K_ii·|q|;
+        // ε √n of that is unreachable noise (see `ResidualNorms::floor`).
+        let q_max = self.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+        let floor = f64::EPSILON * (r.len() as f64).sqrt() * self.diag_max * q_max;
+        ResidualNorms {
+            residual: norm(r),
+            load: lambda.abs() * self.load_norm,
+            reaction: reaction.sqrt(),
+            floor,
+        }
+    }
+}
+
+impl NonlinearSystem for StaticModel {
+    fn num_unknowns(&self) -> usize {
+        self.dofs.num_free
+    }
+    fn pattern(&self) -> &SparsePattern {
+        &self.pattern
+    }
+    fn residual(&mut self, x: &[f64], lambda: f64, r: &mut [f64]) -> ResidualNorms {
+        self.evaluate(x, lambda, r, false)
+    }
+    fn residual_and_tangent(&mut self, x: &[f64], lambda: f64, r: &mut [f64]) -> ResidualNorms {
+        self.evaluate(x, lambda, r, true)
+    }
+    fn tangent_values(&self) -> &[f64] {
+        &self.tangent.values
+    }
+}
+
+fn norm(v: &[f64]) -> f64 {
+    v.iter().map(|x| x * x).sum::<f64>().sqrt()
+}

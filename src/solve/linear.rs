@@ -1,0 +1,258 @@
+//! Sparse symmetric linear solver on a fixed pattern (faer 0.24).
+//!
+//! The symbolic Cholesky analysis (AMD ordering, elimination tree,
+//! supernodes) is computed once in [`SparseSolver::new`]; every Newton
+//! iteration only refactorizes numerically into preallocated storage.
+//! Strategy per factorization:
+//! 1. `LLᵀ` (the tangent of a stable equilibrium is positive definite);
+//! 2. if that fails (indefinite tangent, e.g. past a limit point or in a
+//!    rigid-mode-free but unstable state), `LDLᵀ` on the same symbolic
+//!    structure (no pivoting; fails only on an exactly zero pivot);
+//! 3. if that fails too, sparse `LU` with partial pivoting on the full matrix
+//!    (allocates; an emergency path).
+//!
+//! The kind used is returned so that the caller can report it (an `LDLᵀ`
+//! step means the tangent was not positive definite). Parallelism is always
+//! `Par::Seq`: the crate must never spawn a thread pool.
+
+use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
+use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
+use faer::linalg::cholesky::llt::factor::LltRegularization;
+use faer::linalg::solvers::SolveCore;
+use faer::sparse::linalg::cholesky::{
+    factorize_symbolic_cholesky, LdltRef, LltRef, SymbolicCholesky, SymmetricOrdering,
+};
+use faer::sparse::linalg::solvers::{Lu, SymbolicLu};
+use faer::sparse::{SparseColMat, SparseColMatRef, SymbolicSparseColMat};
+use faer::{Conj, MatMut, Par, Side};
+
+use crate::assembly::SparsePattern;
+
+/// Which factorization the last [`SparseSolver::factorize`] produced.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FactorKind {
+    /// Sparse Cholesky `LLᵀ` (positive definite).
+    Cholesky,
+    /// Sparse `LDLᵀ` without pivoting (symmetric indefinite).
+    Ldlt,
+    /// Sparse `LU` with partial pivoting (fallback of the fallback).
+    Lu,
+}
+
+/// Linear-solver failures.
+#[derive(Clone, Debug, PartialEq)]
+pub enum LinearError {
+    /// Symbolic analysis failed (out of memory, index overflow).
+    Symbolic(String),
+    /// All factorizations failed (structurally or numerically singular matrix).
+    Singular(String),
+    /// A solution component was NaN/∞ (numerically singular matrix).
+    NonFinite,
+    /// `solve` called before a successful `factorize`.
+    NotFactorized,
+}
+
+impl std::fmt::Display for LinearError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{self:?}")
+    }
+}
+impl std::error::Error for LinearError {}
+
+/// Sparse symmetric solver bound to one [`SparsePattern`] (lower triangle).
+pub struct SparseSolver {
+    n: usize,
+    symbolic_a: SymbolicSparseColMat<usize>,
+    chol: SymbolicCholesky<usize>,
+    l_values: Vec<f64>,
+    factor_stack: MemBuffer,
+    solve_stack: MemBuffer,
+    state: Option<FactorKind>,
+    lu: Option<Lu<usize, f64>>,
+}
+
+impl SparseSolver {
+    /// Symbolic analysis of `pattern` (once).
+    pub fn new(pattern: &SparsePattern) -> Result<SparseSolver, LinearError> {
+        let n = pattern.n;
+        let symbolic_a = SymbolicSparseColMat::new_checked(
+            n,
+            n,
+            pattern.col_ptr.clone(),
+            None,
+            pattern.row_idx.clone(),
+        );
+        let chol = factorize_symbolic_cholesky(
+            symbolic_a.as_ref(),
+            Side::Lower,
+            SymmetricOrdering::Amd,
+            Default::default(),
+        )
+        .map_err(|e| LinearError::Symbolic(format!("{e:?}")))?;
+        let l_values = vec![0.0; chol.len_val()];
+        let req = StackReq::or(
+            chol.factorize_numeric_llt_scratch::<f64>(Par::Seq, Default::default()),
+            chol.factorize_numeric_ldlt_scratch::<f64>(Par::Seq, Default::default()),
+        );
+        let factor_stack = MemBuffer::new(req);
+        let solve_stack = MemBuffer::new(chol.solve_in_place_scratch::<f64>(1, Par::Seq));
+        Ok(SparseSolver {
+            n,
+            symbolic_a,
+            chol,
+            l_values,
+            factor_stack,
+            solve_stack,
+            state: None,
+            lu: None,
+        })
+    }
+
+    /// Dimension.
+    pub fn n(&self) -> usize {
+        self.n
+    }
+
+    /// Number of stored entries of the Cholesky factor.
+    pub fn factor_nnz(&self) -> usize {
+        self.l_values.len()
+    }
+
+    /// Numeric factorization of the matrix with lower-triangle `values`
+    /// (in the pattern's CSC order). Returns the kind that succeeded.
+    pub fn factorize(&mut self, values: &[f64]) -> Result<FactorKind, LinearError> {
+        self.state = None;
+        self.lu = None;
+        let a = SparseColMatRef::new(self.symbolic_a.as_ref(), values);
+        let llt = self.chol.factorize_numeric_llt::<f64>(
+            &mut self.l_values,
+            a,
+            Side::Lower,
+            LltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut self.factor_stack),
+            Default::default(),
+        );
+        if llt.is_ok() {
+            self.state = Some(FactorKind::Cholesky);
+            return Ok(FactorKind::Cholesky);
+        }
+        let ldlt = self.chol.factorize_numeric_ldlt::<f64>(
+            &mut self.l_values,
+            a,
+            Side::Lower,
+            LdltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut self.factor_stack),
+            Default::default(),
+        );
+        if ldlt.is_ok() {
+            self.state = Some(FactorKind::Ldlt);
+            return Ok(FactorKind::Ldlt);
+        }
+        // Emergency path: expand to the full matrix and use pivoted LU.
+        let full = self.full_matrix(values);
+        let sym = SymbolicLu::try_new(full.symbolic())
+            .map_err(|e| LinearError::Singular(format!("LU symbolic: {e:?}")))?;
+        // Global parallelism defaults to Seq without the rayon feature; set it anyway.
+        faer::set_global_parallelism(Par::Seq);
+        let lu = Lu::try_new_with_symbolic(sym, full.as_ref())
+            .map_err(|e| LinearError::Singular(format!("LLᵀ, LDLᵀ and LU failed: {e:?}")))?;
+        self.lu = Some(lu);
+        self.state = Some(FactorKind::Lu);
+        Ok(FactorKind::Lu)
+    }
+
+    fn full_matrix(&self, values: &[f64]) -> SparseColMat<usize, f64> {
+        let sa = self.symbolic_a.as_ref();
+        let mut trip = Vec::with_capacity(2 * values.len());
+        for j in 0..self.n {
+            let (lo, hi) = (sa.col_ptr()[j], sa.col_ptr()[j + 1]);
+            for (&i, &v) in sa.row_idx()[lo..hi].iter().zip(&values[lo..hi]) {
+                trip.push(faer::sparse::Triplet::new(i, j, v));
+                if i != j {
+                    trip.push(faer::sparse::Triplet::new(j, i, v));
+                }
+            }
+        }
+        SparseColMat::try_new_from_triplets(self.n, self.n, &trip).expect("valid triplets")
+    }
+
+    /// Solves `A x = b` in place (`rhs` holds `b` on entry, `x` on exit).
+    pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> Result<(), LinearError> {
+        assert_eq!(rhs.len(), self.n);
+        let kind = self.state.ok_or(LinearError::NotFactorized)?;
+        let mat = MatMut::from_column_major_slice_mut(rhs, self.n, 1);
+        match kind {
+            FactorKind::Cholesky => LltRef::new(&self.chol, &self.l_values)
+                .solve_in_place_with_conj(
+                    Conj::No,
+                    mat,
+                    Par::Seq,
+                    MemStack::new(&mut self.solve_stack),
+                ),
+            FactorKind::Ldlt => LdltRef::new(&self.chol, &self.l_values).solve_in_place_with_conj(
+                Conj::No,
+                mat,
+                Par::Seq,
+                MemStack::new(&mut self.solve_stack),
+            ),
+            FactorKind::Lu => self
+                .lu
+                .as_ref()
+                .unwrap()
+                .solve_in_place_with_conj(Conj::No, mat),
+        }
+        if rhs.iter().all(|v| v.is_finite()) {
+            Ok(())
+        } else {
+            Err(LinearError::NonFinite)
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn tridiag(diag: f64) -> (SparsePattern, Vec<f64>) {
+        // 1D Laplacian-like: stencils (i, i+1).
+        let n = 5;
+        let st: Vec<Vec<Option<usize>>> = (0..n - 1).map(|i| vec![Some(i), Some(i + 1)]).collect();
+        let p = SparsePattern::new(n, &st);
+        let mut v = vec![0.0; p.nnz()];
+        for i in 0..n {
+            v[p.position(i, i).unwrap()] = diag;
+            if i + 1 < n {
+                v[p.position(i + 1, i).unwrap()] = -1.0;
+            }
+        }
+        (p, v)
+    }
+
+    fn check(diag: f64, expect: FactorKind) {
+        let (p, v) = tridiag(diag);
+        let mut s = SparseSolver::new(&p).unwrap();
+        let kind = s.factorize(&v).unwrap();
+        assert_eq!(kind, expect);
+        let x0: Vec<f64> = (0..5).map(|i| 1.0 + i as f64).collect();
+        let m = crate::assembly::SparseMatrix { values: v };
+        let mut b = vec![0.0; 5];
+        m.mul_vec(&p, &x0, &mut b);
+        s.solve_in_place(&mut b).unwrap();
+        for i in 0..5 {
+            assert!((b[i] - x0[i]).abs() < 1e-10, "{b:?}");
+        }
+    }
+
+    #[test]
+    fn cholesky_spd() {
+        check(2.5, FactorKind::Cholesky);
+    }
+
+    #[test]
+    fn ldlt_indefinite() {
+        // diag 0.5: eigenvalues 0.5 − 2cos(kπ/6) include negatives, pivots nonzero.
+        check(0.5, FactorKind::Ldlt);
+    }
+}

@@ -1,0 +1,17 @@
+//! Linear and nonlinear static solvers.
+//!
+//! * [`linear`]: faer sparse Cholesky (symbolic once, numeric per iteration)
+//!   with LDLᵀ and LU fallbacks, always sequential (`Par::Seq`).
+//! * [`newton`]: Newton–Raphson with backtracking line search and typed errors.
+//! * [`path`]: adaptive load stepping `λ ∈ [0, 1]`.
+//! * [`timing`]: per-iteration timing counters.
+
+pub mod linear;
+pub mod newton;
+pub mod path;
+pub mod timing;
+
+pub use linear::{FactorKind, LinearError, SparseSolver};
+pub use newton::{newton_solve, NewtonOptions, NewtonReport, NonlinearSystem, SolveError};
+pub use path::{solve_path, PathError, PathOptions, PathReport, StepRecord};
+pub use timing::{IterationTiming, Timings};

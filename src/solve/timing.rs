@@ -1,0 +1,52 @@
+//! Plain timing counters (std::time::Instant), one record per Newton iteration.
+
+use std::time::Duration;
+
+/// Wall time of the phases of one Newton iteration.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct IterationTiming {
+    /// Residual + tangent assembly.
+    pub assembly: Duration,
+    /// Numeric factorization (including failed attempts and fallbacks).
+    pub factorization: Duration,
+    /// Triangular solves.
+    pub solve: Duration,
+    /// Residual-only evaluations of the line search.
+    pub line_search: Duration,
+}
+
+/// Accumulated per-iteration records.
+#[derive(Clone, Debug, Default)]
+pub struct Timings {
+    /// One entry per Newton iteration, in order.
+    pub iterations: Vec<IterationTiming>,
+}
+
+impl Timings {
+    /// Appends the records of `other`.
+    pub fn extend(&mut self, other: &Timings) {
+        self.iterations.extend_from_slice(&other.iterations);
+    }
+
+    /// Median of a phase over all iterations, in seconds.
+    pub fn median(&self, phase: impl Fn(&IterationTiming) -> Duration) -> f64 {
+        let mut v: Vec<f64> = self
+            .iterations
+            .iter()
+            .map(|t| phase(t).as_secs_f64())
+            .collect();
+        if v.is_empty() {
+            return 0.0;
+        }
+        v.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        v[v.len() / 2]
+    }
+
+    /// Total of all phases, in seconds.
+    pub fn total(&self) -> f64 {
+        self.iterations
+            .iter()
+            .map(|t| (t.assembly + t.factorization + t.solve + t.line_search).as_secs_f64())
+            .sum()
+    }
+}
