@@ -11,6 +11,7 @@
 pub mod assembly;
 pub mod crease;
 pub mod element;
+pub mod flexible;
 pub mod fmi;
 pub mod mesh;
 pub mod problem;

@@ -53,9 +53,12 @@
 use nalgebra::{DMatrix, Vector3};
 
 use crate::assembly::{SparseMatrix, SparsePattern, StencilId};
+use crate::crease::spring::{fold_angle_value, spring_force_tangent};
+use crate::crease::CreaseLaw;
 use crate::element::{flat_reference, Mat36, PlateMaterial, Quadrature, ThinPlate, Vec36};
 use crate::mesh::{slot, DofMap, DofMapBuilder, Facet, Mesh};
 use crate::solve::newton::{NonlinearSystem, ResidualNorms};
+use nalgebra::{SMatrix, SVector};
 
 /// Support condition of a facet edge.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
@@ -121,6 +124,28 @@ pub enum Load {
     },
 }
 
+/// A crease spring at one node couple (§2.2, Eq. 2–4): the fold angle θ from the two facets'
+/// nodal gradients (signed formulation of [`crate::crease::spring`]), the moment
+/// `M = L·M(θ/2)` of the crease law times the tributary length `L` of the couple.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CreaseCouple {
+    /// Which crease of the scene this couple belongs to (for the outputs).
+    pub crease: usize,
+    /// Facet and facet-local node of the first facet.
+    pub node_i: (usize, usize),
+    /// Facet and facet-local node of the second facet.
+    pub node_j: (usize, usize),
+    /// Swap the gradients (r_y, r_x) of facet i so that its normal points to the sheet's common
+    /// side (facets whose A × B points the other way).
+    pub flip_i: bool,
+    /// Same for facet j.
+    pub flip_j: bool,
+    /// Which of the four (possibly swapped) gradients `[p1, p2, q1, q2]` runs along the crease.
+    pub tangent: usize,
+    /// Tributary crease length of the couple (m), trapezoid rule along the crease.
+    pub length: f64,
+}
+
 /// Plain-data plate problem.
 #[derive(Clone, Debug)]
 pub struct PlateProblem {
@@ -140,6 +165,10 @@ pub struct PlateProblem {
     pub remove_inplane_rigid: bool,
     /// Loads.
     pub loads: Vec<Load>,
+    /// Crease springs at node couples (their shared coordinates go in `shares`).
+    pub creases: Vec<CreaseCouple>,
+    /// Moment–angle law of every crease (required when `creases` is not empty).
+    pub crease_law: Option<CreaseLaw>,
 }
 
 impl PlateProblem {
@@ -154,6 +183,8 @@ impl PlateProblem {
             shares: Vec::new(),
             remove_inplane_rigid: false,
             loads: Vec::new(),
+            creases: Vec::new(),
+            crease_law: None,
         }
     }
 }
@@ -197,6 +228,19 @@ pub struct StaticModel {
     fe: Vec36,
     ke: Mat36,
     diag_max: f64,
+    /// Crease springs with their 12 slots, orientation and the law.
+    springs: Vec<Spring>,
+    law: Option<CreaseLaw>,
+}
+
+/// A crease couple prepared for evaluation.
+#[derive(Clone, Debug)]
+struct Spring {
+    couple: CreaseCouple,
+    /// Slots of `[p1, p2, q1, q2]` (the gradients of both nodes, swapped where flipped).
+    slots: [usize; 12],
+    /// Sign s of θ = π − s·γ, fixed so that the reference fold angle lies in (0, π).
+    orientation: f64,
 }
 
 impl StaticModel {
@@ -276,7 +320,43 @@ impl StaticModel {
             element_dofs.push(dofs.element_dofs(&s));
             element_slots.push(s);
         }
-        let pattern = SparsePattern::new(dofs.num_free, &element_dofs);
+        let reference = mesh.reference_coordinates();
+        let mut springs = Vec::with_capacity(p.creases.len());
+        for c in &p.creases {
+            let grad = |(f, n): (usize, usize), flip: bool| {
+                let g = mesh.global_node(f, n);
+                let (a, b) = if flip { (6, 3) } else { (3, 6) };
+                [a, a + 1, a + 2, b, b + 1, b + 2].map(|k| slot(g, k))
+            };
+            let (si, sj) = (grad(c.node_i, c.flip_i), grad(c.node_j, c.flip_j));
+            let mut slots = [0usize; 12];
+            slots[..6].copy_from_slice(&si);
+            slots[6..].copy_from_slice(&sj);
+            let x0 = SVector::<f64, 12>::from_fn(|k, _| reference[slots[k]]);
+            // θ(s = +1) = π − γ: the reference γ fixes the branch (folded references only).
+            let gamma = std::f64::consts::PI - fold_angle_value(&x0, c.tangent, 1.0);
+            assert!(
+                gamma.abs() > 1e-9,
+                "crease couple {:?}-{:?} is flat in the reference: the fold direction is undefined",
+                c.node_i,
+                c.node_j
+            );
+            springs.push(Spring {
+                couple: c.clone(),
+                slots,
+                orientation: gamma.signum(),
+            });
+        }
+        assert!(
+            springs.is_empty() || p.crease_law.is_some(),
+            "creases need a crease law"
+        );
+        let mut stencils: Vec<Vec<Option<usize>>> =
+            element_dofs.iter().map(|d| d.to_vec()).collect();
+        for s in &springs {
+            stencils.push(s.slots.iter().map(|&k| dofs.slot_dof[k]).collect());
+        }
+        let pattern = SparsePattern::new(dofs.num_free, &stencils);
 
         // External load at λ = 1 on slots.
         let mut load_full = vec![0.0; mesh.num_slots()];
@@ -330,12 +410,17 @@ impl StaticModel {
                     // Tributary (trapezoidal) lumping on the cross-edge gradient of
                     // the edge nodes; see the module docs for why not ∫ S ds.
                     let nodes = mesh.edge_nodes(*facet, *edge);
-                    let len = if edge % 2 == 0 {
+                    let uniform = if edge % 2 == 0 {
                         fm.facet.a.norm() / fm.facet.nx as f64
                     } else {
                         fm.facet.b.norm() / fm.facet.ny as f64
                     };
                     for w in nodes.windows(2) {
+                        let len = if fm.facet.grading == 1.0 {
+                            uniform
+                        } else {
+                            (mesh.reference_position(w[1]) - mesh.reference_position(w[0])).norm()
+                        };
                         for &n in w {
                             for c in 0..3 {
                                 load_full[slot(n, 3 * kc + c)] += 0.5 * len * qv[c];
@@ -372,6 +457,8 @@ impl StaticModel {
             fe: Vec36::zeros(),
             ke: Mat36::zeros(),
             diag_max: 0.0,
+            springs,
+            law: p.crease_law.clone(),
         }
     }
 
@@ -434,6 +521,34 @@ impl StaticModel {
             .sum()
     }
 
+    /// Fold angle θ (rad) and tributary length of every crease couple at unknowns `x`.
+    pub fn crease_angles(&self, x: &[f64]) -> Vec<(usize, f64, f64)> {
+        let q = self.coordinates(x);
+        self.springs
+            .iter()
+            .map(|s| {
+                let xs = SVector::<f64, 12>::from_fn(|k, _| q[s.slots[k]]);
+                (
+                    s.couple.crease,
+                    fold_angle_value(&xs, s.couple.tangent, s.orientation),
+                    s.couple.length,
+                )
+            })
+            .collect()
+    }
+
+    /// Crease energy Σ L ∫_{θ0}^{θ} M dθ over the couples (J).
+    pub fn crease_energy(&self, x: &[f64]) -> f64 {
+        match &self.law {
+            None => 0.0,
+            Some(law) => self
+                .crease_angles(x)
+                .iter()
+                .map(|(_, th, l)| l * law.energy_theta(*th))
+                .sum(),
+        }
+    }
+
     /// Slot-level elastic force `Q_s(q)` of the full coordinate vector (allocating; tests/outputs).
     pub fn full_elastic_force(&self, q: &[f64]) -> Vec<f64> {
         let mut f = vec![0.0; q.len()];
@@ -491,6 +606,36 @@ impl StaticModel {
                 self.elements[ei].elastic_force_into(&e, &mut self.fe);
             }
             for (&slot, f) in s.iter().zip(self.fe.iter()) {
+                self.f_full[slot] += f;
+            }
+        }
+        let n_el = self.elements.len();
+        let mut qc = SVector::<f64, 12>::zeros();
+        let mut kc = SMatrix::<f64, 12, 12>::zeros();
+        for (si, s) in self.springs.iter().enumerate() {
+            let law = self.law.as_ref().expect("checked in new");
+            let x = SVector::<f64, 12>::from_fn(|k, _| self.q[s.slots[k]]);
+            let theta =
+                crate::crease::spring::fold_angle_value(&x, s.couple.tangent, s.orientation);
+            let (m, dm) = law.moment_theta(theta);
+            let l = s.couple.length;
+            spring_force_tangent(
+                &x,
+                s.couple.tangent,
+                s.orientation,
+                l * m,
+                l * dm,
+                &mut qc,
+                &mut kc,
+            );
+            if with_tangent {
+                self.pattern.scatter_add(
+                    StencilId(n_el + si),
+                    kc.as_slice(),
+                    &mut self.tangent.values,
+                );
+            }
+            for (&slot, f) in s.slots.iter().zip(qc.iter()) {
                 self.f_full[slot] += f;
             }
         }

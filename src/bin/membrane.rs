@@ -52,6 +52,12 @@ enum Cmd {
         /// Final input (default: the actuator's full_load).
         #[arg(long)]
         load: Option<f64>,
+        /// Mesh: elements per facet edge (Miura-ori), or "NXxNY" (Z-fold).
+        #[arg(long)]
+        mesh: Option<String>,
+        /// Young's modulus override (Pa), e.g. for stiff-facet checks.
+        #[arg(long)]
+        young: Option<f64>,
     },
     /// Run the verification benchmarks (plates and shells); non-zero exit status when a case fails.
     Verify {
@@ -149,8 +155,27 @@ fn run(cli: Cli) -> Result<(), String> {
             time,
             step,
             load,
+            mesh,
+            young,
         } => {
             let mut sc = load_scene(&scene)?;
+            if let Some(m) = mesh {
+                let parts: Vec<u32> = m
+                    .split('x')
+                    .map(|p| p.parse().map_err(|_| format!("bad mesh {m:?}")))
+                    .collect::<Result<_, _>>()?;
+                match parts.as_slice() {
+                    [n] => sc.mesh.n = *n,
+                    [nx, ny] => {
+                        sc.mesh.nx = *nx;
+                        sc.mesh.ny = *ny
+                    }
+                    _ => return Err(format!("bad mesh {m:?}")),
+                }
+            }
+            if let Some(e) = young {
+                sc.material.young = e;
+            }
             if let Some(f) = fidelity {
                 sc.simulation.fidelity = if f == "rigid" {
                     Fidelity::Rigid

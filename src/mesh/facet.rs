@@ -27,6 +27,35 @@ pub struct Facet {
     pub nx: usize,
     /// Elements along B.
     pub ny: usize,
+    /// Node spacing along A and B: `1.0` = uniform; `p > 1` = symmetric power
+    /// grading towards both ends of each edge (see [`grading_fractions`]),
+    /// which refines all four corners (e.g. the singular obtuse corners of a
+    /// simply supported skew plate). Every element stays a parallelogram
+    /// with the facet's angle, only its edge lengths vary.
+    pub grading: f64,
+}
+
+/// Node fractions `0 = s_0 < … < s_n = 1` of an edge with `n` elements and
+/// grading `p`: `s(t) = (2t)^p / 2` for `t = i/n ≤ ½`, mirrored for `t > ½`
+/// (`p = 1`: the uniform `i/n`, bit for bit).
+///
+/// # Panics
+/// If `p < 1` (the spacing would coarsen towards the ends; not needed) or `n = 0`.
+pub fn grading_fractions(n: usize, p: f64) -> Vec<f64> {
+    assert!(n > 0, "need at least one element");
+    assert!(p >= 1.0, "grading exponent must be >= 1, got {p}");
+    (0..=n)
+        .map(|i| {
+            let t = i as f64 / n as f64;
+            if p == 1.0 {
+                t
+            } else if 2 * i <= n {
+                0.5 * (2.0 * t).powf(p)
+            } else {
+                1.0 - 0.5 * (2.0 * (1.0 - t)).powf(p)
+            }
+        })
+        .collect()
 }
 
 /// Nodes and elements of one facet with their flat reference coordinates.
@@ -64,14 +93,14 @@ impl FacetMesh {
             "facet edges are parallel"
         );
         let (nx, ny) = (facet.nx, facet.ny);
+        let (sx, sy) = (
+            grading_fractions(nx, facet.grading),
+            grading_fractions(ny, facet.grading),
+        );
         let mut positions = Vec::with_capacity((nx + 1) * (ny + 1));
         for j in 0..=ny {
             for i in 0..=nx {
-                positions.push(
-                    facet.origin
-                        + facet.a * (i as f64 / nx as f64)
-                        + facet.b * (j as f64 / ny as f64),
-                );
+                positions.push(facet.origin + facet.a * sx[i] + facet.b * sy[j]);
             }
         }
         let mut elements = Vec::with_capacity(nx * ny);

@@ -117,12 +117,22 @@ impl Mesh {
     /// [`crate::element::flat_reference`].
     pub fn element_geometry(&self, el: &MeshElement) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
         let f = &self.facets[el.facet];
-        let origin = f.positions[f.elements[el.local][0]];
-        (
-            origin,
-            f.facet.a / f.facet.nx as f64,
-            f.facet.b / f.facet.ny as f64,
-        )
+        let nodes = f.elements[el.local];
+        let origin = f.positions[nodes[0]];
+        if f.facet.grading == 1.0 {
+            (
+                origin,
+                f.facet.a / f.facet.nx as f64,
+                f.facet.b / f.facet.ny as f64,
+            )
+        } else {
+            // Graded facet: edge vectors of this element from its node positions.
+            (
+                origin,
+                f.positions[nodes[1]] - origin,
+                f.positions[nodes[3]] - origin,
+            )
+        }
     }
 
     /// Gathers an element vector from the full slot vector.

@@ -83,7 +83,15 @@ pub fn mechanism_of(scene: &Scene) -> Result<Box<dyn Mechanism>, SceneError> {
             facet_width,
             ..
         } => {
-            check_supports(scene, &[("crease", "x"), ("edge1", "z"), ("edge2", "z")])?;
+            check_supports(
+                scene,
+                &[
+                    ("crease", "x"),
+                    ("crease_end", "y"),
+                    ("edge1_ends", "z"),
+                    ("edge2_ends", "z"),
+                ],
+            )?;
             Ok(Box::new(ZFold {
                 a: *facet_length,
                 b: *facet_width,

@@ -59,7 +59,8 @@ pub enum Geometry {
     },
     /// Single-crease Z-fold (§4.1): two rectangular facets joined along one edge, symmetric about
     /// the plane through the crease; the loaded free edges lie in Σ0.
-    /// Named points: crease, edge1, edge2 (the crease line and the two free edges).
+    /// Named places: crease (the crease line), crease_end (its end at y = 0), edge1, edge2 (the
+    /// free edges), edge1_ends, edge2_ends (their end points).
     Zfold {
         /// Facet length in the deployment direction (m).
         facet_length: f64,
@@ -74,7 +75,14 @@ impl Geometry {
     pub fn point_names(&self) -> &'static [&'static str] {
         match self {
             Geometry::MiuraUnit { .. } => &["o", "A", "B", "C", "D", "E", "F", "G", "H"],
-            Geometry::Zfold { .. } => &["crease", "edge1", "edge2"],
+            Geometry::Zfold { .. } => &[
+                "crease",
+                "crease_end",
+                "edge1",
+                "edge2",
+                "edge1_ends",
+                "edge2_ends",
+            ],
         }
     }
     pub fn n_creases(&self) -> usize {
@@ -395,7 +403,7 @@ impl Scene {
             }
         }
         let m = &self.material;
-        check_range("material.E", m.young, 0.0, 1e13, false, true)?;
+        check_range("material.E", m.young, 0.0, 1e15, false, true)?;
         check_range("material.nu", m.nu, 0.0, 0.5, true, false)?;
         check_range("material.h", m.h, 0.0, 1.0, false, true)?;
         check_range("material.density", m.density, 0.0, 1e5, false, true)?;

@@ -5,7 +5,7 @@
 
 use crate::crease::{CreaseLaw, LawError};
 use crate::rigid;
-use crate::scene::{Fidelity, Mode, Scene, SceneError};
+use crate::scene::{Fidelity, Scene, SceneError};
 use std::fmt;
 use std::path::Path;
 
@@ -172,13 +172,7 @@ pub fn build(scene: &Scene, scene_dir: &Path) -> Result<Box<dyn Model>, BuildErr
     let law = CreaseLaw::from_csv_file(&scene.crease_law_path(scene_dir))?;
     match scene.simulation.fidelity {
         Fidelity::Rigid => Ok(Box::new(rigid::RigidModel::new(scene, law)?)),
-        Fidelity::Flexible => Err(BuildError::NotImplemented(format!(
-            "fidelity = flexible (mode = {}) is not available yet; use fidelity = rigid",
-            match scene.simulation.mode {
-                Mode::Quasistatic => "quasistatic",
-                Mode::Dynamic => "dynamic",
-            }
-        ))),
+        Fidelity::Flexible => Ok(Box::new(crate::flexible::FlexibleModel::new(scene, law)?)),
     }
 }
 

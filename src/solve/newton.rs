@@ -188,8 +188,12 @@ pub fn newton_solve<S: NonlinearSystem>(
         }
         report.energy = energy;
         // Below the rounding floor the energy norm is noise too, so it cannot be required.
-        if norms.residual <= opts.tol_residual * scale + norms.floor
-            && (energy <= opts.tol_energy * e0 || norms.residual <= norms.floor)
+        // The floor only counts after a correction: a start whose residual merely hides under
+        // the floor (tiny loads on stiff small elements) must still take a Newton step, never be
+        // returned unchanged as converged.
+        let floor = if it > 0 { norms.floor } else { 0.0 };
+        if norms.residual <= opts.tol_residual * scale + floor
+            && (energy <= opts.tol_energy * e0 || (it > 0 && norms.residual <= norms.floor))
         {
             report.timings.iterations.push(tm);
             return Ok(report);

@@ -45,6 +45,7 @@ pub fn square_problem(n: usize, support: EdgeSupport, q: f64) -> PlateProblem {
         b: Vector3::new(0.0, 1.0, 0.0),
         nx: n,
         ny: n,
+        grading: 1.0,
     };
     let mut p = PlateProblem::single(facet, material());
     p.supports = vec![[support; 4]];

@@ -19,6 +19,7 @@ use super::CaseResult;
 use crate::element::PlateMaterial;
 use crate::mesh::{slot, Facet};
 use crate::problem::{EdgeSupport, Load, NodeCoord, PlateProblem, StaticModel};
+use crate::solve::newton::NonlinearSystem;
 use crate::solve::{newton_solve, NewtonOptions, SparseSolver};
 
 fn skew_facet(n: usize) -> Facet {
@@ -33,6 +34,7 @@ fn skew_facet_angle(n: usize, deg: f64) -> Facet {
         b: Vector3::new(1.5 * ang.cos(), 1.5 * ang.sin(), 0.0),
         nx: n,
         ny: n,
+        grading: 1.0,
     }
 }
 
@@ -191,15 +193,31 @@ pub fn constant_curvature_angle(deg: f64) -> f64 {
     err
 }
 
+/// Grading exponent of the Morley benchmark's graded meshes.
+pub const MORLEY_GRADING: f64 = 4.0;
+
 /// Morley centre deflection ratio `w D/(q L⁴)` on an `n × n` mesh (n even).
 pub fn morley(n: usize) -> f64 {
-    let ang = 30f64.to_radians();
+    morley_angle(n, 30.0)
+}
+
+/// Centre deflection `w D/(q L⁴)` of the simply supported rhombus of side 1
+/// with angle `deg` between the edges (same code path as [`morley`]).
+pub fn morley_angle(n: usize, deg: f64) -> f64 {
+    morley_graded(n, deg, 1.0)
+}
+
+/// [`morley_angle`] on a mesh graded towards the corners with exponent `grading`
+/// (see [`crate::mesh::facet::grading_fractions`]; the centre stays a node).
+pub fn morley_graded(n: usize, deg: f64, grading: f64) -> f64 {
+    let ang = deg.to_radians();
     let facet = Facet {
         origin: Vector3::zeros(),
         a: Vector3::new(1.0, 0.0, 0.0),
         b: Vector3::new(ang.cos(), ang.sin(), 0.0),
         nx: n,
         ny: n,
+        grading,
     };
     let mat = material();
     let d = mat.flexural_rigidity();
@@ -214,14 +232,32 @@ pub fn morley(n: usize) -> f64 {
     let mut model = StaticModel::new(&p);
     let mut solver = SparseSolver::new(&model.pattern).unwrap();
     let mut x = model.initial_state();
-    newton_solve(
-        &mut model,
-        &mut solver,
-        &mut x,
-        1.0,
-        &NewtonOptions::default(),
-    )
-    .expect("converges");
+    if grading == 1.0 {
+        newton_solve(
+            &mut model,
+            &mut solver,
+            &mut x,
+            1.0,
+            &NewtonOptions::default(),
+        )
+        .expect("converges");
+    } else {
+        // On graded meshes the Newton rounding floor ε√n·max K_ii·max|q| is
+        // dominated by the tiny corner elements (≈ 60 vs a load norm ≈ 8e-8 at
+        // 32×32, p = 4) and accepts the undeformed state. The problem is
+        // linear at this load (w ≈ 1e-6 h), so take two tangent steps instead.
+        let mut r = vec![0.0; model.num_unknowns()];
+        for _ in 0..2 {
+            model.residual_and_tangent(&x, 1.0, &mut r);
+            solver
+                .factorize(model.tangent_values())
+                .expect("factorizes");
+            solver.solve_in_place(&mut r).expect("solves");
+            for (xi, ri) in x.iter_mut().zip(&r) {
+                *xi -= ri;
+            }
+        }
+    }
     let c = model
         .mesh
         .global_node(0, model.mesh.facets[0].node(n / 2, n / 2));
@@ -274,38 +310,46 @@ pub fn cases(morley_meshes: &[usize]) -> Vec<CaseResult> {
         "3x3 skew60",
         t.elapsed().as_secs_f64(),
     ));
-    let mut prev: Option<(usize, f64)> = None;
-    for &n in morley_meshes {
-        let t = Instant::now();
-        let a = morley(n);
-        let sec = t.elapsed().as_secs_f64();
-        let tol = if n == *morley_meshes.last().unwrap() {
-            0.02
-        } else {
-            f64::INFINITY
-        };
-        let mesh = format!("{n}x{n} rhombus30");
-        rows.push(CaseResult::relative(
-            "morley skew30 alpha",
-            4.08e-4,
-            a,
-            tol,
-            &mesh,
-            sec,
-        ));
-        if let Some((_, pa)) = prev {
-            let ratio = (pa - 4.08e-4) / (a - 4.08e-4);
-            rows.push(CaseResult::with_error(
-                "morley err ratio (info)",
-                0.0,
-                ratio,
-                0.0,
-                f64::INFINITY,
-                &mesh,
-                0.0,
-            ));
+    // Uniform meshes: informational. The obtuse (150°) corners carry the
+    // singularity w ~ r^(π/β) = r^1.2, so the centre deflection converges only
+    // like h^(2(π/β−1)) = h^0.4 (observed ratio ≈ 1.4 per halving) for any
+    // element on uniform meshes; this element reaches −5.6 % at 256×256.
+    // Graded meshes (power grading p = 4 towards the corners) restore fast
+    // convergence; the pass criterion is on those.
+    for (grading, name, tol_last) in [
+        (1.0, "morley skew30 uniform (info)", f64::INFINITY),
+        (MORLEY_GRADING, "morley skew30 graded p=4", 0.02),
+    ] {
+        let mut prev: Option<(usize, f64)> = None;
+        for &n in morley_meshes {
+            let t = Instant::now();
+            let a = morley_graded(n, 30.0, grading);
+            let sec = t.elapsed().as_secs_f64();
+            let tol = if n == *morley_meshes.last().unwrap() {
+                tol_last
+            } else {
+                f64::INFINITY
+            };
+            let mesh = if grading == 1.0 {
+                format!("{n}x{n} rhombus30")
+            } else {
+                format!("{n}x{n} graded")
+            };
+            rows.push(CaseResult::relative(name, 4.08e-4, a, tol, &mesh, sec));
+            if let Some((_, pa)) = prev {
+                let ratio = (pa - 4.08e-4) / (a - 4.08e-4);
+                rows.push(CaseResult::with_error(
+                    "morley err ratio (info)",
+                    0.0,
+                    ratio,
+                    0.0,
+                    f64::INFINITY,
+                    &mesh,
+                    0.0,
+                ));
+            }
+            prev = Some((n, a));
         }
-        prev = Some((n, a));
     }
     // Rotated strip.
     let t = Instant::now();

@@ -56,6 +56,7 @@ pub fn problem(angle: f64, nx: usize, ny: usize) -> PlateProblem {
         b: rot * Vector3::new(0.0, 1.0, 0.0),
         nx,
         ny,
+        grading: 1.0,
     };
     let mat = PlateMaterial {
         young: 1.2e6,

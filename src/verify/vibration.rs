@@ -32,6 +32,7 @@ pub fn frequency_parameters(n: usize, k: usize) -> Vec<f64> {
         b: Vector3::new(0.0, 1.0, 0.0),
         nx: n,
         ny: n,
+        grading: 1.0,
     };
     let mat = PlateMaterial {
         young: 1.0e6,
