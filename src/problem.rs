@@ -537,6 +537,16 @@ impl StaticModel {
             .collect()
     }
 
+    /// The crease couples, in the order of [`Self::crease_angles`].
+    pub fn couples(&self) -> impl Iterator<Item = &CreaseCouple> {
+        self.springs.iter().map(|s| &s.couple)
+    }
+
+    /// The crease law, if the problem has creases.
+    pub fn crease_law(&self) -> Option<&CreaseLaw> {
+        self.law.as_ref()
+    }
+
     /// Crease energy Σ L ∫_{θ0}^{θ} M dθ over the couples (J).
     pub fn crease_energy(&self, x: &[f64]) -> f64 {
         match &self.law {

@@ -124,6 +124,54 @@ fn run(cli: Cli) -> Result<(), String> {
                 &[]
             }));
             rows.extend(verify::vibration::cases(16));
+            rows.extend(verify::crease::cases());
+            rows.extend(verify::zfold::cases());
+            if full && !json {
+                let meshes = [
+                    (8, 10),
+                    (10, 10),
+                    (12, 10),
+                    (16, 10),
+                    (20, 10),
+                    (10, 12),
+                    (10, 20),
+                ];
+                println!(
+                    "Z-fold mesh study at q = 1460 N/m (20 load steps); rigid phi = {:.3} deg",
+                    verify::zfold::rigid_phi(1460.0).to_degrees()
+                );
+                println!(
+                    "{:>6} {:>10} {:>10} {:>10} {:>10} {:>12} {:>8} {:>8}",
+                    "mesh", "phi[deg]", "min", "max", "d_e[mm]", "balance err", "iters", "time[s]"
+                );
+                let study = verify::zfold::mesh_study(&meshes, 20);
+                for r in &study {
+                    let s = &r.last;
+                    println!(
+                        "{:>6} {:>10.4} {:>10.4} {:>10.4} {:>10.5} {:>12.2e} {:>8} {:>8.2}",
+                        format!("{}x{}", r.mesh.0, r.mesh.1),
+                        s.phi_mean.to_degrees(),
+                        s.phi_min.to_degrees(),
+                        s.phi_max.to_degrees(),
+                        s.d_e * 1e3,
+                        r.worst_balance,
+                        r.iterations,
+                        r.seconds
+                    );
+                }
+                let phi = |m: (u32, u32)| {
+                    study
+                        .iter()
+                        .find(|r| r.mesh == m)
+                        .map(|r| r.last.phi_mean)
+                        .unwrap()
+                };
+                let d = (phi((16, 10)) - phi((20, 10))).abs() / phi((20, 10));
+                println!(
+                    "relative difference of phi, 16x10 vs 20x10: {:.2}% (paper: 0.6%)",
+                    100.0 * d
+                );
+            }
             if json {
                 for r in &rows {
                     println!(
@@ -207,10 +255,11 @@ fn run(cli: Cli) -> Result<(), String> {
                 let th: Vec<String> = o
                     .theta
                     .iter()
-                    .map(|x| format!("{:.6}", x.to_degrees()))
+                    .map(|x| format!("{:e}", x.to_degrees()))
                     .collect();
+                // Full precision: tests compare these rows with the FMU.
                 println!(
-                    "{t:.4},{f:.6},{:.9},{:.6e},{},{:.6e},{:.6e},{:.6e},{:.6e}",
+                    "{t:.4},{f:e},{:e},{:e},{},{:e},{:e},{:e},{:e}",
                     o.rho,
                     o.d_e,
                     th.join(","),

@@ -88,8 +88,8 @@ pub fn mechanism_of(scene: &Scene) -> Result<Box<dyn Mechanism>, SceneError> {
                 &[
                     ("crease", "x"),
                     ("crease_end", "y"),
-                    ("edge1_ends", "z"),
-                    ("edge2_ends", "z"),
+                    ("edge1", "z"),
+                    ("edge2", "z"),
                 ],
             )?;
             Ok(Box::new(ZFold {

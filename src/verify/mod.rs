@@ -7,10 +7,12 @@
 //! * [`bench`]: timing table.
 
 pub mod bench;
+pub mod crease;
 pub mod kirchhoff;
 pub mod skew;
 pub mod strip;
 pub mod vibration;
+pub mod zfold;
 
 /// One printed row of a benchmark.
 #[derive(Clone, Debug)]

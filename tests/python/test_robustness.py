@@ -9,7 +9,7 @@ import shutil
 import pytest
 from fmpy.fmi1 import FMICallException
 
-from conftest import FLEXIBLE, RIGID
+from conftest import DYNAMIC, FLEXIBLE, RIGID
 
 FMI2_ERROR = 3
 
@@ -162,12 +162,14 @@ def test_parameter_after_initialization_is_an_error(miura, make_slave, reference
     _check_reset_and_reuse(s, reference_theta1)
 
 
-def test_flexible_fidelity_refused_at_exit_initialization(miura, zfold, make_slave, reference_theta1):
+def test_flexible_dynamic_refused_at_exit_initialization(miura, zfold, make_slave, reference_theta1):
+    """Flexible dynamics does not exist yet: the combination is refused, never run as something else."""
     for ex in (miura, zfold):
         s = make_slave(ex, f"flex-{ex.md.modelName}").instantiate()
         s.fmu.setupExperiment(startTime=0.0)
         s.fmu.enterInitializationMode()
         s.set("fidelity", FLEXIBLE)
+        s.set("mode", DYNAMIC)
         _raises_error(s.fmu.exitInitializationMode)
         assert s.errors(), s.log
         # stepping an instance in the error state is refused as well
@@ -177,6 +179,7 @@ def test_flexible_fidelity_refused_at_exit_initialization(miura, zfold, make_sla
     m.fmu.setupExperiment(startTime=0.0)
     m.fmu.enterInitializationMode()
     m.set("fidelity", FLEXIBLE)
+    m.set("mode", DYNAMIC)
     _raises_error(m.fmu.exitInitializationMode)
     _check_reset_and_reuse(m, reference_theta1)
 
