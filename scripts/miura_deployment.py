@@ -3,11 +3,14 @@
 
 Drives target/fmu/MiuraOri.fmu with a 10 s linear ramp of the dragging force F1 from 0 to 12.69 N
 (input given to fmpy.simulate_fmu as a numpy structured array), in quasi-static mode, at the best
-fidelity the FMU offers: flexible (ANCF plates) first, rigid panels when the FMU refuses it.
+fidelity the FMU offers: flexible (ANCF plates) first; where the FMU refuses it or the flexible
+quasi-static path stops (fmi2Discard at a limit point), the rigid-panel model runs the full ramp and
+the flexible path is kept up to where it stopped (miura_deployment_flexible.csv, dashed in the plot).
 
 Writes <out>/miura_deployment.csv and <out>/miura_deployment.png and prints a one-line summary.
 
 Usage: python scripts/miura_deployment.py [--fmu target/fmu/MiuraOri.fmu] [--out results]
+                                          [--fidelity best|flexible|rigid] [--mesh N]
 """
 
 from __future__ import annotations
@@ -47,6 +50,45 @@ def load_at(t):
     return FULL_LOAD * np.clip(np.asarray(t) / RAMP_TIME, 0.0, 1.0)
 
 
+def simulate_flexible(unzipdir: str, mesh: int, logger):
+    """The flexible quasi-static ramp stepped by hand, so that the path up to an fmi2Discard is
+    kept. Returns (structured array of the completed samples, completed: bool, message)."""
+    import fmpy
+    from fmpy.fmi1 import FMICallException
+    from fmpy.fmi2 import FMU2Slave
+
+    md = fmpy.read_model_description(unzipdir)
+    vr = {v.name: v.valueReference for v in md.modelVariables}
+    fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="flexible")
+    fmu.instantiate(loggingOn=False)
+    rows, done, why = [], False, ""
+    try:
+        fmu.setupExperiment(startTime=0.0)
+        fmu.enterInitializationMode()
+        fmu.setInteger([vr["fidelity"], vr["mode"], vr["mesh"]], [2, QUASISTATIC, mesh])
+        fmu.exitInitializationMode()
+        n = int(round(RAMP_TIME / STEP))
+        rows.append((0.0, *fmu.getReal([vr[o] for o in OUTPUTS])))
+        for k in range(n):
+            fmu.setReal([vr["F1"]], [FULL_LOAD * (k + 1) / n])
+            try:
+                fmu.doStep(currentCommunicationPoint=k * STEP, communicationStepSize=STEP)
+            except FMICallException as e:
+                why = f"stopped at F1 = {FULL_LOAD * (k + 1) / n:.3f} N: {e}"
+                break
+            rows.append(((k + 1) * STEP, *fmu.getReal([vr[o] for o in OUTPUTS])))
+        else:
+            done = True
+        fmu.terminate()
+    except FMICallException as e:
+        why = f"refused: {e}"
+    finally:
+        fmu.freeInstance()
+    dtype = [("time", np.float64)] + [(o, np.float64) for o in OUTPUTS]
+    return np.array(rows, dtype=dtype), done, why
+
+
 def simulate(unzipdir: str, fidelity: int, logger):
     import fmpy
 
@@ -59,8 +101,8 @@ def simulate(unzipdir: str, fidelity: int, logger):
     )
 
 
-def run_best_fidelity(fmu: str):
-    """Returns (result, fidelity name, wall time, note)."""
+def run_best_fidelity(fmu: str, choice: str = "best", mesh: int = 4):
+    """Returns (result, fidelity name, wall time, note, partial flexible result or None)."""
     import fmpy
     from fmpy.fmi1 import FMICallException
 
@@ -73,7 +115,19 @@ def run_best_fidelity(fmu: str):
     try:
         fmpy.extract(fmu, unzipdir=unzipdir)
         notes = []
-        for name, value in FIDELITIES:
+        partial = None
+        if choice in ("best", "flexible"):
+            t0 = time.perf_counter()
+            res, done, why = simulate_flexible(unzipdir, mesh, logger)
+            wall = time.perf_counter() - t0
+            if done:
+                return res, f"flexible (mesh {mesh})", wall, "the best fidelity completed", None
+            why = next((m for s, m in reversed(messages) if s >= 2), why)
+            notes.append(f"flexible (mesh {mesh}) {why} after {wall:.1f} s")
+            partial = res if len(res) > 1 else None
+            if choice == "flexible":
+                raise SystemExit("; ".join(notes))
+        for name, value in FIDELITIES[1:]:
             messages.clear()
             t0 = time.perf_counter()
             try:
@@ -83,8 +137,8 @@ def run_best_fidelity(fmu: str):
                 notes.append(f"fidelity '{name}' refused: {why}")
                 continue
             wall = time.perf_counter() - t0
-            note = "; ".join(notes) if notes else "the best fidelity was accepted"
-            return res, name, wall, note
+            note = "; ".join(notes) if notes else "rigid panels as asked"
+            return res, name, wall, note, partial
         raise SystemExit("the FMU refused every fidelity: " + "; ".join(notes))
     finally:
         shutil.rmtree(unzipdir, ignore_errors=True)
@@ -104,7 +158,7 @@ def write_csv(path: Path, res):
     return f1
 
 
-def plot(path: Path, res, f1, fidelity: str):
+def plot(path: Path, res, f1, fidelity: str, partial=None):
     import matplotlib
 
     matplotlib.use("Agg")
@@ -114,7 +168,11 @@ def plot(path: Path, res, f1, fidelity: str):
     fig, axes = plt.subplots(3, 1, sharex=True, figsize=(7.5, 8.5), constrained_layout=True)
     ax_rho, ax_de, ax_th = axes
 
-    ax_rho.plot(t, res["rho"], color="C0")
+    ax_rho.plot(t, res["rho"], color="C0", label=fidelity)
+    if partial is not None:
+        ax_rho.plot(partial["time"], partial["rho"], color="k", ls="--", lw=1.2,
+                    label="flexible (until the path stopped)")
+        ax_rho.legend(loc="lower right", fontsize=9)
     ax_rho.set_ylabel(r"deployment ratio $\rho$ [-]")
     ax_rho.set_ylim(0.0, 1.02)
 
@@ -155,6 +213,8 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--fmu", default=str(ROOT / "target" / "fmu" / "MiuraOri.fmu"))
     ap.add_argument("--out", default="results")
+    ap.add_argument("--fidelity", choices=["best", "flexible", "rigid"], default="best")
+    ap.add_argument("--mesh", type=int, default=4, help="flexible: elements per facet edge")
     a = ap.parse_args(argv)
 
     fmu = Path(a.fmu)
@@ -164,11 +224,16 @@ def main(argv=None):
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
 
-    res, fidelity, wall, note = run_best_fidelity(str(fmu))
+    res, fidelity, wall, note, partial = run_best_fidelity(str(fmu), a.fidelity, a.mesh)
     print(f"fidelity used: {fidelity} ({note})")
 
     f1 = write_csv(out / "miura_deployment.csv", res)
-    plot(out / "miura_deployment.png", res, f1, fidelity)
+    if partial is not None:
+        write_csv(out / "miura_deployment_flexible.csv", partial)
+        last = partial[-1]
+        print(f"[flexible, partial] reached F1 = {load_at(last['time']):.3f} N: rho = {last['rho']:.4f}, "
+              f"theta1 = {math.degrees(last['theta[1]']):.2f} deg")
+    plot(out / "miura_deployment.png", res, f1, fidelity, partial)
 
     last = res[-1]
     print(f"[{fidelity}] final F1 = {f1[-1]:.3f} N: rho = {last['rho']:.4f}, "

@@ -58,6 +58,10 @@ enum Cmd {
         /// Young's modulus override (Pa), e.g. for stiff-facet checks.
         #[arg(long)]
         young: Option<f64>,
+        /// Static plate scene (facets, edge supports, loads): load stepping λ = 0 → 1, node CSV
+        /// (node, facet, reference and current positions) to stdout, the steps to stderr.
+        #[arg(long = "static")]
+        is_static: bool,
     },
     /// Run the verification benchmarks (plates and shells); non-zero exit status when a case fails.
     Verify {
@@ -205,7 +209,11 @@ fn run(cli: Cli) -> Result<(), String> {
             load,
             mesh,
             young,
+            is_static,
         } => {
+            if is_static {
+                return run_static(&scene);
+            }
             let mut sc = load_scene(&scene)?;
             if let Some(m) = mesh {
                 let parts: Vec<u32> = m
@@ -325,6 +333,42 @@ fn run(cli: Cli) -> Result<(), String> {
             }
         }
     }
+    Ok(())
+}
+
+/// `membrane run SCENE --static`.
+fn run_static(path: &Path) -> Result<(), String> {
+    use membrane::problem::StaticModel;
+    use membrane::scene::plate::PlateScene;
+    use membrane::solve::linear::SparseSolver;
+    use membrane::solve::newton::NewtonOptions;
+    use membrane::solve::path::{solve_path, PathOptions};
+    let sc = PlateScene::from_file(path).map_err(|e| e.to_string())?;
+    let problem = sc.to_problem().map_err(|e| e.to_string())?;
+    let mut model = StaticModel::new(&problem);
+    let mut solver = SparseSolver::new(&model.pattern).map_err(|e| format!("{e:?}"))?;
+    let mut x = model.initial_state();
+    let opts = PathOptions {
+        initial_increment: sc.solver.initial_increment,
+        max_increment: sc.solver.max_increment,
+        newton: NewtonOptions {
+            tol_residual: sc.solver.tolerance,
+            ..NewtonOptions::default()
+        },
+        ..PathOptions::default()
+    };
+    eprintln!("lambda,iterations,residual");
+    let report = solve_path(&mut model, &mut solver, &mut x, &opts, |rec, _| {
+        eprintln!("{:.6},{},{:.3e}", rec.lambda, rec.iterations, rec.residual)
+    })
+    .map_err(|e| format!("the load path could not be followed: {e}"))?;
+    eprintln!(
+        "{} steps, {} cuts, strain energy {:e} J",
+        report.steps.len(),
+        report.cuts,
+        model.strain_energy(&x)
+    );
+    print!("{}", model.positions_csv(&x));
     Ok(())
 }
 

@@ -79,6 +79,8 @@ pub struct Layout {
     /// Σ0: point and unit normal.
     pub plane: (Vector3<f64>, Vector3<f64>),
     pub flat_area: f64,
+    /// Characteristic size of the structure (m): the largest facet edge.
+    pub size: f64,
 }
 
 fn v(a: [f64; 3]) -> Vector3<f64> {
@@ -212,6 +214,7 @@ impl Layout {
             disp_outputs,
             plane: (Vector3::zeros(), Vector3::z()),
             flat_area: m.flat_area(),
+            size: m.l,
         }
     }
 
@@ -322,6 +325,7 @@ impl Layout {
             disp_outputs,
             plane: (Vector3::zeros(), Vector3::z()),
             flat_area: z.flat_area(),
+            size: z.a.max(z.b),
         }
     }
 

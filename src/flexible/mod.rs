@@ -18,9 +18,20 @@ use crate::rigid::mechanism::projected_area;
 use crate::rigid::RigidModel;
 use crate::scene::{Mode, Scene, SceneError};
 use crate::simulation::{BuildError, Model, Outputs, State, StepError};
+use crate::solve::bordered::bordered_solve;
+use crate::solve::linear::LinearError;
 use crate::solve::linear::SparseSolver;
-use crate::solve::newton::{newton_solve, NewtonOptions, NonlinearSystem, ResidualNorms};
-use crate::solve::path::{solve_path, PathOptions};
+use crate::solve::newton::{newton_solve, NewtonOptions, NonlinearSystem};
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+fn fail_linear(e: LinearError, f: f64) -> StepError {
+    StepError::NotConverged {
+        detail: format!("tangent at input {f}: {e:?}"),
+    }
+}
 use layout::{Layout, Place, UnitLoad};
 use nalgebra::Vector3;
 
@@ -46,6 +57,9 @@ pub struct FlexibleModel {
     pub form_finding: FormFinding,
     /// Newton iterations of the last step (all sub-increments).
     pub last_iterations: usize,
+    /// Largest node motion per path increment (m), and the matching increment of U.
+    max_move: f64,
+    max_du: f64,
     state: State,
 }
 
@@ -231,33 +245,6 @@ pub fn plate_problem(
     })
 }
 
-/// Maps the path parameter λ ∈ [0, 1] of a quasi-static step to the input F0 + λ(F1 − F0).
-struct StepSystem<'a> {
-    sys: &'a mut StaticModel,
-    f0: f64,
-    f1: f64,
-}
-
-impl NonlinearSystem for StepSystem<'_> {
-    fn num_unknowns(&self) -> usize {
-        self.sys.num_unknowns()
-    }
-    fn pattern(&self) -> &crate::assembly::SparsePattern {
-        self.sys.pattern()
-    }
-    fn residual(&mut self, x: &[f64], l: f64, r: &mut [f64]) -> ResidualNorms {
-        let f = self.f0 + l * (self.f1 - self.f0);
-        self.sys.residual(x, f, r)
-    }
-    fn residual_and_tangent(&mut self, x: &[f64], l: f64, r: &mut [f64]) -> ResidualNorms {
-        let f = self.f0 + l * (self.f1 - self.f0);
-        self.sys.residual_and_tangent(x, f, r)
-    }
-    fn tangent_values(&self) -> &[f64] {
-        self.sys.tangent_values()
-    }
-}
-
 impl FlexibleModel {
     pub fn new(scene: &Scene, law: CreaseLaw) -> Result<FlexibleModel, BuildError> {
         if scene.simulation.mode == Mode::Dynamic {
@@ -332,9 +319,15 @@ impl FlexibleModel {
                 residual: report.residual,
             },
             last_iterations: 0,
+            max_move: 0.0,
+            max_du: 0.0,
             state,
         };
         m.disp_rest = m.displacements_abs(&m.sys.coordinates(&m.state.q));
+        // Increments of U move the loaded points by about 2% of the structure's size.
+        m.max_move = 0.02 * m.layout.size;
+        let total: f64 = m.unit_load.iter().map(|v| v.abs()).sum();
+        m.max_du = m.max_move * total;
         Ok(m)
     }
 
@@ -388,6 +381,181 @@ impl FlexibleModel {
         best
     }
 
+    /// Follows the equilibrium path from `x` (in equilibrium with input `f0`) to input `f1`.
+    ///
+    /// The path is traced under displacement control of the load pattern's work-conjugate
+    /// displacement U = Qᵀx ([`bordered_solve`]): the structure is a mechanism stiffened only by
+    /// the creases, so under load control a tiny load change is a large motion along the soft
+    /// mode and Newton wanders (and can jump to another branch); under displacement control each
+    /// increment is well posed. Increments of U follow the tangent predictor, are cut on failure
+    /// and grown after easy ones; the target input is bracketed and found by secant iterations on
+    /// U, and a final load-controlled Newton solve lands on the input exactly. If the input turns
+    /// back before the target, the path has a limit point: reported, never jumped over.
+    /// Returns the Newton iterations spent; on failure `x` is unspecified.
+    fn follow(&mut self, x: &mut [f64], f0: f64, f1: f64) -> Result<usize, StepError> {
+        if f1 == f0 {
+            return Ok(0);
+        }
+        let q = self.sys.load.clone();
+        let dir = (f1 - f0).signum();
+        let tol = self.newton.tol_residual;
+        let maxit = self.newton.max_iterations;
+        let mut iterations = 0;
+        let (mut u, mut f) = (dot(&q, x), f0);
+        let mut fmax = f0;
+        let mut du_cap = self.max_du;
+        let mut trial = x.to_vec();
+        let mut a = vec![0.0; q.len()];
+        let fail = |f: f64| StepError::NotConverged {
+            detail: format!(
+                "the equilibrium path from input {f0} to {f1} could not be followed beyond {f}"
+            ),
+        };
+        for _ in 0..100_000 {
+            // Tangent direction a = K⁻¹Q and compliance c = Qᵀa at the current equilibrium.
+            let mut r = vec![0.0; q.len()];
+            self.sys.residual_and_tangent(x, f, &mut r);
+            self.solver
+                .factorize(self.sys.tangent_values())
+                .map_err(|e| fail_linear(e, f))?;
+            a.copy_from_slice(&q);
+            self.solver
+                .solve_in_place(&mut a)
+                .map_err(|e| fail_linear(e, f))?;
+            let c = dot(&q, &a);
+            if c <= 0.0 {
+                // dF/dU = 1/c ≤ 0: the equilibrium path has passed a limit point of the input.
+                return Err(StepError::LimitPoint {
+                    input: f1,
+                    limit_input: fmax,
+                });
+            }
+            let du_lin = (f1 - f) * c;
+            let mut du = du_lin.abs().min(du_cap) * dir;
+            loop {
+                // Predictor along the tangent, corrector under displacement control.
+                let mut ft = f + du / c;
+                for i in 0..x.len() {
+                    trial[i] = x[i] + du / c * a[i];
+                }
+                match bordered_solve(
+                    &mut self.sys,
+                    &mut self.solver,
+                    &mut trial,
+                    &mut ft,
+                    &q,
+                    u + du,
+                    tol,
+                    maxit,
+                ) {
+                    // A corrector that lands where the input moved against the tangent's
+                    // prediction has jumped to another branch: cut the increment instead.
+                    Ok(rep)
+                        if self.max_node_move(x, &trial) <= 2.0 * self.max_move
+                            && (ft - f) * dir > 0.0 =>
+                    {
+                        iterations += rep.iterations;
+                        if (ft - f1) * dir >= 0.0 {
+                            return self.land(x, &trial, (u, f), (u + du, ft), f1, iterations);
+                        }
+                        x.copy_from_slice(&trial);
+                        u += du;
+                        f = ft;
+                        fmax = if dir > 0.0 { fmax.max(f) } else { fmax.min(f) };
+                        if rep.iterations <= 4 {
+                            du_cap = (du_cap * 1.5).min(self.max_du);
+                        }
+                        break;
+                    }
+                    _ => {
+                        du *= 0.5;
+                        du_cap = du.abs();
+                        if du.abs() < 1e-9 * self.max_du {
+                            return Err(fail(f));
+                        }
+                    }
+                }
+            }
+        }
+        Err(fail(f))
+    }
+
+    /// The target input lies between the equilibria (u_a, f_a) at `x` and (u_b, f_b) at `xb`:
+    /// secant iterations on U, then a load-controlled Newton solve at exactly `f1`.
+    fn land(
+        &mut self,
+        x: &mut [f64],
+        xb: &[f64],
+        (mut ua, mut fa): (f64, f64),
+        (mut ub, mut fb): (f64, f64),
+        f1: f64,
+        mut iterations: usize,
+    ) -> Result<usize, StepError> {
+        let q = self.sys.load.clone();
+        let tol = self.newton.tol_residual;
+        let maxit = self.newton.max_iterations;
+        let mut xa = x.to_vec();
+        let mut xb = xb.to_vec();
+        let mut trial = x.to_vec();
+        for _ in 0..60 {
+            let w = ((f1 - fa) / (fb - fa)).clamp(0.0, 1.0);
+            let us = ua + w * (ub - ua);
+            for i in 0..trial.len() {
+                trial[i] = xa[i] + w * (xb[i] - xa[i]);
+            }
+            let mut fs = fa + w * (fb - fa);
+            let rep = bordered_solve(
+                &mut self.sys,
+                &mut self.solver,
+                &mut trial,
+                &mut fs,
+                &q,
+                us,
+                tol,
+                maxit,
+            )
+            .map_err(|e| StepError::NotConverged {
+                detail: format!("bracketing input {f1}: {e:?}"),
+            })?;
+            iterations += rep.iterations;
+            if (fs - f1).abs() <= 1e-9 * f1.abs().max(fa.abs()).max(1e-12) {
+                break;
+            }
+            if (fs - f1) * (fb - fa).signum() < 0.0 {
+                (ua, fa) = (us, fs);
+                xa.copy_from_slice(&trial);
+            } else {
+                (ub, fb) = (us, fs);
+                xb.copy_from_slice(&trial);
+            }
+        }
+        let rep = newton_solve(
+            &mut self.sys,
+            &mut self.solver,
+            &mut trial,
+            f1,
+            &self.newton,
+        )
+        .map_err(|e| StepError::NotConverged {
+            detail: format!("final load-controlled solve at input {f1}: {e:?}"),
+        })?;
+        x.copy_from_slice(&trial);
+        Ok(iterations + rep.iterations)
+    }
+
+    /// Largest node displacement between two states (m).
+    fn max_node_move(&self, a: &[f64], b: &[f64]) -> f64 {
+        let (qa, qb) = (self.sys.coordinates(a), self.sys.coordinates(b));
+        (0..self.sys.mesh.num_nodes)
+            .map(|n| {
+                (0..3)
+                    .map(|c| (qa[slot(n, c)] - qb[slot(n, c)]).powi(2))
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .fold(0.0, f64::max)
+    }
+
     /// Residual norm of the current state at its input.
     pub fn residual_norm(&mut self) -> f64 {
         let mut r = vec![0.0; self.sys.num_unknowns()];
@@ -428,32 +596,7 @@ impl Model for FlexibleModel {
         let mut x = self.state.q.clone();
         let e_before = self.sys.strain_energy(&x) + self.sys.crease_energy(&x);
         let q_before = self.sys.coordinates(&x);
-        // Direct Newton first; sub-increments of the load change when it fails.
-        let direct = newton_solve(&mut self.sys, &mut self.solver, &mut x, f1, &self.newton);
-        let iterations = match direct {
-            Ok(r) => r.iterations,
-            Err(_) => {
-                x.copy_from_slice(&self.state.q);
-                let opts = PathOptions {
-                    initial_increment: 0.25,
-                    min_increment: 1e-6,
-                    max_increment: 0.5,
-                    newton: self.newton,
-                    ..PathOptions::default()
-                };
-                let mut sys = StepSystem {
-                    sys: &mut self.sys,
-                    f0,
-                    f1,
-                };
-                let rep = solve_path(&mut sys, &mut self.solver, &mut x, &opts, |_, _| {})
-                    .map_err(|e| StepError::NotConverged {
-                        detail: format!("from input {f0} to {f1}: {e}"),
-                    })?;
-                rep.steps.iter().map(|s| s.iterations).sum()
-            }
-        };
-        self.last_iterations = iterations;
+        self.last_iterations = self.follow(&mut x, f0, f1)?;
         let q_after = self.sys.coordinates(&x);
         let e_after = self.sys.strain_energy(&x) + self.sys.crease_energy(&x);
         let w = f1 * (self.work_conjugate(&q_after) - self.work_conjugate(&q_before));

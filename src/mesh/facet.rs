@@ -98,9 +98,9 @@ impl FacetMesh {
             grading_fractions(ny, facet.grading),
         );
         let mut positions = Vec::with_capacity((nx + 1) * (ny + 1));
-        for j in 0..=ny {
-            for i in 0..=nx {
-                positions.push(facet.origin + facet.a * sx[i] + facet.b * sy[j]);
+        for &t in &sy {
+            for &s in &sx {
+                positions.push(facet.origin + facet.a * s + facet.b * t);
             }
         }
         let mut elements = Vec::with_capacity(nx * ny);

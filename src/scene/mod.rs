@@ -7,6 +7,8 @@
 //! The geometry is a template with its parameters (the facets, creases and named points of the
 //! paper's structures follow from them), so that geometry is tunable from the FMU's parameters.
 
+pub mod plate;
+
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::path::{Path, PathBuf};

@@ -6,6 +6,7 @@
 //! * [`path`]: adaptive load stepping `λ ∈ [0, 1]`.
 //! * [`timing`]: per-iteration timing counters.
 
+pub mod bordered;
 pub mod linear;
 pub mod newton;
 pub mod path;

@@ -9,6 +9,7 @@
 //!   crease bows slightly along its length through anticlastic bending);
 //! * with facets made stiff (E × 1e4) and a small load (q = 20–50 N/m, where φ is sensitive to the
 //!   crease law) the flexible φ comes within 1° of the rigid Z-fold model.
+//!
 //! The mesh study of Fig. 9–10 reports φ (mean and spread along the crease) and d_e at full load.
 
 use super::CaseResult;

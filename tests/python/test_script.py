@@ -13,10 +13,10 @@ from conftest import ROOT
 def test_miura_deployment_script(miura_path, tmp_path):
     out = tmp_path / "results"
     r = subprocess.run([sys.executable, str(ROOT / "scripts" / "miura_deployment.py"),
-                        "--fmu", miura_path, "--out", str(out)],
+                        "--fmu", miura_path, "--out", str(out), "--fidelity", "rigid"],
                        capture_output=True, text=True, timeout=300)
     assert r.returncode == 0, r.stdout + r.stderr
-    assert "fidelity used:" in r.stdout
+    assert "fidelity used: rigid" in r.stdout
     png = out / "miura_deployment.png"
     assert png.is_file() and png.stat().st_size > 10_000
     with open(out / "miura_deployment.csv") as f:

@@ -1,0 +1,366 @@
+//! Static plate scenes: single or several ANCF plate facets with edge supports and loads, for
+//! benchmarks a user writes as a file (`membrane run SCENE --static`), in the conventions of the
+//! deployment scenes (SI units, unknown keys rejected, ranges checked with the key named).
+//!
+//! ```toml
+//! name = "ss_plate"
+//! [material]
+//! E = 1.0e6
+//! nu = 0.3
+//! h = 0.01
+//! density = 1.0
+//! [[facets]]
+//! origin = [0.0, 0.0, 0.0]
+//! a = [1.0, 0.0, 0.0]          # edge vector A (corner 0 -> 1), elements mesh[0] along it
+//! b = [0.0, 1.0, 0.0]          # edge vector B (corner 0 -> 3)
+//! mesh = [16, 16]
+//! edges = ["simply_supported", "simply_supported", "simply_supported", "simply_supported"]
+//! [[loads]]
+//! kind = "pressure"            # pressure | edge_force | point_force | edge_moment
+//! facet = 0
+//! value = [0.0, 0.0, -1.0]     # N/m² (pressure), N/m (edge_force), N (point_force); N·m/m (edge_moment: a scalar)
+//! ```
+//! Edges are numbered 0: corner 0→1, 1: corner 1→2, 2: corner 3→2, 3: corner 0→3; corners 0: origin,
+//! 1: origin + A, 2: origin + A + B, 3: origin + B. Loads have fixed directions and are scaled by the
+//! load factor λ from 0 to 1.
+
+use super::{Material, SceneError};
+use crate::element::{PlateMaterial, Quadrature};
+use crate::mesh::Facet;
+use crate::problem::{EdgeSupport, Load, NodeCoord, PlateProblem};
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+
+/// Support of a facet edge.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum EdgeCondition {
+    #[default]
+    Free,
+    /// Deflection and the slope along the edge held (the facet normal must be a global axis).
+    SimplySupported,
+    /// Additionally the slope across the edge.
+    Clamped,
+    /// All nine nodal coordinates of the edge nodes held.
+    Fixed,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlateFacet {
+    /// Corner 0 (m).
+    pub origin: [f64; 3],
+    /// Edge vector A (m).
+    pub a: [f64; 3],
+    /// Edge vector B (m).
+    pub b: [f64; 3],
+    /// Elements along A and B.
+    pub mesh: [u32; 2],
+    /// Node grading towards the corners (1 = uniform; see `crate::mesh::grading_fractions`).
+    #[serde(default = "one")]
+    pub grading: f64,
+    /// Supports of edges 0..4.
+    #[serde(default)]
+    pub edges: [EdgeCondition; 4],
+}
+
+fn one() -> f64 {
+    1.0
+}
+
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum LoadKind {
+    Pressure,
+    EdgeForce,
+    PointForce,
+    EdgeMoment,
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlateLoad {
+    pub kind: LoadKind,
+    pub facet: usize,
+    /// Edge for edge loads.
+    #[serde(default)]
+    pub edge: Option<usize>,
+    /// Corner for point forces.
+    #[serde(default)]
+    pub corner: Option<usize>,
+    /// Force vector, or a one-element list with the moment per length for edge moments.
+    pub value: Vec<f64>,
+}
+
+/// Extra single-component supports at facet corners (e.g. to remove rigid-body motion).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CornerFix {
+    pub facet: usize,
+    pub corner: usize,
+    /// Position components "x", "y", "z".
+    pub fix: Vec<String>,
+}
+
+/// Load stepping.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct StaticSolver {
+    /// First load increment Δλ. Default 0.05.
+    pub initial_increment: f64,
+    /// Largest increment. Default 0.25.
+    pub max_increment: f64,
+    /// Relative residual tolerance. Default 1e-8.
+    pub tolerance: f64,
+}
+
+impl Default for StaticSolver {
+    fn default() -> Self {
+        StaticSolver {
+            initial_increment: 0.05,
+            max_increment: 0.25,
+            tolerance: 1e-8,
+        }
+    }
+}
+
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PlateScene {
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    #[serde(default)]
+    pub material: Material,
+    pub facets: Vec<PlateFacet>,
+    #[serde(default)]
+    pub loads: Vec<PlateLoad>,
+    #[serde(default)]
+    pub fixes: Vec<CornerFix>,
+    /// Remove the in-plane rigid modes of out-of-plane supported plates (see `crate::problem`).
+    #[serde(default)]
+    pub remove_inplane_rigid: bool,
+    #[serde(default)]
+    pub solver: StaticSolver,
+}
+
+fn err(key: String, message: String) -> SceneError {
+    SceneError { key, message }
+}
+
+fn vec3(v: [f64; 3]) -> Vector3<f64> {
+    Vector3::new(v[0], v[1], v[2])
+}
+
+impl PlateScene {
+    pub fn from_toml_str(text: &str) -> Result<PlateScene, SceneError> {
+        let s: PlateScene = toml::from_str(text).map_err(|e| {
+            let msg = e.message().to_string();
+            let key = msg
+                .split('`')
+                .nth(1)
+                .filter(|_| msg.contains("field"))
+                .unwrap_or("");
+            err(key.into(), msg.clone())
+        })?;
+        s.to_problem()?;
+        Ok(s)
+    }
+
+    pub fn from_file(path: &std::path::Path) -> Result<PlateScene, SceneError> {
+        let text = std::fs::read_to_string(path).map_err(|e| {
+            err(
+                String::new(),
+                format!("cannot read {}: {e}", path.display()),
+            )
+        })?;
+        PlateScene::from_toml_str(&text)
+    }
+
+    /// The plate problem, with every value checked.
+    pub fn to_problem(&self) -> Result<PlateProblem, SceneError> {
+        let m = &self.material;
+        let range = |key: &str, v: f64, ok: bool, what: &str| {
+            if v.is_finite() && ok {
+                Ok(())
+            } else {
+                Err(err(key.into(), format!("{v} is out of range {what}")))
+            }
+        };
+        range("material.E", m.young, m.young > 0.0, "(0, inf)")?;
+        range("material.nu", m.nu, (0.0..0.5).contains(&m.nu), "[0, 0.5)")?;
+        range("material.h", m.h, m.h > 0.0, "(0, inf)")?;
+        range("material.density", m.density, m.density > 0.0, "(0, inf)")?;
+        if self.facets.is_empty() {
+            return Err(err("facets".into(), "at least one facet is needed".into()));
+        }
+        let mut facets = Vec::new();
+        let mut supports = Vec::new();
+        for (i, f) in self.facets.iter().enumerate() {
+            let (a, b) = (vec3(f.a), vec3(f.b));
+            let n = a.cross(&b);
+            if n.norm().is_nan() || n.norm() <= 1e-12 * a.norm() * b.norm() {
+                return Err(err(
+                    format!("facets[{i}].b"),
+                    "edges a and b must not be parallel".into(),
+                ));
+            }
+            for (k, v) in f.mesh.iter().enumerate() {
+                if !(1..=512).contains(v) {
+                    return Err(err(
+                        format!("facets[{i}].mesh[{k}]"),
+                        format!("{v} is out of range [1, 512]"),
+                    ));
+                }
+            }
+            range(
+                &format!("facets[{i}].grading"),
+                f.grading,
+                (1.0..=8.0).contains(&f.grading),
+                "[1, 8]",
+            )?;
+            let axis_aligned = n.normalize().iamax();
+            let needs_axis = f
+                .edges
+                .iter()
+                .any(|e| matches!(e, EdgeCondition::SimplySupported | EdgeCondition::Clamped));
+            if needs_axis && n.normalize()[axis_aligned].abs() < 1.0 - 1e-9 {
+                return Err(err(
+                    format!("facets[{i}].edges"),
+                    "simply supported and clamped edges need a facet normal along a global axis"
+                        .into(),
+                ));
+            }
+            facets.push(Facet {
+                origin: vec3(f.origin),
+                a,
+                b,
+                nx: f.mesh[0] as usize,
+                ny: f.mesh[1] as usize,
+                grading: f.grading,
+            });
+            supports.push(f.edges.map(|e| match e {
+                EdgeCondition::Free => EdgeSupport::Free,
+                EdgeCondition::SimplySupported => EdgeSupport::SimplySupported,
+                EdgeCondition::Clamped => EdgeSupport::Clamped,
+                EdgeCondition::Fixed => EdgeSupport::FullyFixed,
+            }));
+        }
+        let mut loads = Vec::new();
+        for (i, l) in self.loads.iter().enumerate() {
+            let key = |k: &str| format!("loads[{i}].{k}");
+            if l.facet >= facets.len() {
+                return Err(err(
+                    key("facet"),
+                    format!("{} is not a facet index (0..{})", l.facet, facets.len()),
+                ));
+            }
+            let need = |o: Option<usize>, k: &str| {
+                o.filter(|v| *v < 4)
+                    .ok_or_else(|| err(key(k), format!("needs `{k}` in 0..4")))
+            };
+            let v3 = || {
+                if l.value.len() == 3 && l.value.iter().all(|v| v.is_finite()) {
+                    Ok(Vector3::new(l.value[0], l.value[1], l.value[2]))
+                } else {
+                    Err(err(
+                        key("value"),
+                        "must be a vector of 3 finite numbers".into(),
+                    ))
+                }
+            };
+            loads.push(match l.kind {
+                LoadKind::Pressure => Load::Pressure {
+                    facet: l.facet,
+                    traction: v3()?,
+                },
+                LoadKind::EdgeForce => Load::EdgeForce {
+                    facet: l.facet,
+                    edge: need(l.edge, "edge")?,
+                    force_per_length: v3()?,
+                },
+                LoadKind::PointForce => {
+                    let c = need(l.corner, "corner")?;
+                    let fm = crate::mesh::FacetMesh::new(&facets[l.facet]);
+                    Load::PointForce {
+                        facet: l.facet,
+                        node: fm.corner_node(c),
+                        force: v3()?,
+                    }
+                }
+                LoadKind::EdgeMoment => {
+                    if l.value.len() != 1 || !l.value[0].is_finite() {
+                        return Err(err(
+                            key("value"),
+                            "an edge moment is one number (N·m/m)".into(),
+                        ));
+                    }
+                    Load::EdgeMoment {
+                        facet: l.facet,
+                        edge: need(l.edge, "edge")?,
+                        moment_per_length: l.value[0],
+                    }
+                }
+            });
+        }
+        let mut fixes = Vec::new();
+        for (i, f) in self.fixes.iter().enumerate() {
+            if f.facet >= facets.len() || f.corner >= 4 {
+                return Err(err(
+                    format!("fixes[{i}]"),
+                    "facet or corner out of range".into(),
+                ));
+            }
+            let node = crate::mesh::FacetMesh::new(&facets[f.facet]).corner_node(f.corner);
+            for c in &f.fix {
+                let coord = ["x", "y", "z"].iter().position(|x| x == c).ok_or_else(|| {
+                    err(
+                        format!("fixes[{i}].fix"),
+                        format!("{c:?} is not one of \"x\", \"y\", \"z\""),
+                    )
+                })?;
+                fixes.push(NodeCoord {
+                    facet: f.facet,
+                    node,
+                    coord,
+                });
+            }
+        }
+        let s = &self.solver;
+        range(
+            "solver.initial_increment",
+            s.initial_increment,
+            s.initial_increment > 0.0 && s.initial_increment <= 1.0,
+            "(0, 1]",
+        )?;
+        range(
+            "solver.max_increment",
+            s.max_increment,
+            s.max_increment >= s.initial_increment && s.max_increment <= 1.0,
+            "[initial_increment, 1]",
+        )?;
+        range(
+            "solver.tolerance",
+            s.tolerance,
+            s.tolerance >= 1e-14 && s.tolerance <= 1e-2,
+            "[1e-14, 1e-2]",
+        )?;
+        Ok(PlateProblem {
+            facets,
+            material: PlateMaterial {
+                young: m.young,
+                poisson: m.nu,
+                thickness: m.h,
+                density: m.density,
+            },
+            quadrature: Quadrature::default(),
+            supports,
+            fixes,
+            shares: Vec::new(),
+            remove_inplane_rigid: self.remove_inplane_rigid,
+            loads,
+            creases: Vec::new(),
+            crease_law: None,
+        })
+    }
+}
