@@ -699,3 +699,30 @@ impl NonlinearSystem for StaticModel {
 fn norm(v: &[f64]) -> f64 {
     v.iter().map(|x| x * x).sum::<f64>().sqrt()
 }
+
+/// Solves a static plate scene: load stepping λ = 0 → 1 with the scene's solver settings;
+/// `on_step` after every converged step. Returns the model and the final unknowns.
+pub fn solve_plate_scene(
+    sc: &crate::scene::plate::PlateScene,
+    on_step: impl FnMut(&crate::solve::path::StepRecord, &[f64]),
+) -> Result<(StaticModel, Vec<f64>, crate::solve::path::PathReport), String> {
+    use crate::solve::linear::SparseSolver;
+    use crate::solve::newton::NewtonOptions;
+    use crate::solve::path::{solve_path, PathOptions};
+    let problem = sc.to_problem().map_err(|e| e.to_string())?;
+    let mut model = StaticModel::new(&problem);
+    let mut solver = SparseSolver::new(&model.pattern).map_err(|e| format!("{e:?}"))?;
+    let mut x = model.initial_state();
+    let opts = PathOptions {
+        initial_increment: sc.solver.initial_increment,
+        max_increment: sc.solver.max_increment,
+        newton: NewtonOptions {
+            tol_residual: sc.solver.tolerance,
+            ..NewtonOptions::default()
+        },
+        ..PathOptions::default()
+    };
+    let report = solve_path(&mut model, &mut solver, &mut x, &opts, on_step)
+        .map_err(|e| format!("the load path could not be followed: {e}"))?;
+    Ok((model, x, report))
+}

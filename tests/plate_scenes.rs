@@ -4,28 +4,13 @@
 mod common;
 use common::root;
 use membrane::mesh::slot;
-use membrane::problem::{EdgeSupport, StaticModel};
+use membrane::problem::{solve_plate_scene, EdgeSupport, StaticModel};
 use membrane::scene::plate::PlateScene;
-use membrane::solve::linear::SparseSolver;
-use membrane::solve::newton::NewtonOptions;
-use membrane::solve::path::{solve_path, PathOptions};
 use membrane::verify::{kirchhoff, strip};
 
 fn solve(name: &str) -> (StaticModel, Vec<f64>, PlateScene) {
     let sc = PlateScene::from_file(&root().join("fmu/scenes/benchmarks").join(name)).unwrap();
-    let mut model = StaticModel::new(&sc.to_problem().unwrap());
-    let mut solver = SparseSolver::new(&model.pattern).unwrap();
-    let mut x = model.initial_state();
-    let opts = PathOptions {
-        initial_increment: sc.solver.initial_increment,
-        max_increment: sc.solver.max_increment,
-        newton: NewtonOptions {
-            tol_residual: sc.solver.tolerance,
-            ..NewtonOptions::default()
-        },
-        ..PathOptions::default()
-    };
-    solve_path(&mut model, &mut solver, &mut x, &opts, |_, _| {}).unwrap();
+    let (model, x, _) = solve_plate_scene(&sc, |_, _| {}).unwrap();
     (model, x, sc)
 }
 

@@ -58,6 +58,10 @@ enum Cmd {
         /// Young's modulus override (Pa), e.g. for stiff-facet checks.
         #[arg(long)]
         young: Option<f64>,
+        /// Flexible: trace the equilibrium path under displacement control of the load pattern
+        /// (through limit points of the input) until the input reaches --load; CSV per step.
+        #[arg(long)]
+        displacement: bool,
         /// Static plate scene (facets, edge supports, loads): load stepping λ = 0 → 1, node CSV
         /// (node, facet, reference and current positions) to stdout, the steps to stderr.
         #[arg(long = "static")]
@@ -210,6 +214,7 @@ fn run(cli: Cli) -> Result<(), String> {
             mesh,
             young,
             is_static,
+            displacement,
         } => {
             if is_static {
                 return run_static(&scene);
@@ -248,6 +253,24 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             let full = load.unwrap_or(sc.actuators[0].full_load);
             let dir = scene.parent().unwrap_or(Path::new("."));
+            if displacement {
+                let law = membrane::crease::CreaseLaw::from_csv_file(&sc.crease_law_path(dir))
+                    .map_err(|e| e.to_string())?;
+                let mut m =
+                    membrane::flexible::FlexibleModel::new(&sc, law).map_err(|e| e.to_string())?;
+                println!("U,input,rho,d_e,theta_deg...");
+                let du = m.default_du() * step;
+                let r = m.trace_displacement(full, f64::INFINITY, du, |m, u, f| {
+                    let o = m.outputs();
+                    let th: Vec<String> = o
+                        .theta
+                        .iter()
+                        .map(|x| format!("{:.6}", x.to_degrees()))
+                        .collect();
+                    println!("{u:e},{f:e},{:.9},{:.6e},{}", o.rho, o.d_e, th.join(","));
+                });
+                return r.map_err(|e| e.to_string());
+            }
             let mut model = simulation::build(&sc, dir).map_err(|e| e.to_string())?;
             let n = (time / step).round() as usize;
             let o = model.outputs();
@@ -338,30 +361,11 @@ fn run(cli: Cli) -> Result<(), String> {
 
 /// `membrane run SCENE --static`.
 fn run_static(path: &Path) -> Result<(), String> {
-    use membrane::problem::StaticModel;
-    use membrane::scene::plate::PlateScene;
-    use membrane::solve::linear::SparseSolver;
-    use membrane::solve::newton::NewtonOptions;
-    use membrane::solve::path::{solve_path, PathOptions};
-    let sc = PlateScene::from_file(path).map_err(|e| e.to_string())?;
-    let problem = sc.to_problem().map_err(|e| e.to_string())?;
-    let mut model = StaticModel::new(&problem);
-    let mut solver = SparseSolver::new(&model.pattern).map_err(|e| format!("{e:?}"))?;
-    let mut x = model.initial_state();
-    let opts = PathOptions {
-        initial_increment: sc.solver.initial_increment,
-        max_increment: sc.solver.max_increment,
-        newton: NewtonOptions {
-            tol_residual: sc.solver.tolerance,
-            ..NewtonOptions::default()
-        },
-        ..PathOptions::default()
-    };
+    let sc = membrane::scene::plate::PlateScene::from_file(path).map_err(|e| e.to_string())?;
     eprintln!("lambda,iterations,residual");
-    let report = solve_path(&mut model, &mut solver, &mut x, &opts, |rec, _| {
+    let (model, x, report) = membrane::problem::solve_plate_scene(&sc, |rec, _| {
         eprintln!("{:.6},{},{:.3e}", rec.lambda, rec.iterations, rec.residual)
-    })
-    .map_err(|e| format!("the load path could not be followed: {e}"))?;
+    })?;
     eprintln!(
         "{} steps, {} cuts, strain energy {:e} J",
         report.steps.len(),

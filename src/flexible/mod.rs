@@ -422,21 +422,24 @@ impl FlexibleModel {
             self.solver
                 .solve_in_place(&mut a)
                 .map_err(|e| fail_linear(e, f))?;
+            // Compliance c = dU/dF along the path; c ≤ 0 only where the tangent is not positive
+            // definite (past a bifurcation or near a limit point), where the tangent predictor is
+            // not trusted: the corrector then starts from the current state.
             let c = dot(&q, &a);
-            if c <= 0.0 {
-                // dF/dU = 1/c ≤ 0: the equilibrium path has passed a limit point of the input.
-                return Err(StepError::LimitPoint {
-                    input: f1,
-                    limit_input: fmax,
-                });
-            }
-            let du_lin = (f1 - f) * c;
-            let mut du = du_lin.abs().min(du_cap) * dir;
+            let mut du = if c > 0.0 {
+                ((f1 - f) * c).abs().min(du_cap) * dir
+            } else {
+                du_cap * dir
+            };
             loop {
                 // Predictor along the tangent, corrector under displacement control.
-                let mut ft = f + du / c;
-                for i in 0..x.len() {
-                    trial[i] = x[i] + du / c * a[i];
+                let mut ft = f;
+                trial.copy_from_slice(x);
+                if c > 0.0 {
+                    ft += du / c;
+                    for i in 0..x.len() {
+                        trial[i] += du / c * a[i];
+                    }
                 }
                 match bordered_solve(
                     &mut self.sys,
@@ -448,8 +451,15 @@ impl FlexibleModel {
                     tol,
                     maxit,
                 ) {
-                    // A corrector that lands where the input moved against the tangent's
-                    // prediction has jumped to another branch: cut the increment instead.
+                    // An increment whose input moved against the path direction is either a jump
+                    // to another branch (cut it) or, once the increment is tiny, the input turning
+                    // back at a limit point (report it).
+                    Ok(_) if (ft - f) * dir <= 0.0 && du.abs() <= 1e-4 * self.max_du => {
+                        return Err(StepError::LimitPoint {
+                            input: f1,
+                            limit_input: fmax,
+                        });
+                    }
                     Ok(rep)
                         if self.max_node_move(x, &trial) <= 2.0 * self.max_move
                             && (ft - f) * dir > 0.0 =>
@@ -478,6 +488,65 @@ impl FlexibleModel {
             }
         }
         Err(fail(f))
+    }
+
+    /// Traces the equilibrium path under displacement control of U = Qᵀx from the current state
+    /// in increments of at most `du_max`, cut on failure, until the input reaches `f_end` or U
+    /// grew by `u_span`; `on_step(model, U, F)` after every converged increment. The state is left
+    /// at the last converged point (a study tool: limit points of F(U) are passed, not reported).
+    pub fn trace_displacement(
+        &mut self,
+        f_end: f64,
+        u_span: f64,
+        du_max: f64,
+        mut on_step: impl FnMut(&Self, f64, f64),
+    ) -> Result<(), StepError> {
+        let q = self.sys.load.clone();
+        let mut x = self.state.q.clone();
+        let (u0, mut f) = (dot(&q, &x), self.state.inputs[0]);
+        let mut u = u0;
+        let mut du = du_max;
+        let mut trial = x.clone();
+        while f < f_end && u - u0 < u_span {
+            trial.copy_from_slice(&x);
+            let mut ft = f;
+            match bordered_solve(
+                &mut self.sys,
+                &mut self.solver,
+                &mut trial,
+                &mut ft,
+                &q,
+                u + du,
+                self.newton.tol_residual,
+                self.newton.max_iterations,
+            ) {
+                Ok(rep) if self.max_node_move(&x, &trial) <= 2.0 * self.max_move => {
+                    x.copy_from_slice(&trial);
+                    u += du;
+                    f = ft;
+                    self.state.q.copy_from_slice(&x);
+                    self.state.inputs[0] = f;
+                    on_step(self, u, f);
+                    if rep.iterations <= 4 {
+                        du = (du * 1.5).min(du_max);
+                    }
+                }
+                _ => {
+                    du *= 0.5;
+                    if du < 1e-9 * du_max {
+                        return Err(StepError::NotConverged {
+                            detail: format!("displacement control stalled at U = {u}, F = {f}"),
+                        });
+                    }
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Increment of U that moves the loaded points by about 2% of the structure's size.
+    pub fn default_du(&self) -> f64 {
+        self.max_du
     }
 
     /// The target input lies between the equilibria (u_a, f_a) at `x` and (u_b, f_b) at `xb`:

@@ -1,0 +1,61 @@
+//! Flexible models: form-finding, displacement-controlled path following against load control.
+
+use membrane::crease::CreaseLaw;
+use membrane::flexible::FlexibleModel;
+use membrane::simulation::Model;
+use membrane::verify::zfold;
+
+#[test]
+fn displacement_control_traces_the_load_controlled_path() {
+    let sc = zfold::scene(4, 2, 1.0);
+    let mut traced = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
+    let du = traced.default_du();
+    let mut points = Vec::new();
+    traced
+        .trace_displacement(600.0, f64::INFINITY, du, |m, u, f| {
+            points.push((u, f, m.outputs().rho));
+        })
+        .unwrap();
+    assert!(points.len() > 5);
+    // The Z-fold has no limit point: the input grows with U.
+    for w in points.windows(2) {
+        assert!(w[1].1 > w[0].1 && w[1].0 > w[0].0);
+    }
+    // Every traced point is an equilibrium: load control at the same input finds the same state.
+    let (_, f_last, rho_last) = *points.last().unwrap();
+    let mut loaded = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
+    for k in 1..=4 {
+        loaded.step(&[f_last * k as f64 / 4.0], 1.0).unwrap();
+    }
+    let rho = loaded.outputs().rho;
+    println!("traced rho {rho_last:.9} at F {f_last:.4}, load-controlled {rho:.9}");
+    assert!((rho - rho_last).abs() < 1e-8, "{rho} vs {rho_last}");
+    assert!(loaded.residual_norm() < 1e-6 * f_last);
+}
+
+#[test]
+fn miura_form_finding_moves_the_rigid_rest_state() {
+    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
+    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
+    sc.mesh.n = 4;
+    let mut m = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
+    let o = m.outputs();
+    let (vm, el) = m.von_mises_max(&m.state().q);
+    println!(
+        "form-finding: {} iterations, residual {:.2e}; theta = {:?} deg; rho = {:.5}; sigma_vm_max = {:.3} MPa in element {el}",
+        m.form_finding.iterations,
+        m.form_finding.residual,
+        o.theta.iter().map(|t| (t.to_degrees() * 1e4).round() / 1e4).collect::<Vec<_>>(),
+        o.rho,
+        vm / 1e6
+    );
+    // The rigid rest state has theta = (11.04, 2.68, 11.04, 2.68) deg and rho = 0.0234; the
+    // prestressed flexible equilibrium lies between it and the zero-moment angles.
+    assert!(m.residual_norm() < 1e-8);
+    assert!(o.rho > 0.0234 && o.rho < 0.1);
+    assert!(o
+        .theta
+        .iter()
+        .all(|t| t.to_degrees() > 2.0 && t.to_degrees() < 12.0));
+    assert!(o.e_strain > 0.0 && vm > 0.0);
+}
