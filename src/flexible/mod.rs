@@ -550,7 +550,9 @@ impl FlexibleModel {
     }
 
     /// The target input lies between the equilibria (u_a, f_a) at `x` and (u_b, f_b) at `xb`:
-    /// secant iterations on U, then a load-controlled Newton solve at exactly `f1`.
+    /// load-controlled Newton at exactly `f1` from the state interpolated between them (close to
+    /// the solution, so the soft mode does not send Newton astray); where that fails, Illinois
+    /// false-position iterations on U bracket the input first.
     fn land(
         &mut self,
         x: &mut [f64],
@@ -566,6 +568,23 @@ impl FlexibleModel {
         let mut xa = x.to_vec();
         let mut xb = xb.to_vec();
         let mut trial = x.to_vec();
+        let w = ((f1 - fa) / (fb - fa)).clamp(0.0, 1.0);
+        for i in 0..trial.len() {
+            trial[i] = xa[i] + w * (xb[i] - xa[i]);
+        }
+        if let Ok(rep) = newton_solve(
+            &mut self.sys,
+            &mut self.solver,
+            &mut trial,
+            f1,
+            &self.newton,
+        ) {
+            if self.max_node_move(&xa, &trial) <= self.max_node_move(&xa, &xb) + 1e-12 {
+                x.copy_from_slice(&trial);
+                return Ok(iterations + rep.iterations);
+            }
+        }
+        let mut side = 0i32;
         for _ in 0..60 {
             let w = ((f1 - fa) / (fb - fa)).clamp(0.0, 1.0);
             let us = ua + w * (ub - ua);
@@ -590,12 +609,21 @@ impl FlexibleModel {
             if (fs - f1).abs() <= 1e-9 * f1.abs().max(fa.abs()).max(1e-12) {
                 break;
             }
+            // Illinois: halve the stale end's residual when the same end moves twice.
             if (fs - f1) * (fb - fa).signum() < 0.0 {
                 (ua, fa) = (us, fs);
                 xa.copy_from_slice(&trial);
+                if side == -1 {
+                    fb = f1 + 0.5 * (fb - f1);
+                }
+                side = -1;
             } else {
                 (ub, fb) = (us, fs);
                 xb.copy_from_slice(&trial);
+                if side == 1 {
+                    fa = f1 + 0.5 * (fa - f1);
+                }
+                side = 1;
             }
         }
         let rep = newton_solve(
