@@ -166,6 +166,12 @@ fn run(cli: Cli) -> Result<(), String> {
                         r.iterations,
                         r.seconds
                     );
+                    if let Some(f) = &r.failure {
+                        println!(
+                            "       stopped short of full load (last row at q = {}): {f}",
+                            s.q
+                        );
+                    }
                 }
                 let phi = |m: (u32, u32)| {
                     study

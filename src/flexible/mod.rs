@@ -19,8 +19,8 @@ use crate::rigid::RigidModel;
 use crate::scene::{Mode, Scene, SceneError};
 use crate::simulation::{BuildError, Model, Outputs, State, StepError};
 use crate::solve::bordered::bordered_solve;
-use crate::solve::linear::LinearError;
 use crate::solve::linear::SparseSolver;
+use crate::solve::linear::{FactorKind, LinearError};
 use crate::solve::newton::{newton_solve, NewtonOptions, NonlinearSystem};
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -406,6 +406,9 @@ impl FlexibleModel {
         let mut du_cap = self.max_du;
         let mut trial = x.to_vec();
         let mut a = vec![0.0; q.len()];
+        // The input of a converged corrector is known to about the solver tolerance: a smaller
+        // backward move is no evidence of another branch.
+        let noise = 1e3 * tol * f0.abs().max(f1.abs()).max(1e-12);
         let fail = |f: f64| StepError::NotConverged {
             detail: format!(
                 "the equilibrium path from input {f0} to {f1} could not be followed beyond {f}"
@@ -415,16 +418,23 @@ impl FlexibleModel {
             // Tangent direction a = K⁻¹Q and compliance c = Qᵀa at the current equilibrium.
             let mut r = vec![0.0; q.len()];
             self.sys.residual_and_tangent(x, f, &mut r);
-            self.solver
+            let kind = self
+                .solver
                 .factorize(self.sys.tangent_values())
                 .map_err(|e| fail_linear(e, f))?;
+            if kind != FactorKind::Cholesky {
+                // The tangent stopped being positive definite: the equilibrium is unstable under
+                // load control (a limit point or a bifurcation was passed on the way here).
+                return Err(StepError::LimitPoint {
+                    input: f1,
+                    limit_input: fmax,
+                });
+            }
             a.copy_from_slice(&q);
             self.solver
                 .solve_in_place(&mut a)
                 .map_err(|e| fail_linear(e, f))?;
-            // Compliance c = dU/dF along the path; c ≤ 0 only where the tangent is not positive
-            // definite (past a bifurcation or near a limit point), where the tangent predictor is
-            // not trusted: the corrector then starts from the current state.
+            // Compliance c = dU/dF along the path, positive on a stable path.
             let c = dot(&q, &a);
             let mut du = if c > 0.0 {
                 ((f1 - f) * c).abs().min(du_cap) * dir
@@ -451,19 +461,10 @@ impl FlexibleModel {
                     tol,
                     maxit,
                 ) {
-                    // An increment whose input moved against the path direction is either a jump
-                    // to another branch (cut it) or, once the increment is tiny, the input turning
-                    // back at a limit point (report it).
-                    Ok(_) if (ft - f) * dir <= 0.0 && du.abs() <= 1e-4 * self.max_du => {
-                        return Err(StepError::LimitPoint {
-                            input: f1,
-                            limit_input: fmax,
-                        });
-                    }
-                    Ok(rep)
-                        if self.max_node_move(x, &trial) <= 2.0 * self.max_move
-                            && (ft - f) * dir > 0.0 =>
-                    {
+                    // An increment whose input moved against the path direction jumped to another
+                    // branch, or crossed a limit point (then the tangent test above reports it at
+                    // a smaller increment): cut it.
+                    Ok(rep) if self.is_continuous(x, &trial) && (ft - f) * dir > -noise => {
                         iterations += rep.iterations;
                         if (ft - f1) * dir >= 0.0 {
                             return self.land(x, &trial, (u, f), (u + du, ft), f1, iterations);
@@ -520,7 +521,7 @@ impl FlexibleModel {
                 self.newton.tol_residual,
                 self.newton.max_iterations,
             ) {
-                Ok(rep) if self.max_node_move(&x, &trial) <= 2.0 * self.max_move => {
+                Ok(rep) if self.is_continuous(&x, &trial) => {
                     x.copy_from_slice(&trial);
                     u += du;
                     f = ft;
@@ -638,6 +639,18 @@ impl FlexibleModel {
         })?;
         x.copy_from_slice(&trial);
         Ok(iterations + rep.iterations)
+    }
+
+    /// Whether `b` continues the path from `a`: no node moved by more than twice the increment's
+    /// nominal motion and no crease couple turned by more than 0.2 rad. A corrector can converge
+    /// to a distant equilibrium (a crease couple snapping to the other side, a facet buckling the
+    /// other way); such a jump is rejected and the increment cut.
+    fn is_continuous(&self, a: &[f64], b: &[f64]) -> bool {
+        if self.max_node_move(a, b) > 2.0 * self.max_move {
+            return false;
+        }
+        let (ta, tb) = (self.sys.crease_angles(a), self.sys.crease_angles(b));
+        ta.iter().zip(&tb).all(|(x, y)| (x.1 - y.1).abs() <= 0.2)
     }
 
     /// Largest node displacement between two states (m).

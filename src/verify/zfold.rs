@@ -50,16 +50,37 @@ pub struct ZfoldStep {
 
 /// Quasi-static load stepping to `q_max` in `steps` equal increments.
 pub fn run(nx: u32, ny: u32, stiffness: f64, q_max: f64, steps: usize) -> (Vec<ZfoldStep>, f64) {
+    let (out, secs, err) = try_run(nx, ny, stiffness, q_max, steps);
+    if let Some(e) = err {
+        panic!("Z-fold {nx}x{ny} step failed: {e}");
+    }
+    (out, secs)
+}
+
+/// Like [`run`], stopping at the first failed step (returned with the steps before it).
+pub fn try_run(
+    nx: u32,
+    ny: u32,
+    stiffness: f64,
+    q_max: f64,
+    steps: usize,
+) -> (Vec<ZfoldStep>, f64, Option<String>) {
     let sc = scene(nx, ny, stiffness);
     let t0 = Instant::now();
     let mut m = FlexibleModel::new(&sc, CreaseLaw::default_law()).expect("Z-fold builds");
     let mut out = Vec::new();
     for k in 1..=steps {
         let q = q_max * k as f64 / steps as f64;
-        m.step(&[q], 1.0).expect("Z-fold step converges");
+        if let Err(e) = m.step(&[q], 1.0) {
+            return (
+                out,
+                t0.elapsed().as_secs_f64(),
+                Some(format!("at q = {q}: {e}")),
+            );
+        }
         out.push(measure(&m, q));
     }
-    (out, t0.elapsed().as_secs_f64())
+    (out, t0.elapsed().as_secs_f64(), None)
 }
 
 fn measure(m: &FlexibleModel, q: f64) -> ZfoldStep {
@@ -177,6 +198,8 @@ pub struct StudyRow {
     pub iterations: usize,
     pub worst_balance: f64,
     pub seconds: f64,
+    /// Why the path stopped short of full load, if it did.
+    pub failure: Option<String>,
 }
 
 /// The mesh study of Fig. 9–10 at full load.
@@ -184,13 +207,23 @@ pub fn mesh_study(meshes: &[(u32, u32)], steps: usize) -> Vec<StudyRow> {
     meshes
         .iter()
         .map(|&(nx, ny)| {
-            let (path, seconds) = run(nx, ny, 1.0, 1460.0, steps);
+            let (path, seconds, failure) = try_run(nx, ny, 1.0, 1460.0, steps);
             StudyRow {
                 mesh: (nx, ny),
-                last: path.last().expect("steps").clone(),
+                last: path.last().cloned().unwrap_or(ZfoldStep {
+                    q: 0.0,
+                    phi_mean: f64::NAN,
+                    phi_min: f64::NAN,
+                    phi_max: f64::NAN,
+                    d_e: f64::NAN,
+                    moment: f64::NAN,
+                    lever_moment: f64::NAN,
+                    iterations: 0,
+                }),
                 iterations: path.iter().map(|s| s.iterations).sum(),
                 worst_balance: worst_balance(&path),
                 seconds,
+                failure,
             }
         })
         .collect()
