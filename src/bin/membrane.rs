@@ -173,6 +173,20 @@ fn run(cli: Cli) -> Result<(), String> {
                         );
                     }
                 }
+                if let Some(r) = study.iter().find(|r| r.mesh == (20, 10)) {
+                    println!("Z-fold 20x10 path: q [N/mm], phi mean/min/max [deg], d_e [mm], balance error");
+                    for s in &r.path {
+                        println!(
+                            "{:>8.3} {:>9.4} {:>9.4} {:>9.4} {:>9.5} {:>10.2e}",
+                            s.q / 1e3,
+                            s.phi_mean.to_degrees(),
+                            s.phi_min.to_degrees(),
+                            s.phi_max.to_degrees(),
+                            s.d_e * 1e3,
+                            (s.moment - s.lever_moment).abs() / s.lever_moment.abs()
+                        );
+                    }
+                }
                 let phi = |m: (u32, u32)| {
                     study
                         .iter()

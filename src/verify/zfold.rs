@@ -200,6 +200,8 @@ pub struct StudyRow {
     pub seconds: f64,
     /// Why the path stopped short of full load, if it did.
     pub failure: Option<String>,
+    /// Every converged load step.
+    pub path: Vec<ZfoldStep>,
 }
 
 /// The mesh study of Fig. 9–10 at full load.
@@ -224,6 +226,7 @@ pub fn mesh_study(meshes: &[(u32, u32)], steps: usize) -> Vec<StudyRow> {
                 worst_balance: worst_balance(&path),
                 seconds,
                 failure,
+                path,
             }
         })
         .collect()
