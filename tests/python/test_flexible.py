@@ -49,3 +49,26 @@ def test_miura_flexible_initial_state_is_form_found(miura, make_slave):
     assert 0.0 < o["rho"] < 0.1
     assert o["E_strain"] > 0.0 and o["sigma_vm_max"] > 0.0
     assert o["theta[1]"] == pytest.approx(o["theta[3]"], rel=0.05)
+
+
+def test_flexible_state_save_restore_is_bit_identical(zfold, make_slave):
+    s = make_slave(zfold).init({"fidelity": FLEXIBLE, "mesh_x": 4, "mesh_y": 2})
+    s.step(1.0, q=300.0)
+    saved = s.fmu.getFMUstate()
+    blob = s.fmu.serializeFMUstate(saved)
+    first = []
+    for k in range(3):
+        s.step(1.0, q=300.0 + 200.0 * (k + 1))
+        first.append(s.outputs())
+    s.fmu.setFMUstate(saved)
+    s.t = 1.0
+    again = []
+    for k in range(3):
+        s.step(1.0, q=300.0 + 200.0 * (k + 1))
+        again.append(s.outputs())
+    assert again == first
+    s.fmu.setFMUstate(s.fmu.deSerializeFMUstate(blob))
+    s.t = 1.0
+    s.step(1.0, q=500.0)
+    assert s.outputs() == first[0]
+    s.fmu.freeFMUstate(saved)
