@@ -59,3 +59,47 @@ fn miura_form_finding_moves_the_rigid_rest_state() {
         .all(|t| t.to_degrees() > 2.0 && t.to_degrees() < 12.0));
     assert!(o.e_strain > 0.0 && vm > 0.0);
 }
+
+/// Issue 5 check: with facets 1e4 times stiffer the flexible Miura-ori follows the rigid Eq. 37
+/// force F1(θ1) along the whole ramp to 12.69 N. The flexible θ1 is the crease's length-weighted
+/// mean; the comparison is in θ1 at equal force (F1(θ1) is steep near flat, so a force error
+/// there says little) and in the force at equal θ1 where F1(θ1) is not steep.
+#[test]
+fn stiff_flexible_miura_follows_the_rigid_force_law() {
+    use membrane::rigid::RigidModel;
+    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
+    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
+    sc.mesh.n = 4;
+    sc.material.young *= 1e4;
+    let law = CreaseLaw::default_law();
+    let mut flex = FlexibleModel::new(&sc, law.clone()).unwrap();
+    sc.simulation.fidelity = membrane::scene::Fidelity::Rigid;
+    let mut rigid = RigidModel::new(&sc, law).unwrap();
+    let (mut worst_theta, mut worst_force) = (0.0f64, 0.0f64);
+    let n = 40;
+    for k in 1..=n {
+        let f = 12.69 * k as f64 / n as f64;
+        flex.step(&[f], 0.25).unwrap();
+        rigid.step(&[f], 0.25).unwrap();
+        let (tf, tr) = (flex.outputs().theta[0], rigid.outputs().theta[0]);
+        worst_theta = worst_theta.max((tf - tr).abs());
+        let f_eq37 = rigid.sys.equilibrium_load(tf).unwrap();
+        if tf.to_degrees() < 170.0 {
+            worst_force = worst_force.max((f_eq37 - f).abs() / f);
+        }
+        if k % 8 == 0 {
+            println!(
+                "F1 = {f:6.3} N: theta1 flexible {:.4} deg, rigid {:.4} deg; Eq. 37 at the flexible theta1 {f_eq37:.4} N",
+                tf.to_degrees(),
+                tr.to_degrees()
+            );
+        }
+    }
+    println!(
+        "worst |dtheta1| = {:.4} deg; worst force error (theta1 < 170 deg) = {:.3}%",
+        worst_theta.to_degrees(),
+        100.0 * worst_force
+    );
+    assert!(worst_theta.to_degrees() < 1.0);
+    assert!(worst_force < 0.02);
+}
