@@ -14,6 +14,7 @@ pub mod element;
 pub mod flexible;
 pub mod fmi;
 pub mod mesh;
+pub mod plan;
 pub mod problem;
 pub mod rigid;
 pub mod scene;

@@ -262,3 +262,26 @@ fn zfold_equilibrium_is_moment_balance() {
         );
     }
 }
+
+#[test]
+fn planned_force_gives_a_linear_deployment_ratio() {
+    let mut m = miura(Mode::Quasistatic);
+    let path = membrane::plan::quasi_static_path(&mut m, 12.69, 2000).unwrap();
+    let (rho_end, duration, n) = (0.997, 10.0, 500);
+    let plan = path.plan(rho_end, duration, n).unwrap();
+    let mut replay = miura(Mode::Quasistatic);
+    let rho0 = replay.outputs().rho;
+    let mut worst: f64 = 0.0;
+    for (k, &(_, f)) in plan.iter().enumerate().skip(1) {
+        replay.step(&[f], duration / n as f64).unwrap();
+        let line = rho0 + (rho_end - rho0) * k as f64 / n as f64;
+        worst = worst.max((replay.outputs().rho - line).abs());
+    }
+    println!(
+        "plan: F1 from 0 to {:.4} N; worst |rho - line| = {worst:.2e}",
+        plan[n].1
+    );
+    assert!(worst < 0.005);
+    // Beyond the path's reach the planner refuses.
+    assert!(path.plan(0.9999, duration, n).is_err());
+}

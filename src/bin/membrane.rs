@@ -81,6 +81,23 @@ enum Cmd {
         #[arg(long, default_value_t = 5)]
         repeats: usize,
     },
+    /// Plan the driving force: F(t) for a linear rise of rho from its initial value to --rho-end
+    /// in --time seconds, from the quasi-static path (CSV in fmpy's input format to stdout).
+    Plan {
+        scene: PathBuf,
+        #[arg(long, value_parser = ["rigid", "flexible"])]
+        fidelity: Option<String>,
+        #[arg(long, default_value_t = 10.0)]
+        time: f64,
+        #[arg(long, default_value_t = 0.997)]
+        rho_end: f64,
+        /// Samples of the plan.
+        #[arg(long, default_value_t = 1000)]
+        samples: usize,
+        /// Quasi-static steps of the path to the actuator's full load.
+        #[arg(long, default_value_t = 2000)]
+        path_steps: usize,
+    },
     /// Print the rigid model's reference figures (rest state, Eq. 37 force at given gamma1).
     Rigid {
         scene: PathBuf,
@@ -218,6 +235,34 @@ fn run(cli: Cli) -> Result<(), String> {
             if failed > 0 {
                 return Err(format!("{failed} of {} cases failed", rows.len()));
             }
+        }
+        Cmd::Plan {
+            scene,
+            fidelity,
+            time,
+            rho_end,
+            samples,
+            path_steps,
+        } => {
+            let mut sc = load_scene(&scene)?;
+            if let Some(f) = fidelity {
+                sc.simulation.fidelity = if f == "rigid" {
+                    Fidelity::Rigid
+                } else {
+                    Fidelity::Flexible
+                };
+            }
+            sc.simulation.mode = Mode::Quasistatic;
+            let dir = scene.parent().unwrap_or(Path::new("."));
+            let mut model = simulation::build(&sc, dir).map_err(|e| e.to_string())?;
+            let path = membrane::plan::quasi_static_path(
+                model.as_mut(),
+                sc.actuators[0].full_load,
+                path_steps,
+            )
+            .map_err(|e| e.to_string())?;
+            let plan = path.plan(rho_end, time, samples)?;
+            print!("{}", membrane::plan::to_csv(&plan, &sc.actuators[0].name));
         }
         Cmd::Bench { repeats } => membrane::verify::bench::print_bench(repeats),
         Cmd::ModelDescription { scene } => print!("{}", model_description(&load_scene(&scene)?)),
