@@ -103,3 +103,22 @@ fn stiff_flexible_miura_follows_the_rigid_force_law() {
     assert!(worst_theta.to_degrees() < 1.0);
     assert!(worst_force < 0.02);
 }
+
+#[test]
+fn mismatched_meshes_along_a_crease_are_refused_with_a_clear_error() {
+    use membrane::flexible::layout::Layout;
+    use membrane::flexible::plate_problem;
+    use membrane::rigid::RigidModel;
+    let sc = zfold::scene(4, 4, 1.0);
+    let rest = RigidModel::new(&sc, CreaseLaw::default_law())
+        .unwrap()
+        .rest_coordinate();
+    let mut layout = Layout::new(&sc, rest);
+    layout.facets[1].ny = 3;
+    let Err(e) = plate_problem(&sc, &layout, CreaseLaw::default_law()) else {
+        panic!("mismatched meshes must be refused");
+    };
+    let msg = e.to_string();
+    println!("{msg}");
+    assert!(msg.contains("do not match along the crease"), "{msg}");
+}

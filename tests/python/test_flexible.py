@@ -72,3 +72,32 @@ def test_flexible_state_save_restore_is_bit_identical(zfold, make_slave):
     s.step(1.0, q=500.0)
     assert s.outputs() == first[0]
     s.fmu.freeFMUstate(saved)
+
+
+def test_miura_flexible_discard_leaves_the_state_unchanged(miura, make_slave):
+    """Force-driven quasi-static steps of the flexible Miura-ori stop where the path loses
+    stability (fmi2Discard, logged); the outputs after the refused step are those before it, and
+    restoring the last good state lets the host continue with another input."""
+    from fmpy.fmi1 import FMICallException
+
+    s = make_slave(miura).init({"fidelity": FLEXIBLE, "mesh": 4})
+    before = None
+    for k in range(1, 200):
+        before = s.outputs()
+        saved = s.fmu.getFMUstate()
+        try:
+            s.step(0.01, F1=0.0127 * k)
+        except FMICallException as e:
+            assert e.status == 2  # fmi2Discard
+            break
+        s.fmu.freeFMUstate(saved)
+    else:
+        pytest.fail("no discard within 2.5 N")
+    assert s.outputs() == before
+    assert any("limit point" in m for (_, _, m) in s.log), s.log
+    # fmi2SetFMUstate brings the instance back to a completed step (the failed step did not
+    # advance time), and stepping with the last accepted input is an equilibrium again
+    s.fmu.setFMUstate(saved)
+    s.fmu.freeFMUstate(saved)
+    s.step(0.01, F1=0.0127 * (k - 1))
+    assert s.get("rho") == pytest.approx(before["rho"], rel=1e-9)
