@@ -399,7 +399,7 @@ impl StaticModel {
                     moment_per_length,
                 } => {
                     let fm = &mesh.facets[*facet];
-                    let (t, kt, kc) = fm.edge_tangent(*edge);
+                    let (t, _, kc) = fm.edge_tangent(*edge);
                     let gc0 = if kc == 1 { fm.a_hat } else { fm.b_hat };
                     let txg = t.cross(&gc0);
                     let qv = txg * (*moment_per_length / txg.norm_squared());
@@ -427,7 +427,6 @@ impl StaticModel {
                             }
                         }
                     }
-                    let _ = kt;
                     let (first, last) = (nodes[0], nodes[nodes.len() - 1]);
                     for c in 0..3 {
                         load_full[slot(last, c)] += qt[c];

@@ -156,7 +156,7 @@ impl RigidModel {
 
     /// One Dormand–Prince 5(4) step of (q, v)' = (v, a(q, v)): (q5, v5, error estimate).
     fn dopri_step(&self, q: f64, v: f64, load: f64, h: f64) -> (f64, f64, f64) {
-        const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
+        // The right-hand side does not depend on time, so the stage times c_s are not needed.
         const A: [[f64; 6]; 7] = [
             [0.0; 6],
             [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -196,7 +196,6 @@ impl RigidModel {
             22.0 / 525.0,
             -1.0 / 40.0,
         ];
-        let _ = C;
         let mut kq = [0.0; 7];
         let mut kv = [0.0; 7];
         for s in 0..7 {
@@ -213,9 +212,12 @@ impl RigidModel {
         let mut v5 = v;
         let mut eq = 0.0;
         let mut ev = 0.0;
+        // First same as last: the 5th-order weights are row 6 of A (b7 = 0).
+        for s in 0..6 {
+            q5 += h * A[6][s] * kq[s];
+            v5 += h * A[6][s] * kv[s];
+        }
         for s in 0..7 {
-            q5 += h * A[6][s.min(5)] * kq[s] * if s < 6 { 1.0 } else { 0.0 };
-            v5 += h * A[6][s.min(5)] * kv[s] * if s < 6 { 1.0 } else { 0.0 };
             eq += h * E[s] * kq[s];
             ev += h * E[s] * kv[s];
         }
@@ -270,7 +272,8 @@ impl RigidModel {
                 // Find the arrival at the stop by bisection on the substep length.
                 let bound = if q1 > qmax { qmax } else { qmin };
                 let (mut lo, mut hi) = (0.0, hh);
-                let mut vb = v;
+                // Velocity at the end of the substep of length `hi` (v1 for the whole substep).
+                let mut vb = v1;
                 for _ in 0..200 {
                     let mid = 0.5 * (lo + hi);
                     let (qm, vm, _) = self.dopri_step(q, v, load, mid);
@@ -284,9 +287,7 @@ impl RigidModel {
                         break;
                     }
                 }
-                let (_, vm, _) = self.dopri_step(q, v, load, hi);
-                let _ = vb;
-                lost += self.sys.kinetic_energy(bound, vm);
+                lost += self.sys.kinetic_energy(bound, vb);
                 q = bound;
                 v = 0.0;
                 t += hi;

@@ -37,17 +37,21 @@ pub fn material() -> PlateMaterial {
     }
 }
 
-/// Square plate problem with all edges `support`, pressure `q` in +z.
-pub fn square_problem(n: usize, support: EdgeSupport, q: f64) -> PlateProblem {
-    let facet = Facet {
+/// The unit square in the xy-plane meshed `n × n`.
+pub fn unit_square(n: usize) -> Facet {
+    Facet {
         origin: Vector3::zeros(),
         a: Vector3::new(1.0, 0.0, 0.0),
         b: Vector3::new(0.0, 1.0, 0.0),
         nx: n,
         ny: n,
         grading: 1.0,
-    };
-    let mut p = PlateProblem::single(facet, material());
+    }
+}
+
+/// Square plate problem with all edges `support`, pressure `q` in +z.
+pub fn square_problem(n: usize, support: EdgeSupport, q: f64) -> PlateProblem {
+    let mut p = PlateProblem::single(unit_square(n), material());
     p.supports = vec![[support; 4]];
     p.remove_inplane_rigid = true;
     p.loads.push(Load::Pressure {

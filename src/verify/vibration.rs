@@ -14,11 +14,7 @@
 
 use std::time::Instant;
 
-use nalgebra::Vector3;
-
 use super::CaseResult;
-use crate::element::PlateMaterial;
-use crate::mesh::Facet;
 use crate::problem::{EdgeSupport, NodeCoord, PlateProblem, StaticModel};
 
 /// Reference frequency parameters.
@@ -26,21 +22,8 @@ pub const LAMBDA_REF: [f64; 6] = [3.471, 8.506, 21.28, 27.20, 30.96, 54.19];
 
 /// First `k` frequency parameters of the CFFF plate on an `n × n` mesh.
 pub fn frequency_parameters(n: usize, k: usize) -> Vec<f64> {
-    let facet = Facet {
-        origin: Vector3::zeros(),
-        a: Vector3::new(1.0, 0.0, 0.0),
-        b: Vector3::new(0.0, 1.0, 0.0),
-        nx: n,
-        ny: n,
-        grading: 1.0,
-    };
-    let mat = PlateMaterial {
-        young: 1.0e6,
-        poisson: 0.3,
-        thickness: 0.01,
-        density: 1.0,
-    };
-    let mut p = PlateProblem::single(facet, mat);
+    let mat = super::kirchhoff::material();
+    let mut p = PlateProblem::single(super::kirchhoff::unit_square(n), mat);
     p.supports = vec![[
         EdgeSupport::Free,
         EdgeSupport::Free,

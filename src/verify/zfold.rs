@@ -87,13 +87,10 @@ fn measure(m: &FlexibleModel, q: f64) -> ZfoldStep {
     let x = &m.state().q;
     let coords = m.sys.coordinates(x);
     let law = m.sys.crease_law().expect("creases");
-    let (mut lm, mut lh, mut l, mut pmin, mut pmax, mut lphi) =
-        (0.0, 0.0, 0.0, f64::INFINITY, f64::NEG_INFINITY, 0.0);
-    for (c, (_, th, len)) in m.sys.couples().zip(m.sys.crease_angles(x)) {
-        let g = m.sys.mesh.global_node(c.node_i.0, c.node_i.1);
-        let z = coords[slot(g, 2)];
+    let (mut lm, mut l, mut pmin, mut pmax, mut lphi) =
+        (0.0, 0.0, f64::INFINITY, f64::NEG_INFINITY, 0.0);
+    for (_, th, len) in m.sys.crease_angles(x) {
         lm += len * law.moment_theta(th).0;
-        lh += len * z;
         l += len;
         lphi += len * th / 2.0;
         pmin = pmin.min(th / 2.0);
@@ -129,7 +126,6 @@ fn measure(m: &FlexibleModel, q: f64) -> ZfoldStep {
     };
     let ze = mean_height(0, 1);
     let zc = mean_height(0, 3);
-    let _ = lh;
     ZfoldStep {
         q,
         phi_mean: lphi / l,
