@@ -7,4 +7,4 @@ if [ ! -x .venv/bin/python ] || ! .venv/bin/python -c "import fmpy, numpy, pytes
   .venv/bin/python -m pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
 fi
 cargo build --release --quiet
-./target/release/membrane fmu fmu/scenes/miura.toml fmu/scenes/zfold.toml >/dev/null
+./target/release/membrane fmu fmu/scenes/miura.toml fmu/scenes/miura_displacement.toml fmu/scenes/zfold.toml >/dev/null

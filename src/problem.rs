@@ -231,6 +231,8 @@ pub struct StaticModel {
     /// Crease springs with their 12 slots, orientation and the law.
     springs: Vec<Spring>,
     law: Option<CreaseLaw>,
+    /// Unknowns that are node positions (for step lengths in metres).
+    position_unknowns: Vec<[Option<usize>; 3]>,
 }
 
 /// A crease couple prepared for evaluation.
@@ -356,9 +358,60 @@ impl StaticModel {
         for s in &springs {
             stencils.push(s.slots.iter().map(|&k| dofs.slot_dof[k]).collect());
         }
+        // External load at λ = 1 on slots (computed before the pattern: displacement control
+        // couples the loaded unknowns through QQᵀ, one more stencil).
+        let load_full = external_load(p, &mesh, &elements, &element_slots);
+        let mut load = vec![0.0; dofs.num_free];
+        dofs.reduce_add(&load_full, &mut load);
+        let loaded: Vec<Option<usize>> = (0..dofs.num_free)
+            .filter(|&i| load[i] != 0.0)
+            .map(Some)
+            .collect();
+        if !loaded.is_empty() && loaded.len() <= MAX_LOAD_STENCIL {
+            stencils.push(loaded);
+        }
         let pattern = SparsePattern::new(dofs.num_free, &stencils);
+        let position_unknowns = (0..mesh.num_nodes)
+            .map(|n| [0, 1, 2].map(|c| dofs.slot_dof[slot(n, c)]))
+            .filter(|u| u.iter().any(Option::is_some))
+            .collect();
+        let load_norm = norm(&load);
+        let tangent = SparseMatrix::zeros(&pattern);
+        let nslots = mesh.num_slots();
+        StaticModel {
+            mesh,
+            dofs,
+            elements,
+            element_slots,
+            element_dofs,
+            pattern,
+            load_full,
+            load,
+            load_norm,
+            tangent,
+            q: vec![0.0; nslots],
+            f_full: vec![0.0; nslots],
+            fe: Vec36::zeros(),
+            ke: Mat36::zeros(),
+            diag_max: 0.0,
+            springs,
+            law: p.crease_law.clone(),
+            position_unknowns,
+        }
+    }
+}
 
-        // External load at λ = 1 on slots.
+/// Loaded unknowns up to which the pattern holds the QQᵀ block of displacement control.
+const MAX_LOAD_STENCIL: usize = 256;
+
+/// Slot-level external load at λ = 1.
+fn external_load(
+    p: &PlateProblem,
+    mesh: &Mesh,
+    elements: &[ThinPlate],
+    element_slots: &[[usize; 36]],
+) -> Vec<f64> {
+    {
         let mut load_full = vec![0.0; mesh.num_slots()];
         let add_el = |lf: &mut Vec<f64>, ei: usize, v: &Vec36| {
             for k in 0..36 {
@@ -435,32 +488,11 @@ impl StaticModel {
                 }
             }
         }
-        let mut load = vec![0.0; dofs.num_free];
-        dofs.reduce_add(&load_full, &mut load);
-        let load_norm = norm(&load);
-        let tangent = SparseMatrix::zeros(&pattern);
-        let nslots = mesh.num_slots();
-        StaticModel {
-            mesh,
-            dofs,
-            elements,
-            element_slots,
-            element_dofs,
-            pattern,
-            load_full,
-            load,
-            load_norm,
-            tangent,
-            q: vec![0.0; nslots],
-            f_full: vec![0.0; nslots],
-            fe: Vec36::zeros(),
-            ke: Mat36::zeros(),
-            diag_max: 0.0,
-            springs,
-            law: p.crease_law.clone(),
-        }
+        load_full
     }
+}
 
+impl StaticModel {
     /// Initial unknowns (the reference configuration).
     pub fn initial_state(&self) -> Vec<f64> {
         self.dofs.initial_unknowns()
@@ -724,4 +756,25 @@ pub fn solve_plate_scene(
     let report = solve_path(&mut model, &mut solver, &mut x, &opts, on_step)
         .map_err(|e| format!("the load path could not be followed: {e}"))?;
     Ok((model, x, report))
+}
+
+impl crate::solve::minimize::EnergySystem for StaticModel {
+    fn internal_energy(&mut self, x: &[f64]) -> f64 {
+        self.strain_energy(x) + self.crease_energy(x)
+    }
+    fn load_vector(&self) -> &[f64] {
+        &self.load
+    }
+    fn motion(&self, dx: &[f64]) -> f64 {
+        self.position_unknowns
+            .iter()
+            .map(|u| {
+                u.iter()
+                    .flatten()
+                    .map(|&i| dx[i] * dx[i])
+                    .sum::<f64>()
+                    .sqrt()
+            })
+            .fold(0.0, f64::max)
+    }
 }

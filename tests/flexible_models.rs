@@ -122,3 +122,58 @@ fn mismatched_meshes_along_a_crease_are_refused_with_a_clear_error() {
     println!("{msg}");
     assert!(msg.contains("do not match along the crease"), "{msg}");
 }
+
+/// Issue 5 check: the displacement-driven variant (input U, output F1) and the force-driven one
+/// trace the same F1–ρ curve. Every displacement-driven point whose force lies on the force-driven
+/// path is compared with the force-driven ρ interpolated at that force. Near the snaps of the
+/// force-driven path the two can sit on different stable branches at one force (the displacement
+/// drive holds states that the force drive jumps over), so there the agreement is looser.
+#[test]
+fn displacement_and_force_driven_miura_trace_the_same_curve() {
+    use membrane::verify::miura;
+    let law = CreaseLaw::default_law();
+    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
+    sc.mesh.n = 4;
+    let force = miura::flexible_path(&sc, &law, 4, 10).unwrap();
+    let mut sd =
+        membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura_displacement.toml"))
+            .unwrap();
+    sd.mesh.n = 4;
+    let mut m = FlexibleModel::new(&sd, law).unwrap();
+    assert!(m.is_displacement_controlled());
+    let n = 26;
+    let mut diffs = Vec::new();
+    for k in 1..=n {
+        let u = 0.26 * k as f64 / n as f64;
+        m.step(&[u], 1.0).unwrap();
+        let o = m.outputs();
+        let f = o.actuator_force[0];
+        // The reaction holds the state: the residual at that force is within the tolerance.
+        let x = m.state().q.clone();
+        assert!(m.residual_ratio(&x, f) <= 1.0, "residual at U = {u}");
+        let p = &force.points;
+        let Some(i) = p
+            .windows(2)
+            .position(|w| w[0].input <= f && f <= w[1].input)
+        else {
+            continue;
+        };
+        let (a, b) = (&p[i], &p[i + 1]);
+        let w = (f - a.input) / (b.input - a.input);
+        let rho = a.outputs.rho + w * (b.outputs.rho - a.outputs.rho);
+        diffs.push((rho - o.rho).abs());
+        println!(
+            "U = {u:.4} m: F1 = {f:.5} N, rho = {:.5} (force-driven at this F1: {rho:.5})",
+            o.rho
+        );
+    }
+    let close = diffs.iter().filter(|d| **d < 5e-4).count();
+    let worst = diffs.iter().fold(0.0f64, |a, b| a.max(*b));
+    println!(
+        "{} of {n} points compared: {close} agree within 5e-4 in rho, worst |d rho| = {worst:.2e}",
+        diffs.len()
+    );
+    assert!(diffs.len() >= n * 3 / 4, "{}", diffs.len());
+    assert!(close * 10 >= diffs.len() * 8, "{close} of {}", diffs.len());
+    assert!(worst < 0.01, "{worst}");
+}

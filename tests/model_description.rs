@@ -96,6 +96,11 @@ fn miura_model_description_is_current() {
 }
 
 #[test]
+fn miura_displacement_model_description_is_current() {
+    check("miura_displacement.toml");
+}
+
+#[test]
 fn zfold_model_description_is_current() {
     check("zfold.toml");
 }

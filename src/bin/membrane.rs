@@ -98,6 +98,20 @@ enum Cmd {
         #[arg(long, default_value_t = 2000)]
         path_steps: usize,
     },
+    /// Mesh study of the flexible quasi-static path (Fig. 12): for each mesh every converged
+    /// increment to DIR/flexible_<n>x<n>.csv, the rigid path to DIR/rigid.csv, and the table of
+    /// rho at the load factors 0.05, 0.1, 0.15, 0.5, 1 with wall time and iterations to stdout.
+    Study {
+        scene: PathBuf,
+        /// Elements per facet side, comma-separated.
+        #[arg(long, default_value = "4,6,8,10", value_delimiter = ',')]
+        meshes: Vec<usize>,
+        /// Load steps of the ramp (their ends are recorded as well as every increment).
+        #[arg(long, default_value_t = 20)]
+        steps: usize,
+        #[arg(long, default_value = "target/study/miura")]
+        out: PathBuf,
+    },
     /// Print the rigid model's reference figures (rest state, Eq. 37 force at given gamma1).
     Rigid {
         scene: PathBuf,
@@ -343,7 +357,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 .map(|i| format!("theta{i}_deg"))
                 .collect();
             println!(
-                "t,input,rho,d_e,{},E_crease,E_kinetic,E_dissipated,W_ext",
+                "t,input,load,rho,d_e,{},E_crease,E_kinetic,E_dissipated,W_ext",
                 head.join(",")
             );
             let print = |t: f64, f: f64, m: &dyn Model| {
@@ -355,7 +369,8 @@ fn run(cli: Cli) -> Result<(), String> {
                     .collect();
                 // Full precision: tests compare these rows with the FMU.
                 println!(
-                    "{t:.4},{f:e},{:e},{:e},{},{:e},{:e},{:e},{:e}",
+                    "{t:.4},{f:e},{:e},{:e},{:e},{},{:e},{:e},{:e},{:e}",
+                    o.actuator_force.first().copied().unwrap_or(f),
                     o.rho,
                     o.d_e,
                     th.join(","),
@@ -374,6 +389,12 @@ fn run(cli: Cli) -> Result<(), String> {
                 print(k as f64 * step, f, model.as_ref());
             }
         }
+        Cmd::Study {
+            scene,
+            meshes,
+            steps,
+            out,
+        } => study(&scene, &meshes, steps, &out)?,
         Cmd::Rigid { scene, gamma1_deg } => {
             let sc = load_scene(&scene)?;
             let dir = scene.parent().unwrap_or(Path::new("."));
@@ -425,6 +446,111 @@ fn run(cli: Cli) -> Result<(), String> {
 }
 
 /// `membrane run SCENE --static`.
+fn study(scene: &Path, meshes: &[usize], steps: usize, out: &Path) -> Result<(), String> {
+    use membrane::verify::miura;
+    let sc = load_scene(scene)?;
+    let dir = scene.parent().unwrap_or(Path::new("."));
+    let law = membrane::crease::CreaseLaw::from_csv_file(&sc.crease_law_path(dir))
+        .map_err(|e| e.to_string())?;
+    let full = sc.actuators[0].full_load;
+    std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
+    let factors = [0.05, 0.1, 0.15, 0.5, 1.0];
+    let rigid = miura::rigid_path(&sc, &law, steps)?;
+    std::fs::write(out.join("rigid.csv"), miura::to_csv(&rigid, full))
+        .map_err(|e| e.to_string())?;
+    let at = |pts: &[miura::PathPoint], lf: f64| {
+        pts.iter()
+            .find(|p| (p.input / full - lf).abs() < 1e-9)
+            .map(|p| p.outputs.rho)
+    };
+    let mut runs = Vec::new();
+    for &n in meshes {
+        eprintln!("mesh {n}x{n} ...");
+        match miura::flexible_path(&sc, &law, n, steps) {
+            Ok(r) => {
+                std::fs::write(
+                    out.join(format!("flexible_{n}x{n}.csv")),
+                    miura::to_csv(&r.points, full),
+                )
+                .map_err(|e| e.to_string())?;
+                runs.push(r);
+            }
+            Err(e) => println!("mesh {n}x{n}: FAILED: {e}"),
+        }
+    }
+    let fmt = |v: Option<f64>| v.map_or("-".to_string(), |r| format!("{r:.4}"));
+    println!("\nrho at load factor (F1/{full} N):\n");
+    println!("| model | 0.05 | 0.1 | 0.15 | 0.5 | 1.0 | theta1..4 at 1.0 [deg] | increments | Newton its | snaps | max residual/bound | wall [s] |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let row_theta = |p: &miura::PathPoint| {
+        p.outputs
+            .theta
+            .iter()
+            .map(|t| format!("{:.2}", t.to_degrees()))
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let cells: Vec<String> = factors.iter().map(|&lf| fmt(at(&rigid, lf))).collect();
+    println!(
+        "| rigid | {} | {} | - | - | - | - | - |",
+        cells.join(" | "),
+        row_theta(rigid.last().unwrap())
+    );
+    for r in &runs {
+        let cells: Vec<String> = factors.iter().map(|&lf| fmt(at(&r.steps, lf))).collect();
+        let worst = r.points.iter().map(|p| p.residual).fold(0.0, f64::max);
+        println!(
+            "| flexible {n}x{n} | {} | {} | {} | {} | {} | {worst:.1e} | {:.1} |",
+            cells.join(" | "),
+            row_theta(r.steps.last().unwrap()),
+            r.points.len() - 1,
+            r.iterations,
+            r.snaps,
+            r.seconds,
+            n = r.n
+        );
+    }
+    if let Some(fine) = runs.last() {
+        println!(
+            "\ndifference of rho to the finest mesh ({0}x{0}):\n",
+            fine.n
+        );
+        println!("| mesh | 0.05 | 0.1 | 0.15 | 0.5 | 1.0 | max over the load steps | max |dtheta| at 1.0 [deg] |");
+        println!("|---|---|---|---|---|---|---|---|");
+        for r in &runs[..runs.len() - 1] {
+            let cells: Vec<String> = factors
+                .iter()
+                .map(|&lf| match (at(&r.steps, lf), at(&fine.steps, lf)) {
+                    (Some(a), Some(b)) => format!("{:+.4}", a - b),
+                    _ => "-".into(),
+                })
+                .collect();
+            let worst = r
+                .steps
+                .iter()
+                .zip(&fine.steps)
+                .map(|(a, b)| (a.outputs.rho - b.outputs.rho).abs())
+                .fold(0.0, f64::max);
+            let (ta, tb) = (
+                &r.steps.last().unwrap().outputs.theta,
+                &fine.steps.last().unwrap().outputs.theta,
+            );
+            let dth = ta
+                .iter()
+                .zip(tb)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            println!(
+                "| {n}x{n} | {} | {worst:.4} | {:.2} |",
+                cells.join(" | "),
+                dth.to_degrees(),
+                n = r.n
+            );
+        }
+    }
+    Ok(())
+}
+
 fn run_static(path: &Path) -> Result<(), String> {
     let sc = membrane::scene::plate::PlateScene::from_file(path).map_err(|e| e.to_string())?;
     eprintln!("lambda,iterations,residual");

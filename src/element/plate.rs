@@ -541,8 +541,9 @@ impl ThinPlate {
                     left[k][q] = blk * w;
                 }
             }
+            // The tangent is symmetric (K_lk = K_klᵀ): the upper blocks here, mirrored below.
             for k in 0..12 {
-                for l in 0..12 {
+                for l in k..12 {
                     let mut blk = Matrix3::zeros();
                     for q in 0..5 {
                         blk += left[k][q] * gp.d[q][l];
@@ -550,6 +551,12 @@ impl ThinPlate {
                     let mut dst = tangent.fixed_view_mut::<3, 3>(3 * k, 3 * l);
                     dst += blk;
                 }
+            }
+        }
+        for k in 0..12 {
+            for l in 0..k {
+                let blk = tangent.fixed_view::<3, 3>(3 * l, 3 * k).transpose();
+                tangent.fixed_view_mut::<3, 3>(3 * k, 3 * l).copy_from(&blk);
             }
         }
     }

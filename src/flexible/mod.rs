@@ -10,28 +10,24 @@
 
 pub mod layout;
 
+use crate::assembly::SparseMatrix;
 use crate::crease::CreaseLaw;
 use crate::element::{PlateMaterial, Quadrature, Vec36};
 use crate::mesh::{slot, Facet};
 use crate::problem::{CreaseCouple, EdgeSupport, Load, NodeCoord, PlateProblem, StaticModel};
 use crate::rigid::mechanism::projected_area;
 use crate::rigid::RigidModel;
-use crate::scene::{Mode, Scene, SceneError};
+use crate::scene::{ActuatorControl, Mode, Scene, SceneError};
 use crate::simulation::{BuildError, Model, Outputs, State, StepError};
-use crate::solve::bordered::bordered_solve;
-use crate::solve::linear::SparseSolver;
-use crate::solve::linear::{FactorKind, LinearError};
+use crate::solve::linear::{FactorKind, SparseSolver};
+use crate::solve::minimize::EnergySystem;
+use crate::solve::minimize::{minimize, Control, MinimizeOptions};
 use crate::solve::newton::{newton_solve, NewtonOptions, NonlinearSystem};
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
 
-fn fail_linear(e: LinearError, f: f64) -> StepError {
-    StepError::NotConverged {
-        detail: format!("tangent at input {f}: {e:?}"),
-    }
-}
 use layout::{Layout, Place, UnitLoad};
 use nalgebra::Vector3;
 
@@ -60,6 +56,23 @@ pub struct FlexibleModel {
     /// Largest node motion per path increment (m), and the matching increment of U.
     max_move: f64,
     max_du: f64,
+    /// Mass matrix: the metric of the energy minimization.
+    mass: SparseMatrix,
+    /// Full load of the actuator (scale of the input).
+    input_scale: f64,
+    /// Snaps (jumps between stable branches at a fixed input) since the start.
+    pub snaps: usize,
+    /// Increment of U that worked last (displacement control).
+    du_hint: f64,
+    /// When set, every converged path increment is appended as (input, unknowns).
+    pub recorder: Option<Vec<(f64, Vec<f64>)>>,
+    /// The actuator's input is the work-conjugate displacement U (from the initial state).
+    displacement: bool,
+    /// Qᵀx of the initial state (U = Qᵀx − u_ref).
+    u_ref: f64,
+    /// The actuator load of the current state (the input, or the reaction under displacement
+    /// control).
+    force: f64,
     state: State,
 }
 
@@ -295,6 +308,8 @@ impl FlexibleModel {
             })
             .collect();
         let unit_load = sys.load_full.clone();
+        let mass = sys.mass_matrix();
+        let input_scale = scene.actuators[0].full_load.abs().max(1e-12);
         let n_creases = layout.creases.len();
         let state = State {
             time: 0.0,
@@ -321,8 +336,17 @@ impl FlexibleModel {
             last_iterations: 0,
             max_move: 0.0,
             max_du: 0.0,
+            mass,
+            input_scale,
+            snaps: 0,
+            du_hint: f64::INFINITY,
+            recorder: None,
+            displacement: scene.actuators[0].control == ActuatorControl::Displacement,
+            u_ref: 0.0,
+            force: 0.0,
             state,
         };
+        m.u_ref = dot(&m.sys.load, &m.state.q);
         m.disp_rest = m.displacements_abs(&m.sys.coordinates(&m.state.q));
         // Increments of U move the loaded points by about 2% of the structure's size.
         m.max_move = 0.02 * m.layout.size;
@@ -381,120 +405,221 @@ impl FlexibleModel {
         best
     }
 
-    /// Follows the equilibrium path from `x` (in equilibrium with input `f0`) to input `f1`.
-    ///
-    /// The path is traced under displacement control of the load pattern's work-conjugate
-    /// displacement U = Qᵀx ([`bordered_solve`]): the structure is a mechanism stiffened only by
-    /// the creases, so under load control a tiny load change is a large motion along the soft
-    /// mode and Newton wanders (and can jump to another branch); under displacement control each
-    /// increment is well posed. Increments of U follow the tangent predictor, are cut on failure
-    /// and grown after easy ones; the target input is bracketed and found by secant iterations on
-    /// U, and a final load-controlled Newton solve lands on the input exactly. If the input turns
-    /// back before the target, the path has a limit point: reported, never jumped over.
-    /// Returns the Newton iterations spent; on failure `x` is unspecified.
+    /// Follows the path of stable equilibria from `x` (in equilibrium with input `f0`) to input
+    /// `f1` under load control: each increment minimizes the potential ([`minimize`]) from the
+    /// last state, so that where the path has a limit point or a bifurcation the structure snaps
+    /// to the neighbouring stable equilibrium, as a slowly loaded real one does. Increments are
+    /// halved while the state moves by more than `max_move` (a steep but smooth stretch is
+    /// resolved) down to 1e-5 of the full load; a motion that persists at that size is a snap and
+    /// is counted in [`Self::snaps`]. Increments grow after easy ones. Returns the iterations;
+    /// on failure `x` is unspecified.
     fn follow(&mut self, x: &mut [f64], f0: f64, f1: f64) -> Result<usize, StepError> {
-        if f1 == f0 {
-            return Ok(0);
+        let min_df = 1e-5 * self.input_scale;
+        let mut f = f0;
+        // First increment from the tangent: the one that moves the structure by half `max_move`.
+        let mut df = (f1 - f0).abs();
+        if let Some(c) = self.compliance_motion(x, f0) {
+            df = df.min((0.5 * self.max_move / c).max(min_df));
         }
-        let q = self.sys.load.clone();
-        let dir = (f1 - f0).signum();
-        let tol = self.newton.tol_residual;
-        let maxit = self.newton.max_iterations;
         let mut iterations = 0;
-        let (mut u, mut f) = (dot(&q, x), f0);
-        let mut fmax = f0;
-        let mut du_cap = self.max_du;
         let mut trial = x.to_vec();
-        let mut a = vec![0.0; q.len()];
-        // The input of a converged corrector is known to about the solver tolerance: a smaller
-        // backward move is no evidence of another branch.
-        let noise = 1e3 * tol * f0.abs().max(f1.abs()).max(1e-12);
-        let fail = |f: f64| StepError::NotConverged {
-            detail: format!(
-                "the equilibrium path from input {f0} to {f1} could not be followed beyond {f}"
-            ),
-        };
-        for _ in 0..100_000 {
-            // Tangent direction a = K⁻¹Q and compliance c = Qᵀa at the current equilibrium.
-            let mut r = vec![0.0; q.len()];
-            self.sys.residual_and_tangent(x, f, &mut r);
-            let kind = self
-                .solver
-                .factorize(self.sys.tangent_values())
-                .map_err(|e| fail_linear(e, f))?;
-            if kind != FactorKind::Cholesky {
-                // The tangent stopped being positive definite: the equilibrium is unstable under
-                // load control (a limit point or a bifurcation was passed on the way here).
-                return Err(StepError::LimitPoint {
-                    input: f1,
-                    limit_input: fmax,
-                });
-            }
-            a.copy_from_slice(&q);
-            self.solver
-                .solve_in_place(&mut a)
-                .map_err(|e| fail_linear(e, f))?;
-            // Compliance c = dU/dF along the path, positive on a stable path.
-            let c = dot(&q, &a);
-            let mut du = if c > 0.0 {
-                ((f1 - f) * c).abs().min(du_cap) * dir
+        // Secant predictor: dx/dF of the last increment of this call (none after a snap).
+        let mut rate: Option<Vec<f64>> = None;
+        while f != f1 {
+            let ft = if (f1 - f).abs() <= df * (1.0 + 1e-12) {
+                f1
             } else {
-                du_cap * dir
+                f + df * (f1 - f).signum()
             };
-            loop {
-                // Predictor along the tangent, corrector under displacement control.
-                let mut ft = f;
-                trial.copy_from_slice(x);
-                if c > 0.0 {
-                    ft += du / c;
-                    for i in 0..x.len() {
-                        trial[i] += du / c * a[i];
-                    }
+            trial.copy_from_slice(x);
+            if let Some(rt) = &rate {
+                for (t, d) in trial.iter_mut().zip(rt) {
+                    *t += d * (ft - f);
                 }
-                match bordered_solve(
-                    &mut self.sys,
-                    &mut self.solver,
-                    &mut trial,
-                    &mut ft,
-                    &q,
-                    u + du,
-                    tol,
-                    maxit,
-                ) {
-                    // An increment whose input moved against the path direction jumped to another
-                    // branch, or crossed a limit point (then the tangent test above reports it at
-                    // a smaller increment): cut it.
-                    Ok(rep) if self.is_continuous(x, &trial) && (ft - f) * dir > -noise => {
-                        iterations += rep.iterations;
-                        if (ft - f1) * dir >= 0.0 {
-                            return self.land(x, &trial, (u, f), (u + du, ft), f1, iterations);
-                        }
-                        x.copy_from_slice(&trial);
-                        u += du;
-                        f = ft;
-                        fmax = if dir > 0.0 { fmax.max(f) } else { fmax.min(f) };
-                        if rep.iterations <= 4 {
-                            du_cap = (du_cap * 1.5).min(self.max_du);
-                        }
-                        break;
+            }
+            let opts = self.minimize_options();
+            let res = minimize(
+                &mut self.sys,
+                &mut self.solver,
+                &self.mass,
+                &mut trial,
+                Control::Force(ft),
+                ft,
+                &opts,
+            );
+            match res {
+                Ok(rep) => {
+                    iterations += rep.iterations;
+                    let mv = self.max_node_move(x, &trial);
+                    if std::env::var_os("MEMBRANE_DEBUG").is_some() {
+                        eprintln!("follow {f:.6} -> {ft:.6}: {} its, {} shifted, {} escapes, move {mv:.3e}", rep.iterations, rep.shifted, rep.escapes);
                     }
-                    _ => {
-                        du *= 0.5;
-                        du_cap = du.abs();
-                        if du.abs() < 1e-9 * self.max_du {
-                            return Err(fail(f));
-                        }
+                    if mv > self.max_move && (ft - f).abs() > min_df {
+                        df = 0.5 * (ft - f).abs();
+                        continue;
+                    }
+                    if mv > self.max_move {
+                        self.snaps += 1;
+                        rate = None;
+                    } else {
+                        let inv = 1.0 / (ft - f);
+                        rate = Some(
+                            trial
+                                .iter()
+                                .zip(x.iter())
+                                .map(|(b, a)| (b - a) * inv)
+                                .collect(),
+                        );
+                    }
+                    x.copy_from_slice(&trial);
+                    if let Some(r) = &mut self.recorder {
+                        r.push((ft, trial.clone()));
+                    }
+                    // Next increment: aim at half the allowed motion.
+                    let grow = (0.5 * self.max_move / mv.max(1e-300)).clamp(0.5, 2.0);
+                    df = (grow * (ft - f).abs()).clamp(min_df, self.input_scale);
+                    f = ft;
+                }
+                Err(e) => {
+                    if std::env::var_os("MEMBRANE_DEBUG").is_some() {
+                        eprintln!("follow {f:.6} -> {ft:.6}: failed {e:?}");
+                    }
+                    df = 0.5 * (ft - f).abs();
+                    if df < 0.5 * min_df {
+                        return Err(StepError::NotConverged {
+                            detail: format!(
+                                "no stable equilibrium found from input {f} towards {f1}: {e:?}"
+                            ),
+                        });
                     }
                 }
             }
         }
-        Err(fail(f))
+        Ok(iterations)
     }
 
-    /// Traces the equilibrium path under displacement control of U = Qᵀx from the current state
-    /// in increments of at most `du_max`, cut on failure, until the input reaches `f_end` or U
-    /// grew by `u_span`; `on_step(model, U, F)` after every converged increment. The state is left
-    /// at the last converged point (a study tool: limit points of F(U) are passed, not reported).
+    /// Follows the path of stable equilibria under displacement control from `x` (at Qᵀx = `ua`,
+    /// holding load `fa`) to Qᵀx = `ub`, with the increments of [`Self::follow`] in U. Returns
+    /// the iterations, the actuator work ∫F dU (trapezoid over the increments) and the final
+    /// load.
+    fn follow_displacement(
+        &mut self,
+        x: &mut [f64],
+        ua: f64,
+        ub: f64,
+        fa: f64,
+    ) -> Result<(usize, f64, f64), StepError> {
+        let min_du = 1e-3 * self.max_move;
+        let (mut u, mut f) = (ua, fa);
+        let mut du = (ub - ua).abs().min(self.du_hint.max(min_du));
+        let (mut iterations, mut work) = (0, 0.0);
+        let mut trial = x.to_vec();
+        while u != ub {
+            let ut = if (ub - u).abs() <= du * (1.0 + 1e-12) {
+                ub
+            } else {
+                u + du * (ub - u).signum()
+            };
+            trial.copy_from_slice(x);
+            let opts = self.minimize_options();
+            let res = minimize(
+                &mut self.sys,
+                &mut self.solver,
+                &self.mass,
+                &mut trial,
+                Control::Displacement(ut),
+                f,
+                &opts,
+            );
+            match res {
+                Ok(rep) => {
+                    iterations += rep.iterations;
+                    let mv = self.max_node_move(x, &trial);
+                    if std::env::var_os("MEMBRANE_DEBUG").is_some() {
+                        eprintln!("follow U {:.6} -> {:.6}: F {:.5}, {} its, {} shifted, {} escapes, move {mv:.3e}", u - self.u_ref, ut - self.u_ref, rep.lambda, rep.iterations, rep.shifted, rep.escapes);
+                    }
+                    if mv > self.max_move && (ut - u).abs() > min_du {
+                        du = 0.5 * (ut - u).abs();
+                        continue;
+                    }
+                    if mv > self.max_move {
+                        self.snaps += 1;
+                    }
+                    x.copy_from_slice(&trial);
+                    if let Some(r) = &mut self.recorder {
+                        r.push((rep.lambda, trial.clone()));
+                    }
+                    work += 0.5 * (f + rep.lambda) * (ut - u);
+                    let grow = (0.5 * self.max_move / mv.max(1e-300)).clamp(0.5, 2.0);
+                    du = (grow * (ut - u).abs()).max(min_du);
+                    self.du_hint = du;
+                    u = ut;
+                    f = rep.lambda;
+                }
+                Err(e) => {
+                    if std::env::var_os("MEMBRANE_DEBUG").is_some() {
+                        eprintln!(
+                            "follow U {:.6} -> {:.6}: failed {e:?}",
+                            u - self.u_ref,
+                            ut - self.u_ref
+                        );
+                    }
+                    du = 0.5 * (ut - u).abs();
+                    if du < 0.5 * min_du {
+                        return Err(StepError::NotConverged {
+                            detail: format!(
+                                "no stable equilibrium found from U = {} towards {}: {e:?}",
+                                u - self.u_ref,
+                                ub - self.u_ref
+                            ),
+                        });
+                    }
+                }
+            }
+        }
+        Ok((iterations, work, f))
+    }
+
+    /// The actuator load that holds state `x` in equilibrium: λ = Qᵀr_int/QᵀQ.
+    pub fn reaction(&mut self, x: &[f64]) -> f64 {
+        let mut r = vec![0.0; x.len()];
+        self.sys.residual(x, 0.0, &mut r);
+        let q = &self.sys.load;
+        dot(q, &r) / dot(q, q)
+    }
+
+    /// Whether the input is the work-conjugate displacement (displacement control).
+    pub fn is_displacement_controlled(&self) -> bool {
+        self.displacement
+    }
+
+    /// Node motion per unit input along the tangent, max|K⁻¹Q|, where K is positive definite.
+    fn compliance_motion(&mut self, x: &[f64], f: f64) -> Option<f64> {
+        let mut r = vec![0.0; x.len()];
+        self.sys.residual_and_tangent(x, f, &mut r);
+        let kind = self.solver.factorize(self.sys.tangent_values()).ok()?;
+        if kind != FactorKind::Cholesky {
+            return None;
+        }
+        let mut a = self.sys.load.clone();
+        self.solver.solve_in_place(&mut a).ok()?;
+        let m = self.sys.motion(&a);
+        (m > 0.0 && m.is_finite()).then_some(m)
+    }
+
+    fn minimize_options(&self) -> MinimizeOptions {
+        MinimizeOptions {
+            tol_residual: self.newton.tol_residual,
+            max_iterations: 4 * self.newton.max_iterations,
+            max_step: 5.0 * self.max_move,
+        }
+    }
+
+    /// Traces the path of stable equilibria under displacement control of U = Qᵀx from the
+    /// current state in increments of at most `du_max` (halved while the state moves by more
+    /// than `max_move`), until the input reaches `f_end` or U grew by `u_span`;
+    /// `on_step(model, U, F)` after every converged increment. The state is left at the last
+    /// converged point.
     pub fn trace_displacement(
         &mut self,
         f_end: f64,
@@ -507,150 +632,53 @@ impl FlexibleModel {
         let (u0, mut f) = (dot(&q, &x), self.state.inputs[0]);
         let mut u = u0;
         let mut du = du_max;
-        let mut trial = x.clone();
         while f < f_end && u - u0 < u_span {
-            trial.copy_from_slice(&x);
-            let mut ft = f;
-            match bordered_solve(
-                &mut self.sys,
-                &mut self.solver,
-                &mut trial,
-                &mut ft,
-                &q,
-                u + du,
-                self.newton.tol_residual,
-                self.newton.max_iterations,
-            ) {
-                Ok(rep) if self.is_continuous(&x, &trial) => {
-                    x.copy_from_slice(&trial);
-                    u += du;
-                    f = ft;
-                    self.state.q.copy_from_slice(&x);
-                    self.state.inputs[0] = f;
-                    on_step(self, u, f);
-                    if rep.iterations <= 4 {
-                        du = (du * 1.5).min(du_max);
-                    }
-                }
-                _ => {
-                    du *= 0.5;
-                    if du < 1e-9 * du_max {
-                        return Err(StepError::NotConverged {
-                            detail: format!("displacement control stalled at U = {u}, F = {f}"),
-                        });
-                    }
-                }
+            let (x1, f1) =
+                self.solve_displacement(&x, f, u + du)
+                    .map_err(|e| StepError::NotConverged {
+                        detail: format!("displacement control stalled at U = {u}, F = {f}: {e}"),
+                    })?;
+            if self.max_node_move(&x, &x1) > self.max_move && du > 1e-6 * du_max {
+                du *= 0.5;
+                continue;
             }
+            x = x1;
+            u += du;
+            f = f1;
+            self.state.q.copy_from_slice(&x);
+            self.state.inputs[0] = f;
+            on_step(self, u, f);
+            du = (du * 1.5).min(du_max);
         }
         Ok(())
+    }
+
+    /// The stable equilibrium with Qᵀx = `u` near `x` (at input `f`): the state and the input
+    /// that holds it.
+    pub fn solve_displacement(
+        &mut self,
+        x: &[f64],
+        f: f64,
+        u: f64,
+    ) -> Result<(Vec<f64>, f64), String> {
+        let mut x1 = x.to_vec();
+        let opts = self.minimize_options();
+        let rep = minimize(
+            &mut self.sys,
+            &mut self.solver,
+            &self.mass,
+            &mut x1,
+            Control::Displacement(u),
+            f,
+            &opts,
+        )
+        .map_err(|e| format!("{e:?}"))?;
+        Ok((x1, rep.lambda))
     }
 
     /// Increment of U that moves the loaded points by about 2% of the structure's size.
     pub fn default_du(&self) -> f64 {
         self.max_du
-    }
-
-    /// The target input lies between the equilibria (u_a, f_a) at `x` and (u_b, f_b) at `xb`:
-    /// load-controlled Newton at exactly `f1` from the state interpolated between them (close to
-    /// the solution, so the soft mode does not send Newton astray); where that fails, Illinois
-    /// false-position iterations on U bracket the input first.
-    fn land(
-        &mut self,
-        x: &mut [f64],
-        xb: &[f64],
-        (mut ua, mut fa): (f64, f64),
-        (mut ub, mut fb): (f64, f64),
-        f1: f64,
-        mut iterations: usize,
-    ) -> Result<usize, StepError> {
-        let q = self.sys.load.clone();
-        let tol = self.newton.tol_residual;
-        let maxit = self.newton.max_iterations;
-        let mut xa = x.to_vec();
-        let mut xb = xb.to_vec();
-        let mut trial = x.to_vec();
-        let w = ((f1 - fa) / (fb - fa)).clamp(0.0, 1.0);
-        for i in 0..trial.len() {
-            trial[i] = xa[i] + w * (xb[i] - xa[i]);
-        }
-        if let Ok(rep) = newton_solve(
-            &mut self.sys,
-            &mut self.solver,
-            &mut trial,
-            f1,
-            &self.newton,
-        ) {
-            if self.max_node_move(&xa, &trial) <= self.max_node_move(&xa, &xb) + 1e-12 {
-                x.copy_from_slice(&trial);
-                return Ok(iterations + rep.iterations);
-            }
-        }
-        let mut side = 0i32;
-        for _ in 0..60 {
-            let w = ((f1 - fa) / (fb - fa)).clamp(0.0, 1.0);
-            let us = ua + w * (ub - ua);
-            for i in 0..trial.len() {
-                trial[i] = xa[i] + w * (xb[i] - xa[i]);
-            }
-            let mut fs = fa + w * (fb - fa);
-            let rep = bordered_solve(
-                &mut self.sys,
-                &mut self.solver,
-                &mut trial,
-                &mut fs,
-                &q,
-                us,
-                tol,
-                maxit,
-            )
-            .map_err(|e| StepError::NotConverged {
-                detail: format!("bracketing input {f1}: {e:?}"),
-            })?;
-            iterations += rep.iterations;
-            if (fs - f1).abs() <= 1e-9 * f1.abs().max(fa.abs()).max(1e-12) {
-                break;
-            }
-            // Illinois: halve the stale end's residual when the same end moves twice.
-            if (fs - f1) * (fb - fa).signum() < 0.0 {
-                (ua, fa) = (us, fs);
-                xa.copy_from_slice(&trial);
-                if side == -1 {
-                    fb = f1 + 0.5 * (fb - f1);
-                }
-                side = -1;
-            } else {
-                (ub, fb) = (us, fs);
-                xb.copy_from_slice(&trial);
-                if side == 1 {
-                    fa = f1 + 0.5 * (fa - f1);
-                }
-                side = 1;
-            }
-        }
-        let rep = newton_solve(
-            &mut self.sys,
-            &mut self.solver,
-            &mut trial,
-            f1,
-            &self.newton,
-        )
-        .map_err(|e| StepError::NotConverged {
-            detail: format!("final load-controlled solve at input {f1}: {e:?}"),
-        })?;
-        x.copy_from_slice(&trial);
-        Ok(iterations + rep.iterations)
-    }
-
-    /// Whether `b` continues the path from `a`: no node moved by more than twice the increment's
-    /// nominal motion and no crease couple turned by more than 0.2 rad. A corrector can converge
-    /// to a distant equilibrium (a crease couple snapping to the other side, a facet buckling the
-    /// other way); such a jump is rejected and the increment cut.
-    fn is_continuous(&self, a: &[f64], b: &[f64]) -> bool {
-        if self.max_node_move(a, b) > 2.0 * self.max_move {
-            return false;
-        }
-        let (ta, tb) = (self.sys.crease_angles(a), self.sys.crease_angles(b));
-        ta.iter().zip(&tb).all(|(x, y)| (x.1 - y.1).abs() <= 0.2)
     }
 
     /// Largest node displacement between two states (m).
@@ -666,11 +694,25 @@ impl FlexibleModel {
             .fold(0.0, f64::max)
     }
 
-    /// Residual norm of the current state at its input.
-    pub fn residual_norm(&mut self) -> f64 {
+    /// Residual of unknowns `x` under actuator load `f` against the solver's convergence bound,
+    /// ‖r‖ / (tol·(‖f Q‖ + reaction) + rounding floor): at most 1 for a converged equilibrium.
+    pub fn residual_ratio(&mut self, x: &[f64], f: f64) -> f64 {
+        let mut r = vec![0.0; self.sys.num_unknowns()];
+        let n = self.sys.residual(x, f, &mut r);
+        n.residual
+            / (self.newton.tol_residual * (n.load + n.reaction) + n.floor).max(f64::MIN_POSITIVE)
+    }
+
+    /// Residual norm of the current state under actuator load `f`.
+    pub fn residual_norm_at(&mut self, f: f64) -> f64 {
         let mut r = vec![0.0; self.sys.num_unknowns()];
         let x = self.state.q.clone();
-        self.sys.residual(&x, self.state.inputs[0], &mut r).residual
+        self.sys.residual(&x, f, &mut r).residual
+    }
+
+    /// Residual norm of the current state under its actuator load.
+    pub fn residual_norm(&mut self) -> f64 {
+        self.residual_norm_at(self.force)
     }
 }
 
@@ -684,6 +726,12 @@ impl Model for FlexibleModel {
             return Err("state does not belong to this model".into());
         }
         self.state = s;
+        self.force = if self.displacement {
+            let x = self.state.q.clone();
+            self.reaction(&x)
+        } else {
+            self.state.inputs[0]
+        };
         Ok(())
     }
 
@@ -706,10 +754,19 @@ impl Model for FlexibleModel {
         let mut x = self.state.q.clone();
         let e_before = self.sys.strain_energy(&x) + self.sys.crease_energy(&x);
         let q_before = self.sys.coordinates(&x);
-        self.last_iterations = self.follow(&mut x, f0, f1)?;
-        let q_after = self.sys.coordinates(&x);
+        let w = if self.displacement {
+            let (its, w, force) =
+                self.follow_displacement(&mut x, self.u_ref + f0, self.u_ref + f1, self.force)?;
+            self.last_iterations = its;
+            self.force = force;
+            w
+        } else {
+            self.last_iterations = self.follow(&mut x, f0, f1)?;
+            self.force = f1;
+            let q_after = self.sys.coordinates(&x);
+            f1 * (self.work_conjugate(&q_after) - self.work_conjugate(&q_before))
+        };
         let e_after = self.sys.strain_energy(&x) + self.sys.crease_energy(&x);
-        let w = f1 * (self.work_conjugate(&q_after) - self.work_conjugate(&q_before));
         let s = &mut self.state;
         s.w_ext += w;
         s.e_dissipated += w - (e_after - e_before);
@@ -720,7 +777,14 @@ impl Model for FlexibleModel {
     }
 
     fn outputs(&self) -> Outputs {
-        let x = &self.state.q;
+        self.outputs_at(&self.state.q, self.force)
+    }
+}
+
+impl FlexibleModel {
+    /// The outputs of unknowns `x` in equilibrium with the actuator load `force` (energies of
+    /// work and dissipation from the current state).
+    pub fn outputs_at(&self, x: &[f64], force: f64) -> Outputs {
         let q = self.sys.coordinates(x);
         let pos = |n: usize| [q[slot(n, 0)], q[slot(n, 1)], q[slot(n, 2)]];
         let outline: Vec<[f64; 3]> = self.outline_nodes.iter().map(|&n| pos(n)).collect();
@@ -738,6 +802,7 @@ impl Model for FlexibleModel {
                 .zip(&self.disp_rest)
                 .map(|(a, b)| a - b)
                 .collect(),
+            actuator_force: vec![force],
             e_crease: self.sys.crease_energy(x),
             e_strain: self.sys.strain_energy(x),
             e_kinetic: 0.0,

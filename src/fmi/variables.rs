@@ -49,6 +49,7 @@ pub enum OutputKey {
     Theta(usize),
     Phi,
     Disp(usize),
+    Force(usize),
     ECrease,
     EStrain,
     EKinetic,
@@ -191,7 +192,31 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
                 "dragging load per unit length on both free edges, in the deployment plane, perpendicular to the crease",
             ),
         };
-        t.push(&a.name, Real, Input, Some(unit), desc, Binding::Input(i));
+        if a.control == crate::scene::ActuatorControl::Displacement {
+            let udesc = match a.pattern {
+                crate::scene::LoadPattern::DiagonalCorners => "work-conjugate displacement of the dragging forces from the initial state, U = u_F + u_G + tan(gamma0/2)*(u_E + u_H), = 2*u1 + 2*tan(gamma0/2)*u4 for a mirror-symmetric deformation (prescribed; the force is the output)",
+                crate::scene::LoadPattern::FreeEdges => "work-conjugate displacement of the edge load from the initial state, per unit edge length (prescribed; the load is the output)",
+            };
+            t.push(&a.name, Real, Input, Some("m"), udesc, Binding::Input(i));
+        } else {
+            t.push(&a.name, Real, Input, Some(unit), desc, Binding::Input(i));
+        }
+    }
+    for (i, a) in scene.actuators.iter().enumerate() {
+        if let (crate::scene::ActuatorControl::Displacement, Some(r)) = (a.control, &a.reaction) {
+            let unit = match a.pattern {
+                crate::scene::LoadPattern::DiagonalCorners => "N",
+                crate::scene::LoadPattern::FreeEdges => "N/m",
+            };
+            t.push(
+                r,
+                Real,
+                Output,
+                Some(unit),
+                "the load that holds the prescribed displacement (F1 at F and G; F4 = F1*tan(gamma0/2) at E and H)",
+                Binding::Output(OutputKey::Force(i)),
+            );
+        }
     }
     t.push(
         "rho",
@@ -564,6 +589,7 @@ pub fn get_output(o: &Outputs, key: OutputKey) -> f64 {
         OutputKey::Theta(i) => o.theta.get(i).copied().unwrap_or(f64::NAN),
         OutputKey::Phi => 0.5 * o.theta.first().copied().unwrap_or(f64::NAN),
         OutputKey::Disp(i) => o.actuator_disp.get(i).copied().unwrap_or(f64::NAN),
+        OutputKey::Force(i) => o.actuator_force.get(i).copied().unwrap_or(f64::NAN),
         OutputKey::ECrease => o.e_crease,
         OutputKey::EStrain => o.e_strain,
         OutputKey::EKinetic => o.e_kinetic,

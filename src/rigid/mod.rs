@@ -381,6 +381,7 @@ impl Model for RigidModel {
                 .zip(&self.disp_rest)
                 .map(|(u, r)| u.v - r)
                 .collect(),
+            actuator_force: self.state.inputs.clone(),
             e_crease: self.sys.crease_energy(q),
             e_strain: 0.0,
             e_kinetic: 0.5 * self.sys.inertia(&pose).0 * v * v,

@@ -159,6 +159,19 @@ pub enum LoadPattern {
     FreeEdges,
 }
 
+/// What the input of an actuator prescribes.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ActuatorControl {
+    /// The load (N or N/m) of the pattern.
+    #[default]
+    Force,
+    /// The work-conjugate displacement of the load pattern from the initial state (m), e.g.
+    /// U = 2·u1 + 2·tan(γ0/2)·u4 for the Miura-ori corners; the load becomes the output
+    /// named `reaction` (a position-controlled motor; the path can pass limit points).
+    Displacement,
+}
+
 /// A named input of the model.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -166,8 +179,15 @@ pub struct Actuator {
     /// Input name (the FMU variable).
     pub name: String,
     pub pattern: LoadPattern,
-    /// Full load used by the default experiment and the README job (N or N/m).
+    /// Full input used by the default experiment and the README job (N or N/m; m under
+    /// displacement control).
     pub full_load: f64,
+    /// What the input prescribes. Default: force.
+    #[serde(default)]
+    pub control: ActuatorControl,
+    /// Under displacement control: the name of the output holding the load (the reaction).
+    #[serde(default)]
+    pub reaction: Option<String>,
 }
 
 /// Default fidelity, mode and experiment.
@@ -454,6 +474,19 @@ impl Scene {
                     &format!("actuators[{i}].pattern"),
                     format!("{:?} does not apply to this geometry", a.pattern),
                 ));
+            }
+            if a.control == ActuatorControl::Displacement {
+                let ok = a.reaction.as_ref().is_some_and(|r| {
+                    !r.is_empty()
+                        && r.chars().all(|c| c.is_ascii_alphanumeric() || c == '_')
+                        && r != &a.name
+                });
+                if !ok {
+                    return Err(err(
+                        &format!("actuators[{i}].reaction"),
+                        "displacement control needs `reaction`, the name of the load output (letters, digits, underscore; not the input's name)",
+                    ));
+                }
             }
             check_range(
                 &format!("actuators[{i}].full_load"),

@@ -86,6 +86,9 @@ pub struct Outputs {
     pub theta: Vec<f64>,
     /// Actuator displacements from the rest state along the loads (m).
     pub actuator_disp: Vec<f64>,
+    /// Load of each actuator (its input under force control, the reaction under displacement
+    /// control).
+    pub actuator_force: Vec<f64>,
     /// Stored crease energy relative to the zero-moment angles (J).
     pub e_crease: f64,
     /// Facet strain energy (J); 0 for rigid panels.
@@ -170,7 +173,14 @@ pub trait Model: Send {
 pub fn build(scene: &Scene, scene_dir: &Path) -> Result<Box<dyn Model>, BuildError> {
     scene.validate()?;
     let law = CreaseLaw::from_csv_file(&scene.crease_law_path(scene_dir))?;
+    let displacement = scene
+        .actuators
+        .iter()
+        .any(|a| a.control == crate::scene::ActuatorControl::Displacement);
     match scene.simulation.fidelity {
+        Fidelity::Rigid if displacement => Err(BuildError::NotImplemented(
+            "actuators with control = displacement need fidelity = flexible (the rigid models are driven by forces)".into(),
+        )),
         Fidelity::Rigid => Ok(Box::new(rigid::RigidModel::new(scene, law)?)),
         Fidelity::Flexible => Ok(Box::new(crate::flexible::FlexibleModel::new(scene, law)?)),
     }

@@ -8,6 +8,7 @@
 
 pub mod bordered;
 pub mod linear;
+pub mod minimize;
 pub mod newton;
 pub mod path;
 pub mod timing;

@@ -9,6 +9,7 @@
 pub mod bench;
 pub mod crease;
 pub mod kirchhoff;
+pub mod miura;
 pub mod skew;
 pub mod strip;
 pub mod vibration;

@@ -25,6 +25,7 @@ ROOT = Path(__file__).resolve().parents[2]
 FMU_DIR = ROOT / "target" / "fmu"
 MIURA_FMU = FMU_DIR / "MiuraOri.fmu"
 ZFOLD_FMU = FMU_DIR / "ZFold.fmu"
+MIURA_U_FMU = FMU_DIR / "MiuraOriDisplacement.fmu"
 
 RIGID, FLEXIBLE = 1, 2
 QUASISTATIC, DYNAMIC = 1, 2
@@ -79,6 +80,13 @@ class Extracted:
 def miura(miura_path, tmp_path_factory) -> Extracted:
     d = tmp_path_factory.mktemp("MiuraOri")
     return Extracted(miura_path, fmpy.extract(miura_path, unzipdir=str(d)))
+
+
+@pytest.fixture(scope="session")
+def miura_u(tmp_path_factory) -> Extracted:
+    path = _require(MIURA_U_FMU)
+    d = tmp_path_factory.mktemp("MiuraOriDisplacement")
+    return Extracted(path, fmpy.extract(path, unzipdir=str(d)))
 
 
 @pytest.fixture(scope="session")

@@ -9,7 +9,7 @@ import subprocess
 
 import pytest
 
-from conftest import FLEXIBLE, ROOT
+from conftest import FLEXIBLE, FULL_LOAD_F1, ROOT, work_conjugate
 
 MEMBRANE = ROOT / "target" / "release" / "membrane"
 
@@ -74,30 +74,76 @@ def test_flexible_state_save_restore_is_bit_identical(zfold, make_slave):
     s.fmu.freeFMUstate(saved)
 
 
+def test_miura_flexible_fmu_matches_direct_solver_through_the_early_instabilities(miura, make_slave):
+    """The force-driven flexible Miura-ori (4x4) passes the snaps of its early path (it loses
+    positive definiteness near F1 = 0.28 N and snaps to the neighbouring stable equilibrium) and
+    equals the direct solver at every step."""
+    steps, load = 10, 0.2 * FULL_LOAD_F1
+    rows = _direct("miura.toml", "4", load, steps)
+    s = make_slave(miura).init({"fidelity": FLEXIBLE, "mesh": 4})
+    rho = [s.get("rho")]
+    for k in range(1, steps + 1):
+        s.step(1.0, F1=load * k / steps)
+        o = s.outputs()
+        ref = rows[k]
+        assert o["rho"] == pytest.approx(float(ref["rho"]), rel=1e-9)
+        assert o["theta[1]"] == pytest.approx(math.radians(float(ref["theta1_deg"])), rel=1e-9)
+        rho.append(o["rho"])
+    assert all(b > a for a, b in zip(rho, rho[1:]))
+    assert rho[-1] > 0.75
+
+
 def test_miura_flexible_discard_leaves_the_state_unchanged(miura, make_slave):
-    """Force-driven quasi-static steps of the flexible Miura-ori stop where the path loses
-    stability (fmi2Discard, logged); the outputs after the refused step are those before it, and
-    restoring the last good state lets the host continue with another input."""
+    """A quasi-static step that cannot be completed is refused with fmi2Discard and logged: here
+    F1 < 0 pushes the corners inwards, which folds the unit flat (rho -> 0) and beyond, where the
+    model (no self-contact) has no stable equilibrium. The outputs after the refused step are
+    those before it, and the host can restore the last state and continue."""
     from fmpy.fmi1 import FMICallException
 
     s = make_slave(miura).init({"fidelity": FLEXIBLE, "mesh": 4})
-    before = None
-    for k in range(1, 200):
-        before = s.outputs()
-        saved = s.fmu.getFMUstate()
-        try:
-            s.step(0.01, F1=0.0127 * k)
-        except FMICallException as e:
-            assert e.status == 2  # fmi2Discard
-            break
-        s.fmu.freeFMUstate(saved)
-    else:
-        pytest.fail("no discard within 2.5 N")
+    s.step(0.01, F1=0.05)
+    before = s.outputs()
+    saved = s.fmu.getFMUstate()
+    with pytest.raises(FMICallException) as e:
+        s.step(0.01, F1=-0.1)
+    assert e.value.status == 2  # fmi2Discard
     assert s.outputs() == before
-    assert any("limit point" in m for (_, _, m) in s.log), s.log
-    # fmi2SetFMUstate brings the instance back to a completed step (the failed step did not
-    # advance time), and stepping with the last accepted input is an equilibrium again
+    assert any("no stable equilibrium" in m for (_, _, m) in s.log), s.log
     s.fmu.setFMUstate(saved)
     s.fmu.freeFMUstate(saved)
-    s.step(0.01, F1=0.0127 * (k - 1))
-    assert s.get("rho") == pytest.approx(before["rho"], rel=1e-9)
+    s.t = 0.01
+    s.step(0.01, F1=0.1)
+    assert s.get("rho") > before["rho"]
+
+
+def test_displacement_driven_miura_fmu(miura_u, make_slave):
+    """MiuraOriDisplacement.fmu: input U (m), output F1 (N). The reaction equals the direct
+    solver, rises with U, and the work W_ext = integral of F1 dU is consistent with the energy."""
+    md = miura_u.md
+    var = {v.name: v for v in md.modelVariables}
+    assert var["U"].causality == "input" and var["U"].unit == "m"
+    assert var["F1"].causality == "output" and var["F1"].unit == "N"
+    steps, u_end = 8, 0.2
+    rows = list(csv.DictReader(io.StringIO(subprocess.run(
+        [str(MEMBRANE), "run", str(ROOT / "fmu" / "scenes" / "miura_displacement.toml"),
+         "--mesh", "4", "--load", str(u_end), "--time", str(steps), "--step", "1"],
+        check=True, capture_output=True, text=True).stdout)))
+    s = make_slave(miura_u).init({"mesh": 4})
+    names = ["F1", "rho", "u1", "u4", "W_ext", "E_dissipated"]
+    assert s.get("F1") == pytest.approx(0.0, abs=1e-9)
+    f = [0.0]
+    for k in range(1, steps + 1):
+        s.step(1.0, U=u_end * k / steps)
+        o = dict(zip(names, s.get(names)))
+        assert o["F1"] == pytest.approx(float(rows[k]["load"]), rel=1e-9)
+        assert o["rho"] == pytest.approx(float(rows[k]["rho"]), rel=1e-9)
+        # U = u_F + u_G + tan(gamma0/2) (u_E + u_H) over all four corners; 2 u1 + 2 tan(gamma0/2) u4
+        # from the outputs (corners F and E) equals it only for a mirror-symmetric deformation,
+        # which the supports (B held in z) break
+        assert work_conjugate(o["u1"], o["u4"]) == pytest.approx(u_end * k / steps, rel=0.05)
+        f.append(o["F1"])
+    assert all(b > a for a, b in zip(f, f[1:]))
+    # W_ext = integral of F1 dU; what it does not store is dissipated, here only in the small
+    # snap near U = 0.125 m
+    print(f"W_ext = {o['W_ext']:.6e} J, E_dissipated = {o['E_dissipated']:.3e} J")
+    assert 0.0 <= o["E_dissipated"] < 0.01 * o["W_ext"]

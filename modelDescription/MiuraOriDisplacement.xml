@@ -1,0 +1,175 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraOriDisplacement" guid="{382ce830-a7f3-fcab-2df8-b60a62becd5c}" description="Miura-ori unit membrane deployed by a position-controlled drive: the work-conjugate displacement U of the corner dragging forces is prescribed, the force F1 is an output (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="MiuraOriDisplacement" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+  <UnitDefinitions>
+    <Unit name="m">
+      <BaseUnit m="1"/>
+      <DisplayUnit name="mm" factor="1000"/>
+    </Unit>
+    <Unit name="N">
+      <BaseUnit kg="1" m="1" s="-2"/>
+    </Unit>
+    <Unit name="N/m">
+      <BaseUnit kg="1" s="-2"/>
+      <DisplayUnit name="N/mm" factor="0.001"/>
+    </Unit>
+    <Unit name="rad">
+      <BaseUnit rad="1"/>
+      <DisplayUnit name="deg" factor="57.29577951308232"/>
+    </Unit>
+    <Unit name="J">
+      <BaseUnit kg="1" m="2" s="-2"/>
+    </Unit>
+    <Unit name="Pa">
+      <BaseUnit kg="1" m="-1" s="-2"/>
+      <DisplayUnit name="MPa" factor="0.000001"/>
+    </Unit>
+    <Unit name="kg/m3">
+      <BaseUnit kg="1" m="-3"/>
+    </Unit>
+  </UnitDefinitions>
+  <TypeDefinitions>
+    <SimpleType name="Fidelity">
+      <Enumeration>
+        <Item name="rigid" value="1" description="rigid panels with crease springs"/>
+        <Item name="flexible" value="2" description="ANCF thin plate facets"/>
+      </Enumeration>
+    </SimpleType>
+    <SimpleType name="Mode">
+      <Enumeration>
+        <Item name="quasistatic" value="1" description="equilibrium for the input held over each step"/>
+        <Item name="dynamic" value="2" description="equations of motion integrated over each step"/>
+      </Enumeration>
+    </SimpleType>
+  </TypeDefinitions>
+  <LogCategories>
+    <Category name="logEvents" description="initialization, steps and state changes"/>
+    <Category name="logStatusWarning" description="warnings"/>
+    <Category name="logStatusDiscard" description="steps that could not be completed"/>
+    <Category name="logStatusError" description="errors: illegal calls, bad arguments, failed initialization"/>
+    <Category name="logAll" description="everything"/>
+  </LogCategories>
+  <DefaultExperiment startTime="0.0" stopTime="10.0" stepSize="1e-2"/>
+  <ModelVariables>
+    <ScalarVariable name="U" valueReference="1" description="work-conjugate displacement of the dragging forces from the initial state, U = u_F + u_G + tan(gamma0/2)*(u_E + u_H), = 2*u1 + 2*tan(gamma0/2)*u4 for a mirror-symmetric deformation (prescribed; the force is the output)" causality="input" variability="continuous">
+      <Real unit="m" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="F1" valueReference="2" description="the load that holds the prescribed displacement (F1 at F and G; F4 = F1*tan(gamma0/2) at E and H)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="N"/>
+    </ScalarVariable>
+    <ScalarVariable name="rho" valueReference="3" description="deployment ratio: projected area on the deployment plane / flat area" causality="output" variability="continuous" initial="calculated">
+      <Real/>
+    </ScalarVariable>
+    <ScalarVariable name="d_e" valueReference="4" description="deployment error: largest distance of the structure from the deployment plane" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta[1]" valueReference="5" description="bilateral fold angle of crease 1 (pi = flat; length-weighted mean along the crease)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta[2]" valueReference="6" description="bilateral fold angle of crease 2 (pi = flat; length-weighted mean along the crease)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta[3]" valueReference="7" description="bilateral fold angle of crease 3 (pi = flat; length-weighted mean along the crease)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="theta[4]" valueReference="8" description="bilateral fold angle of crease 4 (pi = flat; length-weighted mean along the crease)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="rad" displayUnit="deg"/>
+    </ScalarVariable>
+    <ScalarVariable name="u1" valueReference="9" description="displacement of corner F along F1 from the rest state (G moves alike)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="u4" valueReference="10" description="displacement of corner E along F4 from the rest state (H moves alike)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="m"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_crease" valueReference="11" description="energy stored in the creases, relative to the zero-moment angle" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_strain" valueReference="12" description="strain energy of the facets (0 for rigid panels)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_kinetic" valueReference="13" description="kinetic energy" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="E_dissipated" valueReference="14" description="energy dissipated since initialization (hard stops; quasi-static steps)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="W_ext" valueReference="15" description="work done by the actuators since initialization" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_vm_max" valueReference="16" description="largest von Mises stress in the facets (0 for rigid panels)" causality="output" variability="continuous" initial="calculated">
+      <Real unit="Pa"/>
+    </ScalarVariable>
+    <ScalarVariable name="fidelity" valueReference="17" description="facet model" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Fidelity" start="2"/>
+    </ScalarVariable>
+    <ScalarVariable name="mode" valueReference="18" description="quasi-static equilibrium per step or dynamics" causality="parameter" variability="fixed" initial="exact">
+      <Enumeration declaredType="Mode" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="E" valueReference="19" description="Young&apos;s modulus of the membrane" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="Pa" start="4800000000.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="nu" valueReference="20" description="Poisson&apos;s ratio of the membrane" causality="parameter" variability="fixed" initial="exact">
+      <Real start="3e-1"/>
+    </ScalarVariable>
+    <ScalarVariable name="h" valueReference="21" description="membrane thickness" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="1e-4"/>
+    </ScalarVariable>
+    <ScalarVariable name="density" valueReference="22" description="membrane density" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m3" start="1420.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="L" valueReference="23" description="crease length (side of the rhombic facets)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" start="5e-2"/>
+    </ScalarVariable>
+    <ScalarVariable name="gamma0" valueReference="24" description="obtuse sector angle of the facets" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" displayUnit="deg" start="1.8151424220741028e0"/>
+    </ScalarVariable>
+    <ScalarVariable name="mesh" valueReference="25" description="flexible model: elements along each facet edge" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="8"/>
+    </ScalarVariable>
+    <ScalarVariable name="crease_law_file" valueReference="26" description="crease law CSV in the FMU resources (phi in deg, M in N*m/m)" causality="parameter" variability="fixed" initial="exact">
+      <String start="crease_law.csv"/>
+    </ScalarVariable>
+    <ScalarVariable name="tolerance" valueReference="27" description="relative tolerance of equilibrium solves and of the time integrator" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-10"/>
+    </ScalarVariable>
+    <ScalarVariable name="max_iterations" valueReference="28" description="maximum Newton iterations per solve" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="50"/>
+    </ScalarVariable>
+  </ModelVariables>
+  <ModelStructure>
+    <Outputs>
+      <Unknown index="2"/>
+      <Unknown index="3"/>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+    </Outputs>
+    <InitialUnknowns>
+      <Unknown index="2"/>
+      <Unknown index="3"/>
+      <Unknown index="4"/>
+      <Unknown index="5"/>
+      <Unknown index="6"/>
+      <Unknown index="7"/>
+      <Unknown index="8"/>
+      <Unknown index="9"/>
+      <Unknown index="10"/>
+      <Unknown index="11"/>
+      <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
+      <Unknown index="15"/>
+      <Unknown index="16"/>
+    </InitialUnknowns>
+  </ModelStructure>
+</fmiModelDescription>
