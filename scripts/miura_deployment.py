@@ -3,11 +3,14 @@
 
 Drives target/fmu/MiuraOri.fmu with a 10 s linear ramp of the dragging force F1 from 0 to 12.69 N
 (input given to fmpy.simulate_fmu as a numpy structured array), in quasi-static mode, at the best
-fidelity the FMU offers: flexible (ANCF plates) first; where the FMU refuses it or the flexible
-quasi-static path stops (fmi2Discard at a limit point), the rigid-panel model runs the full ramp and
-the flexible path is kept up to where it stopped (miura_deployment_flexible.csv, dashed in the plot).
+fidelity the FMU offers: flexible (ANCF plates, 8x8 elements per facet, the paper's converged mesh)
+first, with the rigid-panel model run as well as the reference curve of the plot (dashed). Where the
+FMU refuses the flexible model or its quasi-static path stops (fmi2Discard), the rigid-panel model
+runs the full ramp and the flexible path is kept up to where it stopped
+(miura_deployment_flexible.csv, dashed in the plot).
 
-Writes <out>/miura_deployment.csv and <out>/miura_deployment.png and prints a one-line summary.
+Writes <out>/miura_deployment.csv (and miura_deployment_rigid.csv) and <out>/miura_deployment.png
+and prints a one-line summary.
 
 Usage: python scripts/miura_deployment.py [--fmu target/fmu/MiuraOri.fmu] [--out results]
                                           [--fidelity best|flexible|rigid] [--mesh N]
@@ -121,7 +124,9 @@ def run_best_fidelity(fmu: str, choice: str = "best", mesh: int = 4):
             res, done, why = simulate_flexible(unzipdir, mesh, logger)
             wall = time.perf_counter() - t0
             if done:
-                return res, f"flexible (mesh {mesh})", wall, "the best fidelity completed", None
+                ref = simulate(unzipdir, 1, logger) if choice == "best" else None
+                return (res, f"flexible (mesh {mesh}x{mesh})", wall, "the best fidelity completed",
+                        ref)
             why = next((m for s, m in reversed(messages) if s >= 2), why)
             notes.append(f"flexible (mesh {mesh}) {why} after {wall:.1f} s")
             partial = res if len(res) > 1 else None
@@ -170,8 +175,9 @@ def plot(path: Path, res, f1, fidelity: str, partial=None):
 
     ax_rho.plot(t, res["rho"], color="C0", label=fidelity)
     if partial is not None:
-        ax_rho.plot(partial["time"], partial["rho"], color="k", ls="--", lw=1.2,
-                    label="flexible (until the path stopped)")
+        label = ("rigid panels" if fidelity.startswith("flexible")
+                 else "flexible (until the path stopped)")
+        ax_rho.plot(partial["time"], partial["rho"], color="k", ls="--", lw=1.2, label=label)
         ax_rho.legend(loc="lower right", fontsize=9)
     ax_rho.set_ylabel(r"deployment ratio $\rho$ [-]")
     ax_rho.set_ylim(0.0, 1.02)
@@ -214,7 +220,7 @@ def main(argv=None):
     ap.add_argument("--fmu", default=str(ROOT / "target" / "fmu" / "MiuraOri.fmu"))
     ap.add_argument("--out", default="results")
     ap.add_argument("--fidelity", choices=["best", "flexible", "rigid"], default="best")
-    ap.add_argument("--mesh", type=int, default=4, help="flexible: elements per facet edge")
+    ap.add_argument("--mesh", type=int, default=8, help="flexible: elements per facet edge")
     a = ap.parse_args(argv)
 
     fmu = Path(a.fmu)
@@ -228,7 +234,12 @@ def main(argv=None):
     print(f"fidelity used: {fidelity} ({note})")
 
     f1 = write_csv(out / "miura_deployment.csv", res)
-    if partial is not None:
+    if partial is not None and fidelity.startswith("flexible"):
+        write_csv(out / "miura_deployment_rigid.csv", partial)
+        last = partial[-1]
+        print(f"[rigid reference] final F1 = {load_at(last['time']):.3f} N: rho = {last['rho']:.4f}, "
+              f"theta1 = {math.degrees(last['theta[1]']):.2f} deg")
+    elif partial is not None:
         write_csv(out / "miura_deployment_flexible.csv", partial)
         last = partial[-1]
         print(f"[flexible, partial] reached F1 = {load_at(last['time']):.3f} N: rho = {last['rho']:.4f}, "

@@ -60,22 +60,27 @@ fn miura_form_finding_moves_the_rigid_rest_state() {
     assert!(o.e_strain > 0.0 && vm > 0.0);
 }
 
-/// Issue 5 check: with facets 1e4 times stiffer the flexible Miura-ori follows the rigid Eq. 37
-/// force F1(θ1) along the whole ramp to 12.69 N. The flexible θ1 is the crease's length-weighted
-/// mean; the comparison is in θ1 at equal force (F1(θ1) is steep near flat, so a force error
-/// there says little) and in the force at equal θ1 where F1(θ1) is not steep.
+/// Issue 5 check: with stiff facets the flexible Miura-ori follows the rigid Eq. 37 force F1(θ1)
+/// along the whole ramp to 12.69 N. The flexible θ1 is the crease's length-weighted mean. The
+/// facets' flexibility shows as a force error that falls like 1/E (4×4, worst over the path where
+/// θ1 < 170°: 1.7% at E × 1e4, 0.18% at E × 1e5, 0.018% at E × 1e6); with E × 1e6 the force at
+/// the flexible θ1 is within 1% of the applied one everywhere, including the steep end near flat.
 #[test]
 fn stiff_flexible_miura_follows_the_rigid_force_law() {
     use membrane::rigid::RigidModel;
     let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
     sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
     sc.mesh.n = 4;
-    sc.material.young *= 1e4;
+    let stiff: f64 = std::env::var("MEMBRANE_STIFF")
+        .ok()
+        .and_then(|s| s.parse().ok())
+        .unwrap_or(1e6);
+    sc.material.young *= stiff;
     let law = CreaseLaw::default_law();
     let mut flex = FlexibleModel::new(&sc, law.clone()).unwrap();
     sc.simulation.fidelity = membrane::scene::Fidelity::Rigid;
     let mut rigid = RigidModel::new(&sc, law).unwrap();
-    let (mut worst_theta, mut worst_force) = (0.0f64, 0.0f64);
+    let (mut worst_theta, mut worst_force, mut worst_steep) = (0.0f64, 0.0f64, 0.0f64);
     let n = 40;
     for k in 1..=n {
         let f = 12.69 * k as f64 / n as f64;
@@ -84,8 +89,11 @@ fn stiff_flexible_miura_follows_the_rigid_force_law() {
         let (tf, tr) = (flex.outputs().theta[0], rigid.outputs().theta[0]);
         worst_theta = worst_theta.max((tf - tr).abs());
         let f_eq37 = rigid.sys.equilibrium_load(tf).unwrap();
+        let err = (f_eq37 - f).abs() / f;
         if tf.to_degrees() < 170.0 {
-            worst_force = worst_force.max((f_eq37 - f).abs() / f);
+            worst_force = worst_force.max(err);
+        } else {
+            worst_steep = worst_steep.max(err);
         }
         if k % 8 == 0 {
             println!(
@@ -96,12 +104,13 @@ fn stiff_flexible_miura_follows_the_rigid_force_law() {
         }
     }
     println!(
-        "worst |dtheta1| = {:.4} deg; worst force error (theta1 < 170 deg) = {:.3}%",
+        "E x {stiff:e}: worst |dtheta1| = {:.4} deg; worst force error {:.3}% (theta1 < 170 deg), {:.3}% (theta1 >= 170 deg)",
         worst_theta.to_degrees(),
-        100.0 * worst_force
+        100.0 * worst_force,
+        100.0 * worst_steep
     );
     assert!(worst_theta.to_degrees() < 1.0);
-    assert!(worst_force < 0.02);
+    assert!(worst_force < 0.01 && worst_steep < 0.01);
 }
 
 #[test]
@@ -176,4 +185,44 @@ fn displacement_and_force_driven_miura_trace_the_same_curve() {
     assert!(diffs.len() >= n * 3 / 4, "{}", diffs.len());
     assert!(close * 10 >= diffs.len() * 8, "{close} of {}", diffs.len());
     assert!(worst < 0.01, "{worst}");
+}
+
+/// Issue 5 check: a driving force planned from the flexible quasi-static path (4×4, every
+/// converged increment) for a linear rise of ρ, replayed through the flexible model, keeps ρ(t)
+/// within 0.005 of the straight line.
+#[test]
+fn planned_force_from_the_flexible_path_gives_a_linear_rise_of_rho() {
+    use membrane::plan::Path;
+    use membrane::verify::miura;
+    let law = CreaseLaw::default_law();
+    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
+    sc.mesh.n = 4;
+    let run = miura::flexible_path(&sc, &law, 4, 20).unwrap();
+    let path = Path {
+        points: run
+            .points
+            .iter()
+            .map(|p| (p.input, p.outputs.rho))
+            .collect(),
+    };
+    let top = run.points.last().unwrap().outputs.rho;
+    // The flexible 4×4 path ends below the rigid 0.997 at the full load: plan to 0.95.
+    assert!(top > 0.95, "{top}");
+    let (rho_end, n) = (0.95, 100);
+    let plan = path.plan(rho_end, 10.0, n).unwrap();
+    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
+    let mut m = FlexibleModel::new(&sc, law).unwrap();
+    let rho0 = m.outputs().rho;
+    let mut worst = 0.0f64;
+    for (k, &(_, f)) in plan.iter().enumerate().skip(1) {
+        m.step(&[f], 0.1).unwrap();
+        let line = rho0 + (rho_end - rho0) * k as f64 / n as f64;
+        worst = worst.max((m.outputs().rho - line).abs());
+    }
+    println!(
+        "plan to rho = {rho_end} over 10 s: F1 from {:.4} to {:.4} N; replay worst |rho - line| = {worst:.2e}",
+        plan[0].1,
+        plan[n].1
+    );
+    assert!(worst < 0.005, "{worst}");
 }

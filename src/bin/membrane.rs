@@ -94,9 +94,13 @@ enum Cmd {
         /// Samples of the plan.
         #[arg(long, default_value_t = 1000)]
         samples: usize,
-        /// Quasi-static steps of the path to the actuator's full load.
+        /// Quasi-static steps of the rigid path to the actuator's full load (the flexible path
+        /// records every converged increment instead).
         #[arg(long, default_value_t = 2000)]
         path_steps: usize,
+        /// Flexible: elements per facet edge (default: the scene's).
+        #[arg(long)]
+        mesh: Option<u32>,
     },
     /// Mesh study of the flexible quasi-static path (Fig. 12): for each mesh every converged
     /// increment to DIR/flexible_<n>x<n>.csv, the rigid path to DIR/rigid.csv, and the table of
@@ -257,6 +261,7 @@ fn run(cli: Cli) -> Result<(), String> {
             rho_end,
             samples,
             path_steps,
+            mesh,
         } => {
             let mut sc = load_scene(&scene)?;
             if let Some(f) = fidelity {
@@ -267,14 +272,33 @@ fn run(cli: Cli) -> Result<(), String> {
                 };
             }
             sc.simulation.mode = Mode::Quasistatic;
+            if let Some(n) = mesh {
+                sc.mesh.n = n;
+            }
             let dir = scene.parent().unwrap_or(Path::new("."));
-            let mut model = simulation::build(&sc, dir).map_err(|e| e.to_string())?;
-            let path = membrane::plan::quasi_static_path(
-                model.as_mut(),
-                sc.actuators[0].full_load,
-                path_steps,
-            )
-            .map_err(|e| e.to_string())?;
+            let path = if sc.simulation.fidelity == Fidelity::Flexible {
+                // Every converged increment of the flexible path (adaptive, finer than any
+                // fixed step where the path is steep).
+                let law = membrane::crease::CreaseLaw::from_csv_file(&sc.crease_law_path(dir))
+                    .map_err(|e| e.to_string())?;
+                let run =
+                    membrane::verify::miura::flexible_path(&sc, &law, sc.mesh.n as usize, 20)?;
+                membrane::plan::Path {
+                    points: run
+                        .points
+                        .iter()
+                        .map(|p| (p.input, p.outputs.rho))
+                        .collect(),
+                }
+            } else {
+                let mut model = simulation::build(&sc, dir).map_err(|e| e.to_string())?;
+                membrane::plan::quasi_static_path(
+                    model.as_mut(),
+                    sc.actuators[0].full_load,
+                    path_steps,
+                )
+                .map_err(|e| e.to_string())?
+            };
             let plan = path.plan(rho_end, time, samples)?;
             print!("{}", membrane::plan::to_csv(&plan, &sc.actuators[0].name));
         }
@@ -455,7 +479,8 @@ fn study(scene: &Path, meshes: &[usize], steps: usize, out: &Path) -> Result<(),
     let full = sc.actuators[0].full_load;
     std::fs::create_dir_all(out).map_err(|e| e.to_string())?;
     let factors = [0.05, 0.1, 0.15, 0.5, 1.0];
-    let rigid = miura::rigid_path(&sc, &law, steps)?;
+    // The rigid path is cheap: 20 times finer steps (the factors of the table are among them).
+    let rigid = miura::rigid_path(&sc, &law, 20 * steps)?;
     std::fs::write(out.join("rigid.csv"), miura::to_csv(&rigid, full))
         .map_err(|e| e.to_string())?;
     let at = |pts: &[miura::PathPoint], lf: f64| {

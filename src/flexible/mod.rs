@@ -4,9 +4,13 @@
 //!
 //! Initialization is the form-finding of §3.2 (Fig. 6): the rigid rest state e0ʳ is the
 //! stress-free reference, and Newton iterations on Q_s + Q_c = 0 from it give the prestressed
-//! equilibrium e0ᶠ, the starting state. Quasi-static steps then follow the equilibrium path from
-//! the last converged state to the equilibrium for the new input (adaptive sub-increments when a
-//! direct Newton solve fails; fmi2Discard with the state unchanged when even they fail).
+//! equilibrium e0ᶠ, the starting state. Quasi-static steps then follow the path of stable
+//! equilibria from the last converged state to the new input in adaptive increments, each a
+//! minimization of the potential energy ([`crate::solve::minimize`]): past a limit point or a
+//! bifurcation the structure snaps to the neighbouring stable equilibrium, as a slowly loaded real
+//! one does. The input is the actuator force, or under `control = "displacement"` the
+//! work-conjugate displacement U of the load pattern (the force is then an output). Where no
+//! stable equilibrium is found the step fails and the state is unchanged (fmi2Discard).
 
 pub mod layout;
 
@@ -62,8 +66,6 @@ pub struct FlexibleModel {
     input_scale: f64,
     /// Snaps (jumps between stable branches at a fixed input) since the start.
     pub snaps: usize,
-    /// Increment of U that worked last (displacement control).
-    du_hint: f64,
     /// When set, every converged path increment is appended as (input, unknowns).
     pub recorder: Option<Vec<(f64, Vec<f64>)>>,
     /// The actuator's input is the work-conjugate displacement U (from the initial state).
@@ -339,7 +341,6 @@ impl FlexibleModel {
             mass,
             input_scale,
             snaps: 0,
-            du_hint: f64::INFINITY,
             recorder: None,
             displacement: scene.actuators[0].control == ActuatorControl::Displacement,
             u_ref: 0.0,
@@ -347,6 +348,10 @@ impl FlexibleModel {
             state,
         };
         m.u_ref = dot(&m.sys.load, &m.state.q);
+        if m.displacement {
+            let x = m.state.q.clone();
+            m.force = m.reaction(&x);
+        }
         m.disp_rest = m.displacements_abs(&m.sys.coordinates(&m.state.q));
         // Increments of U move the loaded points by about 2% of the structure's size.
         m.max_move = 0.02 * m.layout.size;
@@ -511,7 +516,14 @@ impl FlexibleModel {
     ) -> Result<(usize, f64, f64), StepError> {
         let min_du = 1e-3 * self.max_move;
         let (mut u, mut f) = (ua, fa);
-        let mut du = (ub - ua).abs().min(self.du_hint.max(min_du));
+        // First increment from the tangent (the state alone decides it, so that a restored FMU
+        // state continues bit for bit): dU = c·dF with c = QᵀK⁻¹Q.
+        let mut du = (ub - ua).abs();
+        if let Some((m, c)) = self.compliance(x, fa) {
+            du = du.min((0.5 * self.max_move * c / m).max(min_du));
+        } else {
+            du = du.min(self.max_move);
+        }
         let (mut iterations, mut work) = (0, 0.0);
         let mut trial = x.to_vec();
         while u != ub {
@@ -552,7 +564,6 @@ impl FlexibleModel {
                     work += 0.5 * (f + rep.lambda) * (ut - u);
                     let grow = (0.5 * self.max_move / mv.max(1e-300)).clamp(0.5, 2.0);
                     du = (grow * (ut - u).abs()).max(min_du);
-                    self.du_hint = du;
                     u = ut;
                     f = rep.lambda;
                 }
@@ -595,6 +606,11 @@ impl FlexibleModel {
 
     /// Node motion per unit input along the tangent, max|K⁻¹Q|, where K is positive definite.
     fn compliance_motion(&mut self, x: &[f64], f: f64) -> Option<f64> {
+        self.compliance(x, f).map(|(m, _)| m)
+    }
+
+    /// (max|K⁻¹Q|, QᵀK⁻¹Q) where the tangent K is positive definite.
+    fn compliance(&mut self, x: &[f64], f: f64) -> Option<(f64, f64)> {
         let mut r = vec![0.0; x.len()];
         self.sys.residual_and_tangent(x, f, &mut r);
         let kind = self.solver.factorize(self.sys.tangent_values()).ok()?;
@@ -604,7 +620,8 @@ impl FlexibleModel {
         let mut a = self.sys.load.clone();
         self.solver.solve_in_place(&mut a).ok()?;
         let m = self.sys.motion(&a);
-        (m > 0.0 && m.is_finite()).then_some(m)
+        let c = dot(&self.sys.load, &a);
+        (m > 0.0 && m.is_finite() && c > 0.0).then_some((m, c))
     }
 
     fn minimize_options(&self) -> MinimizeOptions {
@@ -755,10 +772,12 @@ impl Model for FlexibleModel {
         let e_before = self.sys.strain_energy(&x) + self.sys.crease_energy(&x);
         let q_before = self.sys.coordinates(&x);
         let w = if self.displacement {
-            let (its, w, force) =
+            let (its, w, _) =
                 self.follow_displacement(&mut x, self.u_ref + f0, self.u_ref + f1, self.force)?;
             self.last_iterations = its;
-            self.force = force;
+            // The reaction as a function of the state alone (equal to the solver's multiplier
+            // to the tolerance), so that a restored FMU state continues bit for bit.
+            self.force = self.reaction(&x);
             w
         } else {
             self.last_iterations = self.follow(&mut x, f0, f1)?;

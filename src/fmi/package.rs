@@ -32,7 +32,8 @@ pub fn documentation(scene: &Scene) -> String {
 <p>Deployment of a folded membrane after Wang et al. (2022): creases are nonlinear torsional springs with the \
 moment&ndash;angle law in <code>resources/{law}</code>. Fidelity <code>rigid</code>: rigid panels (one-DOF \
 mechanism); <code>flexible</code>: ANCF thin plate facets. Mode <code>quasistatic</code>: each step goes to the \
-equilibrium for the input held over the step (fmi2Discard, state unchanged, at a limit point); \
+stable equilibrium for the input held over the step, snapping to the neighbouring stable equilibrium where \
+the path has a limit point or a bifurcation (fmi2Discard, state unchanged, where none is found); \
 <code>dynamic</code>: the equations of motion are integrated. SI units throughout.</p>\n\
 <table border=\"1\"><tr><th>name</th><th>causality</th><th>unit</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
         name = html_escape(&scene.name),

@@ -4,9 +4,9 @@
 //!   with LDLᵀ and LU fallbacks, always sequential (`Par::Seq`).
 //! * [`newton`]: Newton–Raphson with backtracking line search and typed errors.
 //! * [`path`]: adaptive load stepping `λ ∈ [0, 1]`.
+//! * [`minimize`]: stable equilibria as minima of the potential (force or displacement control).
 //! * [`timing`]: per-iteration timing counters.
 
-pub mod bordered;
 pub mod linear;
 pub mod minimize;
 pub mod newton;

@@ -147,3 +147,21 @@ def test_displacement_driven_miura_fmu(miura_u, make_slave):
     # snap near U = 0.125 m
     print(f"W_ext = {o['W_ext']:.6e} J, E_dissipated = {o['E_dissipated']:.3e} J")
     assert 0.0 <= o["E_dissipated"] < 0.01 * o["W_ext"]
+
+
+def test_displacement_driven_state_save_restore_is_bit_identical(miura_u, make_slave):
+    s = make_slave(miura_u).init({"mesh": 4})
+    s.step(1.0, U=0.05)
+    saved = s.fmu.getFMUstate()
+    first = []
+    for k in range(3):
+        s.step(1.0, U=0.05 + 0.02 * (k + 1))
+        first.append(s.get(["F1", "rho", "theta[1]", "W_ext"]))
+    s.fmu.setFMUstate(s.fmu.deSerializeFMUstate(s.fmu.serializeFMUstate(saved)))
+    s.t = 1.0
+    again = []
+    for k in range(3):
+        s.step(1.0, U=0.05 + 0.02 * (k + 1))
+        again.append(s.get(["F1", "rho", "theta[1]", "W_ext"]))
+    assert again == first
+    s.fmu.freeFMUstate(saved)
