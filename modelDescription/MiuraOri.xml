@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MiuraOri" guid="{c7d43238-11ed-4970-b3fc-b6c288014f01}" description="Miura-ori unit membrane deployed by dragging forces at its corners (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraOri" guid="{37856388-b402-902f-abde-e0eefd136f40}" description="Miura-ori unit membrane deployed by dragging forces at its corners (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MiuraOri" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -123,13 +123,16 @@
     <ScalarVariable name="mesh" valueReference="24" description="flexible model: elements along each facet edge" causality="parameter" variability="fixed" initial="exact">
       <Integer start="8"/>
     </ScalarVariable>
-    <ScalarVariable name="crease_law_file" valueReference="25" description="crease law CSV in the FMU resources (phi in deg, M in N*m/m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mesh_crease_grading" valueReference="25" description="flexible model: power grading p &gt;= 1 of the facet meshes towards the creases (node fractions t^p from a crease; 1 = uniform)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="crease_law_file" valueReference="26" description="crease law CSV in the FMU resources (phi in deg, M in N*m/m)" causality="parameter" variability="fixed" initial="exact">
       <String start="crease_law.csv"/>
     </ScalarVariable>
-    <ScalarVariable name="tolerance" valueReference="26" description="relative tolerance of equilibrium solves and of the time integrator" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tolerance" valueReference="27" description="relative tolerance of equilibrium solves and of the time integrator" causality="parameter" variability="fixed" initial="exact">
       <Real start="1e-10"/>
     </ScalarVariable>
-    <ScalarVariable name="max_iterations" valueReference="27" description="maximum Newton iterations per solve" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="max_iterations" valueReference="28" description="maximum Newton iterations per solve" causality="parameter" variability="fixed" initial="exact">
       <Integer start="50"/>
     </ScalarVariable>
   </ModelVariables>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{2d7869c3-6bc9-925a-e24d-ce9807130749}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{7cdae36c-1361-006f-7703-6537726e10ed}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ZFold" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -117,13 +117,16 @@
     <ScalarVariable name="mesh_y" valueReference="22" description="flexible model: elements per facet along the crease" causality="parameter" variability="fixed" initial="exact">
       <Integer start="10"/>
     </ScalarVariable>
-    <ScalarVariable name="crease_law_file" valueReference="23" description="crease law CSV in the FMU resources (phi in deg, M in N*m/m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mesh_crease_grading" valueReference="23" description="flexible model: power grading p &gt;= 1 of the facet meshes towards the creases (node fractions t^p from a crease; 1 = uniform)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="crease_law_file" valueReference="24" description="crease law CSV in the FMU resources (phi in deg, M in N*m/m)" causality="parameter" variability="fixed" initial="exact">
       <String start="crease_law.csv"/>
     </ScalarVariable>
-    <ScalarVariable name="tolerance" valueReference="24" description="relative tolerance of equilibrium solves and of the time integrator" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tolerance" valueReference="25" description="relative tolerance of equilibrium solves and of the time integrator" causality="parameter" variability="fixed" initial="exact">
       <Real start="1e-10"/>
     </ScalarVariable>
-    <ScalarVariable name="max_iterations" valueReference="25" description="maximum Newton iterations per solve" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="max_iterations" valueReference="26" description="maximum Newton iterations per solve" causality="parameter" variability="fixed" initial="exact">
       <Integer start="50"/>
     </ScalarVariable>
   </ModelVariables>

@@ -226,3 +226,22 @@ fn planned_force_from_the_flexible_path_gives_a_linear_rise_of_rho() {
     );
     assert!(worst < 0.005, "{worst}");
 }
+
+/// Meshes graded towards the creases resolve the facets' bending boundary layer along the crease:
+/// the Z-fold's crease angle φ at 0.3 N/mm on a graded 8×4 mesh is closer to a uniform 32×4 mesh
+/// than the uniform 8×4 mesh is.
+#[test]
+fn crease_grading_resolves_the_bending_layer_of_the_zfold() {
+    let phi = |nx: u32, p: f64| {
+        let mut sc = zfold::scene(nx, 4, 1.0);
+        sc.mesh.crease_grading = p;
+        let mut m = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
+        for k in 1..=3 {
+            m.step(&[100.0 * k as f64], 1.0).unwrap();
+        }
+        0.5 * m.outputs().theta[0].to_degrees()
+    };
+    let (uniform, graded, fine) = (phi(8, 1.0), phi(8, 2.5), phi(32, 1.0));
+    println!("phi at 0.3 N/mm: uniform 8x4 {uniform:.3} deg, graded (p = 2.5) 8x4 {graded:.3} deg, uniform 32x4 {fine:.3} deg");
+    assert!((graded - fine).abs() < 0.5 * (uniform - fine).abs());
+}

@@ -58,6 +58,9 @@ enum Cmd {
         /// Young's modulus override (Pa), e.g. for stiff-facet checks.
         #[arg(long)]
         young: Option<f64>,
+        /// Flexible: grading exponent of the facet meshes towards the creases (1 = uniform).
+        #[arg(long)]
+        crease_grading: Option<f64>,
         /// Flexible: trace the equilibrium path under displacement control of the load pattern
         /// (through limit points of the input) until the input reaches --load; CSV per step.
         #[arg(long)]
@@ -115,6 +118,9 @@ enum Cmd {
         steps: usize,
         #[arg(long, default_value = "target/study/miura")]
         out: PathBuf,
+        /// Grading exponent of the facet meshes towards the creases (1 = uniform).
+        #[arg(long, default_value_t = 1.0)]
+        crease_grading: f64,
     },
     /// Print the rigid model's reference figures (rest state, Eq. 37 force at given gamma1).
     Rigid {
@@ -316,6 +322,7 @@ fn run(cli: Cli) -> Result<(), String> {
             load,
             mesh,
             young,
+            crease_grading,
             is_static,
             displacement,
         } => {
@@ -339,6 +346,9 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             if let Some(e) = young {
                 sc.material.young = e;
+            }
+            if let Some(p) = crease_grading {
+                sc.mesh.crease_grading = p;
             }
             if let Some(f) = fidelity {
                 sc.simulation.fidelity = if f == "rigid" {
@@ -418,7 +428,13 @@ fn run(cli: Cli) -> Result<(), String> {
             meshes,
             steps,
             out,
-        } => study(&scene, &meshes, steps, &out)?,
+            crease_grading,
+        } => {
+            let mut sc = load_scene(&scene)?;
+            sc.mesh.crease_grading = crease_grading;
+            sc.validate().map_err(|e| e.to_string())?;
+            study(&sc, &scene, &meshes, steps, &out)?
+        }
         Cmd::Rigid { scene, gamma1_deg } => {
             let sc = load_scene(&scene)?;
             let dir = scene.parent().unwrap_or(Path::new("."));
@@ -470,9 +486,15 @@ fn run(cli: Cli) -> Result<(), String> {
 }
 
 /// `membrane run SCENE --static`.
-fn study(scene: &Path, meshes: &[usize], steps: usize, out: &Path) -> Result<(), String> {
+fn study(
+    sc: &Scene,
+    scene: &Path,
+    meshes: &[usize],
+    steps: usize,
+    out: &Path,
+) -> Result<(), String> {
     use membrane::verify::miura;
-    let sc = load_scene(scene)?;
+    let sc = sc.clone();
     let dir = scene.parent().unwrap_or(Path::new("."));
     let law = membrane::crease::CreaseLaw::from_csv_file(&sc.crease_law_path(dir))
         .map_err(|e| e.to_string())?;
@@ -532,6 +554,22 @@ fn study(scene: &Path, meshes: &[usize], steps: usize, out: &Path) -> Result<(),
             r.iterations,
             r.snaps,
             r.seconds,
+            n = r.n
+        );
+    }
+    println!("\nform-found initial state e0f:\n");
+    println!("| mesh | Newton its | residual | theta1..4 [deg] | rho | sigma_vm,max [MPa] | element (facet, i, j) |");
+    println!("|---|---|---|---|---|---|---|");
+    for r in &runs {
+        let p = &r.points[0];
+        println!(
+            "| {n}x{n} | {} | {:.2e} | {} | {:.5} | {:.3} | {:?} |",
+            r.form_finding.0,
+            r.form_finding.1,
+            row_theta(p),
+            p.outputs.rho,
+            r.vm_max.0 / 1e6,
+            r.vm_max.1,
             n = r.n
         );
     }

@@ -17,7 +17,7 @@ pub mod layout;
 use crate::assembly::SparseMatrix;
 use crate::crease::CreaseLaw;
 use crate::element::{PlateMaterial, Quadrature, Vec36};
-use crate::mesh::{slot, Facet};
+use crate::mesh::{slot, Facet, Refine};
 use crate::problem::{CreaseCouple, EdgeSupport, Load, NodeCoord, PlateProblem, StaticModel};
 use crate::rigid::mechanism::projected_area;
 use crate::rigid::RigidModel;
@@ -110,16 +110,39 @@ pub fn plate_problem(
             "the flexible model drives exactly one actuator".into(),
         ));
     }
+    // Grading towards the crease edges: edge 0 (η = 0) and 2 (η = 1) run along A and are refined
+    // across in B, edges 3 (ξ = 0) and 1 (ξ = 1) in A.
+    let refine_of = |fi: usize| {
+        let edges: Vec<usize> = layout
+            .creases
+            .iter()
+            .flat_map(|c| {
+                [(c.fi, c.ei), (c.fj, c.ej)]
+                    .into_iter()
+                    .filter(|(f, _)| *f == fi)
+                    .map(|(_, e)| e)
+            })
+            .collect();
+        let side = |start: usize, end: usize| match (edges.contains(&start), edges.contains(&end)) {
+            (true, true) => Refine::Both,
+            (true, false) => Refine::Start,
+            (false, true) => Refine::End,
+            (false, false) => Refine::Uniform,
+        };
+        [side(3, 1), side(0, 2)]
+    };
     let facets: Vec<Facet> = layout
         .facets
         .iter()
-        .map(|f| Facet {
+        .enumerate()
+        .map(|(i, f)| Facet {
             origin: f.origin,
             a: f.a,
             b: f.b,
             nx: f.nx,
             ny: f.ny,
-            grading: 1.0,
+            grading: scene.mesh.crease_grading,
+            refine: refine_of(i),
         })
         .collect();
     let mesh = crate::mesh::Mesh::new(&facets);

@@ -73,6 +73,7 @@ pub enum ParamKey {
     Mesh,
     MeshX,
     MeshY,
+    CreaseGrading,
     CreaseLawFile,
     Tolerance,
     MaxIterations,
@@ -430,6 +431,14 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
         }
     }
     t.push(
+        "mesh_crease_grading",
+        Real,
+        Parameter,
+        None,
+        "flexible model: power grading p >= 1 of the facet meshes towards the creases (node fractions t^p from a crease; 1 = uniform)",
+        Binding::Param(ParamKey::CreaseGrading),
+    );
+    t.push(
         "crease_law_file",
         String,
         Parameter,
@@ -496,6 +505,7 @@ pub fn get_param(scene: &Scene, key: ParamKey) -> Value {
         ParamKey::MeshY => Integer(scene.mesh.ny as i32),
         ParamKey::CreaseLawFile => String(scene.crease_law.file.clone()),
         ParamKey::Tolerance => Real(scene.solver.tolerance),
+        ParamKey::CreaseGrading => Real(scene.mesh.crease_grading),
         ParamKey::MaxIterations => Integer(scene.solver.max_iterations as i32),
     }
 }
@@ -574,6 +584,7 @@ pub fn set_param(scene: &mut Scene, name: &str, key: ParamKey, v: &Value) -> Res
             s.crease_law.file = f.clone()
         }
         (ParamKey::Tolerance, Value::Real(x)) => s.solver.tolerance = *x,
+        (ParamKey::CreaseGrading, Value::Real(x)) => s.mesh.crease_grading = *x,
         _ => return Err(bad()),
     }
     s.validate().map_err(|e| format!("{name}: {}", e.message))?;

@@ -33,6 +33,45 @@ pub struct Facet {
     /// simply supported skew plate). Every element stays a parallelogram
     /// with the facet's angle, only its edge lengths vary.
     pub grading: f64,
+    /// Per direction (A, B): where a grading `p > 1` refines the edge.
+    pub refine: [Refine; 2],
+}
+
+/// Where the node spacing of a graded facet direction is refined.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Refine {
+    /// Uniform in this direction whatever the grading.
+    Uniform,
+    /// Symmetric: towards both ends.
+    Both,
+    /// Towards the start (s = 0): `s(t) = t^p`.
+    Start,
+    /// Towards the end (s = 1): `s(t) = 1 − (1 − t)^p`.
+    End,
+}
+
+/// Node fractions of an edge with `n` elements, grading `p` refined as `refine` says.
+pub fn fractions(n: usize, p: f64, refine: Refine) -> Vec<f64> {
+    match refine {
+        Refine::Uniform => grading_fractions(n, 1.0),
+        Refine::Both => grading_fractions(n, p),
+        Refine::Start | Refine::End => {
+            assert!(n > 0, "need at least one element");
+            assert!(p >= 1.0, "grading exponent must be >= 1, got {p}");
+            (0..=n)
+                .map(|i| {
+                    let t = i as f64 / n as f64;
+                    if p == 1.0 {
+                        t
+                    } else if refine == Refine::Start {
+                        t.powf(p)
+                    } else {
+                        1.0 - (1.0 - t).powf(p)
+                    }
+                })
+                .collect()
+        }
+    }
 }
 
 /// Node fractions `0 = s_0 < … < s_n = 1` of an edge with `n` elements and
@@ -94,8 +133,8 @@ impl FacetMesh {
         );
         let (nx, ny) = (facet.nx, facet.ny);
         let (sx, sy) = (
-            grading_fractions(nx, facet.grading),
-            grading_fractions(ny, facet.grading),
+            fractions(nx, facet.grading, facet.refine[0]),
+            fractions(ny, facet.grading, facet.refine[1]),
         );
         let mut positions = Vec::with_capacity((nx + 1) * (ny + 1));
         for &t in &sy {
@@ -178,5 +217,25 @@ impl FacetMesh {
             1 | 3 => (self.b_hat, 2, 1),
             _ => panic!("edge index must be 0..4, got {edge}"),
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn one_sided_fractions_refine_the_chosen_end() {
+        let s = fractions(4, 2.0, Refine::Start);
+        assert_eq!(s, vec![0.0, 1.0 / 16.0, 0.25, 9.0 / 16.0, 1.0]);
+        let e = fractions(4, 2.0, Refine::End);
+        for (a, b) in e.iter().zip(s.iter().rev()) {
+            assert!((a - (1.0 - b)).abs() < 1e-15);
+        }
+        assert_eq!(
+            fractions(4, 3.0, Refine::Uniform),
+            grading_fractions(4, 1.0)
+        );
+        assert_eq!(fractions(5, 1.0, Refine::Start), grading_fractions(5, 1.0));
     }
 }

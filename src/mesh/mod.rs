@@ -19,5 +19,5 @@ pub mod facet;
 pub mod mesh;
 
 pub use dofmap::{DofMap, DofMapBuilder};
-pub use facet::{grading_fractions, Facet, FacetMesh};
+pub use facet::{fractions, grading_fractions, Facet, FacetMesh, Refine};
 pub use mesh::{slot, Mesh};

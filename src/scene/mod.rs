@@ -223,6 +223,10 @@ pub struct Mesh {
     pub nx: u32,
     /// Elements along the crease (Z-fold). Default 10.
     pub ny: u32,
+    /// Flexible models: power grading p ≥ 1 of the node spacing towards the creases, across them
+    /// (node fractions t^p from a crease edge; 1 = uniform, the paper's meshes). The facets bend
+    /// in a boundary layer along each crease that uniform meshes do not resolve. Default 1.
+    pub crease_grading: f64,
 }
 
 impl Default for Mesh {
@@ -231,6 +235,7 @@ impl Default for Mesh {
             n: 8,
             nx: 20,
             ny: 10,
+            crease_grading: 1.0,
         }
     }
 }
@@ -504,6 +509,14 @@ impl Scene {
         for (k, v) in [("mesh.n", me.n), ("mesh.nx", me.nx), ("mesh.ny", me.ny)] {
             check_range(k, v as f64, 1.0, 200.0, true, true)?;
         }
+        check_range(
+            "mesh.crease_grading",
+            me.crease_grading,
+            1.0,
+            4.0,
+            true,
+            true,
+        )?;
         check_range(
             "solver.tolerance",
             self.solver.tolerance,

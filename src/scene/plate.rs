@@ -238,6 +238,7 @@ impl PlateScene {
                 nx: f.mesh[0] as usize,
                 ny: f.mesh[1] as usize,
                 grading: f.grading,
+                refine: [crate::mesh::facet::Refine::Both; 2],
             });
             supports.push(f.edges.map(|e| match e {
                 EdgeCondition::Free => EdgeSupport::Free,

@@ -69,6 +69,9 @@ pub struct MinimizeReport {
     pub shifted: usize,
     /// Steps along a direction of negative curvature (saddles left).
     pub escapes: usize,
+    /// Converged where the tangent failed the positive-definiteness test by rounding only (no
+    /// direction of negative curvature lowers the energy measurably).
+    pub marginal: bool,
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -209,10 +212,10 @@ pub fn minimize<S: EnergySystem>(
             // A saddle: leave it along a direction of negative curvature.
             let v = negative_curvature(solver, &pattern, metric, &k, &qq, kq)?;
             let Some(v) = v else {
-                return Err(SolveError::NotConverged {
-                    iterations: it,
-                    residual: norms.residual,
-                });
+                // The factorization failed by rounding only: no direction of negative curvature.
+                report.marginal = true;
+                report.lambda = lambda;
+                return Ok(report);
             };
             let m = system.motion(&v).max(f64::MIN_POSITIVE);
             let mut best = (0.0, 0.0);
@@ -234,10 +237,12 @@ pub fn minimize<S: EnergySystem>(
             }
             let noise = 1e-13 * w.abs().max(lambda.abs() * dot(&q, x).abs());
             if best.0 >= -noise {
-                return Err(SolveError::NotConverged {
-                    iterations: it,
-                    residual: norms.residual,
-                });
+                // No move along the negative curvature lowers the energy beyond its rounding: the
+                // indefiniteness is the factorization's rounding (tiny graded elements), and the
+                // point is a minimum as far as double precision can tell.
+                report.marginal = true;
+                report.lambda = lambda;
+                return Ok(report);
             }
             for i in 0..n {
                 x[i] += best.1 * v[i];

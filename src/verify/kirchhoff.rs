@@ -46,6 +46,7 @@ pub fn unit_square(n: usize) -> Facet {
         nx: n,
         ny: n,
         grading: 1.0,
+        refine: [crate::mesh::facet::Refine::Both; 2],
     }
 }
 

@@ -39,6 +39,9 @@ pub struct MeshRun {
     pub snaps: usize,
     /// Form-finding Newton iterations and residual.
     pub form_finding: (usize, f64),
+    /// Largest von Mises stress of the form-found state (Pa) and where: (facet, i, j) of the
+    /// element, i along the facet's first crease, j along its second (the element at o is (0, 0)).
+    pub vm_max: (f64, (usize, usize, usize)),
 }
 
 /// Quasi-static flexible path of `scene` with n×n elements per facet, under a ramp of its
@@ -63,6 +66,8 @@ pub fn flexible_path(
     let mut points = vec![point(&mut m, 0.0, &x0)];
     let mut step_points = vec![points[0].clone()];
     let form_finding = (m.form_finding.iterations, m.form_finding.residual);
+    let (vm, el) = m.von_mises_max(&x0);
+    let vm_max = (vm, (el / (n * n), el % (n * n) % n, el % (n * n) / n));
     let t = Instant::now();
     let mut iterations = 0;
     for k in 1..=steps {
@@ -86,6 +91,7 @@ pub fn flexible_path(
         iterations,
         snaps: m.snaps,
         form_finding,
+        vm_max,
     })
 }
 

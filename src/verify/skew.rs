@@ -35,6 +35,7 @@ fn skew_facet_angle(n: usize, deg: f64) -> Facet {
         nx: n,
         ny: n,
         grading: 1.0,
+        refine: [crate::mesh::facet::Refine::Both; 2],
     }
 }
 
@@ -218,6 +219,7 @@ pub fn morley_graded(n: usize, deg: f64, grading: f64) -> f64 {
         nx: n,
         ny: n,
         grading,
+        refine: [crate::mesh::facet::Refine::Both; 2],
     };
     let mat = material();
     let d = mat.flexural_rigidity();

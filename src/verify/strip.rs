@@ -57,6 +57,7 @@ pub fn problem(angle: f64, nx: usize, ny: usize) -> PlateProblem {
         nx,
         ny,
         grading: 1.0,
+        refine: [crate::mesh::facet::Refine::Both; 2],
     };
     let mat = PlateMaterial {
         young: 1.2e6,
