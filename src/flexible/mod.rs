@@ -332,6 +332,27 @@ impl FlexibleModel {
                 (nodes, d.direction)
             })
             .collect();
+        let loaded = sys.load.iter().filter(|v| **v != 0.0).count();
+        if loaded == 0 {
+            return Err(scene_err(
+                "actuators",
+                "the actuator's load acts on fixed coordinates only".into(),
+            ));
+        }
+        if scene.actuators[0].control == ActuatorControl::Displacement
+            && sys
+                .pattern
+                .position(
+                    sys.load.iter().rposition(|v| *v != 0.0).unwrap(),
+                    sys.load.iter().position(|v| *v != 0.0).unwrap(),
+                )
+                .is_none()
+        {
+            return Err(scene_err(
+                "actuators",
+                format!("displacement control couples the {loaded} loaded coordinates; at most 256 are supported"),
+            ));
+        }
         let unit_load = sys.load_full.clone();
         let mass = sys.mass_matrix();
         let input_scale = scene.actuators[0].full_load.abs().max(1e-12);
@@ -442,7 +463,8 @@ impl FlexibleModel {
     /// is counted in [`Self::snaps`]. Increments grow after easy ones. Returns the iterations;
     /// on failure `x` is unspecified.
     fn follow(&mut self, x: &mut [f64], f0: f64, f1: f64) -> Result<usize, StepError> {
-        let min_df = 1e-5 * self.input_scale;
+        let scale = self.input_scale.max((f1 - f0).abs());
+        let min_df = 1e-5 * scale;
         let mut f = f0;
         // First increment from the tangent: the one that moves the structure by half `max_move`.
         let mut df = (f1 - f0).abs();
@@ -505,7 +527,7 @@ impl FlexibleModel {
                     }
                     // Next increment: aim at half the allowed motion.
                     let grow = (0.5 * self.max_move / mv.max(1e-300)).clamp(0.5, 2.0);
-                    df = (grow * (ft - f).abs()).clamp(min_df, self.input_scale);
+                    df = (grow * (ft - f).abs()).clamp(min_df, scale);
                     f = ft;
                 }
                 Err(e) => {

@@ -129,6 +129,7 @@ pub fn minimize<S: EnergySystem>(
             }
         }
     }
+    let qq_norm2 = dot(&q, &q).max(f64::MIN_POSITIVE);
     let metric_scale = (0..n)
         .map(|j| metric.values[pattern.col_ptr[j]])
         .fold(0.0, f64::max);
@@ -153,7 +154,9 @@ pub fn minimize<S: EnergySystem>(
         let diag_max = (0..n)
             .map(|j| k[pattern.col_ptr[j]].abs())
             .fold(0.0, f64::max);
-        let kq = diag_max.max(f64::MIN_POSITIVE);
+        // Penalty of the positive-definiteness test on the plane QᵀΔx = 0 (as stiff as the
+        // stiffest coordinate, whatever the scale of Q).
+        let kq = diag_max.max(f64::MIN_POSITIVE) / qq_norm2;
         let mu0 = 1e-8 * diag_max / metric_scale.max(f64::MIN_POSITIVE);
         let g = match control {
             Control::Displacement(u) => dot(&q, x) - u,
@@ -162,7 +165,14 @@ pub fn minimize<S: EnergySystem>(
         let scale = (norms.load + norms.reaction).max(f64::MIN_POSITIVE);
         let floor = if first { 0.0 } else { norms.floor };
         let gscale = match control {
-            Control::Displacement(u) => u.abs().max(1e-30),
+            // The size of the terms of Qᵀx (independent of the coordinate origin's offset).
+            Control::Displacement(u) => q
+                .iter()
+                .zip(x.iter())
+                .map(|(a, b)| (a * b).abs())
+                .sum::<f64>()
+                .max(u.abs())
+                .max(1e-30),
             Control::Force(_) => 1.0,
         };
         let restoring = displacement && g.abs() > opts.tol_residual * gscale;
@@ -182,7 +192,9 @@ pub fn minimize<S: EnergySystem>(
             for &(pos, v) in &qq {
                 values[pos] += kq * v;
             }
-            let kind = solver.factorize(&values).map_err(SolveError::Linear)?;
+            // A matrix that no factorization takes (exactly singular) is shifted like an
+            // indefinite one.
+            let kind = solver.factorize(&values).unwrap_or(FactorKind::Lu);
             if kind == FactorKind::Cholesky {
                 // Stability is judged (and only needed) where the residual is small, with μ = 0.
                 break mu_try == 0.0;
@@ -210,14 +222,61 @@ pub fn minimize<S: EnergySystem>(
         }
         if small && !stable {
             // A saddle: leave it along a direction of negative curvature.
-            let v = negative_curvature(solver, &pattern, metric, &k, &qq, kq)?;
-            let Some(v) = v else {
-                // The factorization failed by rounding only: no direction of negative curvature.
-                report.marginal = true;
-                report.lambda = lambda;
-                return Ok(report);
+            // The smallest shift that keeps A positive definite (halving μ): inverse iteration
+            // then converges fast to the lowest mode.
+            let assemble = |values: &mut Vec<f64>, m: f64| {
+                values.copy_from_slice(&k);
+                for (v, mm) in values.iter_mut().zip(&metric.values) {
+                    *v += m * mm;
+                }
+                for &(pos, v) in &qq {
+                    values[pos] += kq * v;
+                }
             };
-            let m = system.motion(&v).max(f64::MIN_POSITIVE);
+            for _ in 0..20 {
+                let half = 0.5 * mu;
+                if half < mu0 {
+                    break;
+                }
+                assemble(&mut values, half);
+                if solver.factorize(&values) == Ok(FactorKind::Cholesky) {
+                    mu = half;
+                } else {
+                    break;
+                }
+            }
+            assemble(&mut values, mu);
+            if solver.factorize(&values) != Ok(FactorKind::Cholesky) {
+                return Err(SolveError::NotConverged {
+                    iterations: it,
+                    residual: norms.residual,
+                });
+            }
+            let found = negative_curvature(solver, &pattern, metric, &k, &qq, kq)?;
+            // Eigenvalues of (K, M) below this are rounding of the stiffest terms.
+            let rq_noise = 1e-10 * diag_max / metric_scale.max(f64::MIN_POSITIVE);
+            let (rq, mut v) = match found {
+                Some((rq, v)) if rq < -rq_noise => (rq, v),
+                // The factorization failed by rounding only: no direction of significant
+                // negative curvature.
+                _ => {
+                    report.marginal = true;
+                    report.lambda = lambda;
+                    return Ok(report);
+                }
+            };
+            if displacement {
+                // Stay on the constraint plane QᵀΔx = 0.
+                let c = dot(&q, &v) / qq_norm2;
+                v.iter_mut().zip(&q).for_each(|(vi, qi)| *vi -= c * qi);
+            }
+            let m = system.motion(&v);
+            if !(m > 0.0 && m.is_finite()) {
+                return Err(SolveError::NotConverged {
+                    iterations: it,
+                    residual: norms.residual,
+                });
+            }
             let mut best = (0.0, 0.0);
             let mut s = 1e-3 * opts.max_step / m;
             for _ in 0..12 {
@@ -235,14 +294,16 @@ pub fn minimize<S: EnergySystem>(
                 }
                 s *= 2.0;
             }
-            let noise = 1e-13 * w.abs().max(lambda.abs() * dot(&q, x).abs());
+            // The load term is computed directly; only W(x + sv) − W(x) carries rounding.
+            let noise = 1e-13 * w.abs();
             if best.0 >= -noise {
-                // No move along the negative curvature lowers the energy beyond its rounding: the
-                // indefiniteness is the factorization's rounding (tiny graded elements), and the
-                // point is a minimum as far as double precision can tell.
-                report.marginal = true;
-                report.lambda = lambda;
-                return Ok(report);
+                // A significant negative curvature without a measurable descent: not a minimum
+                // that can be certified; the caller cuts the increment.
+                let _ = rq;
+                return Err(SolveError::NotConverged {
+                    iterations: it,
+                    residual: norms.residual,
+                });
             }
             for i in 0..n {
                 x[i] += best.1 * v[i];
@@ -271,8 +332,14 @@ pub fn minimize<S: EnergySystem>(
             }
         }
         first = false;
+        // The load-factor change of the step: A = K + μM + kq·QQᵀ and QᵀΔx = −g give
+        // (K + μM)Δx = −r + (dl + kq·g)Q.
+        let dl = if displacement { dl + kq * g } else { 0.0 };
         if restoring {
             // Restoring the constraint (the predictor of a new U) is taken whole.
+            if !p.iter().all(|v| v.is_finite()) {
+                return Err(SolveError::Diverged { iteration: it });
+            }
             for i in 0..n {
                 x[i] += p[i];
             }
@@ -287,14 +354,16 @@ pub fn minimize<S: EnergySystem>(
         let qp = dot(&q, &p);
         let mut alpha = (opts.max_step / system.motion(&p).max(f64::MIN_POSITIVE)).min(1.0);
         let mut accepted = false;
-        for _ in 0..30 {
+        for trial in 0..30 {
             for i in 0..n {
                 xt[i] = x[i] + alpha * p[i];
             }
             let wt = system.internal_energy(&xt);
             let actual = wt - w - lambda * alpha * qp;
-            let ok = if (alpha * slope).abs() <= noise && actual.abs() <= 10.0 * noise {
-                // Below the rounding of the energy: judge by the residual.
+            let ok = if trial == 0 && (alpha * slope).abs() <= noise && actual.abs() <= 10.0 * noise
+            {
+                // Below the rounding of the energy (the end game of Newton, full steps only):
+                // judge by the residual.
                 let nt = system.residual(&xt, lambda + alpha * dl, &mut rt);
                 nt.residual.is_finite() && nt.residual <= norms.residual.max(nt.floor)
             } else {
@@ -332,7 +401,7 @@ fn negative_curvature(
     k: &[f64],
     qq: &[(usize, f64)],
     kq: f64,
-) -> Result<Option<Vec<f64>>, SolveError> {
+) -> Result<Option<(f64, Vec<f64>)>, SolveError> {
     let n = pattern.n;
     let mut kvals = k.to_vec();
     for &(pos, v) in qq {
@@ -359,7 +428,7 @@ fn negative_curvature(
             best = Some((rq, v.clone()));
         }
     }
-    Ok(best.map(|b| b.1))
+    Ok(best)
 }
 
 #[cfg(test)]
