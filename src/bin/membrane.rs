@@ -240,6 +240,32 @@ fn run(cli: Cli) -> Result<(), String> {
                     "relative difference of phi, 16x10 vs 20x10: {:.2}% (paper: 0.6%)",
                     100.0 * d
                 );
+                // The same meshes graded towards the crease (node fractions t^2.5 from it).
+                let graded =
+                    verify::zfold::mesh_study_graded(&[(10, 10), (16, 10), (20, 10)], 2.5, 20);
+                println!("Z-fold meshes graded towards the crease (crease_grading = 2.5):");
+                for r in &graded {
+                    println!(
+                        "{:>6} {:>10.4} {:>10.4} {:>10.4} {:>10.5} {:>12.2e} {:>8} {:>8.2}{}",
+                        format!("{}x{}", r.mesh.0, r.mesh.1),
+                        r.last.phi_mean.to_degrees(),
+                        r.last.phi_min.to_degrees(),
+                        r.last.phi_max.to_degrees(),
+                        r.last.d_e * 1e3,
+                        r.worst_balance,
+                        r.iterations,
+                        r.seconds,
+                        r.failure
+                            .as_ref()
+                            .map_or(String::new(), |f| format!(" (stopped: {f})"))
+                    );
+                }
+                if let [_, a, b] = &graded[..] {
+                    println!(
+                        "relative difference of phi, graded 16x10 vs 20x10: {:.2}%",
+                        100.0 * (a.last.phi_mean - b.last.phi_mean).abs() / b.last.phi_mean
+                    );
+                }
             }
             if json {
                 for r in &rows {

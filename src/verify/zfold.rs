@@ -65,7 +65,20 @@ pub fn try_run(
     q_max: f64,
     steps: usize,
 ) -> (Vec<ZfoldStep>, f64, Option<String>) {
-    let sc = scene(nx, ny, stiffness);
+    try_run_graded(nx, ny, stiffness, 1.0, q_max, steps)
+}
+
+/// Like [`try_run`] on a mesh graded towards the crease with exponent `grading`.
+pub fn try_run_graded(
+    nx: u32,
+    ny: u32,
+    stiffness: f64,
+    grading: f64,
+    q_max: f64,
+    steps: usize,
+) -> (Vec<ZfoldStep>, f64, Option<String>) {
+    let mut sc = scene(nx, ny, stiffness);
+    sc.mesh.crease_grading = grading;
     let t0 = Instant::now();
     let mut m = FlexibleModel::new(&sc, CreaseLaw::default_law()).expect("Z-fold builds");
     let mut out = Vec::new();
@@ -202,10 +215,15 @@ pub struct StudyRow {
 
 /// The mesh study of Fig. 9–10 at full load.
 pub fn mesh_study(meshes: &[(u32, u32)], steps: usize) -> Vec<StudyRow> {
+    mesh_study_graded(meshes, 1.0, steps)
+}
+
+/// [`mesh_study`] on meshes graded towards the crease with exponent `grading`.
+pub fn mesh_study_graded(meshes: &[(u32, u32)], grading: f64, steps: usize) -> Vec<StudyRow> {
     meshes
         .iter()
         .map(|&(nx, ny)| {
-            let (path, seconds, failure) = try_run(nx, ny, 1.0, 1460.0, steps);
+            let (path, seconds, failure) = try_run_graded(nx, ny, 1.0, grading, 1460.0, steps);
             StudyRow {
                 mesh: (nx, ny),
                 last: path.last().cloned().unwrap_or(ZfoldStep {
