@@ -464,55 +464,104 @@ impl FlexibleModel {
     /// on failure `x` is unspecified.
     fn follow(&mut self, x: &mut [f64], f0: f64, f1: f64) -> Result<usize, StepError> {
         let scale = self.input_scale.max((f1 - f0).abs());
-        let min_df = 1e-5 * scale;
-        let mut f = f0;
-        // First increment from the tangent: the one that moves the structure by half `max_move`.
-        let mut df = (f1 - f0).abs();
-        if let Some(c) = self.compliance_motion(x, f0) {
-            df = df.min((0.5 * self.max_move / c).max(min_df));
+        self.trace_path(x, (f0, f1), f0, (1e-5 * scale, scale), false)
+            .map(|(iterations, _, _)| iterations)
+    }
+
+    /// Follows the path of stable equilibria under displacement control from `x` (at Qᵀx = `ua`,
+    /// holding load `fa`) to Qᵀx = `ub`, with the increments of [`Self::follow`] in U (smallest
+    /// 1e-3 of `max_move`). Returns the iterations, the actuator work ∫F dU (trapezoid over the
+    /// increments) and the final load.
+    fn follow_displacement(
+        &mut self,
+        x: &mut [f64],
+        ua: f64,
+        ub: f64,
+        fa: f64,
+    ) -> Result<(usize, f64, f64), StepError> {
+        let min_du = 1e-3 * self.max_move;
+        self.trace_path(x, (ua, ub), fa, (min_du, f64::INFINITY), true)
+    }
+
+    /// The increment loop of [`Self::follow`] (`displacement = false`: the path parameter is the
+    /// load) and [`Self::follow_displacement`] (the parameter is Qᵀx, the load the multiplier),
+    /// from parameter `from` (state `x`, load `load`) to `to`, with increments between `bounds`.
+    /// The first increment comes from the tangent, so that the state alone decides it and a
+    /// restored FMU state continues bit for bit. Returns the iterations, the trapezoidal work
+    /// ∫F d(parameter) and the final load.
+    fn trace_path(
+        &mut self,
+        x: &mut [f64],
+        (from, to): (f64, f64),
+        load: f64,
+        (min_step, max_step): (f64, f64),
+        displacement: bool,
+    ) -> Result<(usize, f64, f64), StepError> {
+        let (mut s, mut f) = (from, load);
+        // First increment: the one that moves the structure by half `max_move` along the tangent
+        // (dU = c·dF with c = QᵀK⁻¹Q under displacement control).
+        let mut ds = (to - from).abs();
+        match self.compliance(x, load) {
+            Some((m, c)) if displacement => {
+                ds = ds.min((0.5 * self.max_move * c / m).max(min_step))
+            }
+            Some((m, _)) => ds = ds.min((0.5 * self.max_move / m).max(min_step)),
+            None if displacement => ds = ds.min(self.max_move),
+            None => {}
         }
-        let mut iterations = 0;
+        let (mut iterations, mut work) = (0, 0.0);
         let mut trial = x.to_vec();
-        // Secant predictor: dx/dF of the last increment of this call (none after a snap).
+        // Secant predictor under load control: dx/dF of the last increment of this call (none
+        // after a snap).
         let mut rate: Option<Vec<f64>> = None;
-        while f != f1 {
-            let ft = if (f1 - f).abs() <= df * (1.0 + 1e-12) {
-                f1
+        while s != to {
+            let st = if (to - s).abs() <= ds * (1.0 + 1e-12) {
+                to
             } else {
-                f + df * (f1 - f).signum()
+                s + ds * (to - s).signum()
             };
             trial.copy_from_slice(x);
             if let Some(rt) = &rate {
                 for (t, d) in trial.iter_mut().zip(rt) {
-                    *t += d * (ft - f);
+                    *t += d * (st - s);
                 }
             }
+            let (control, start) = if displacement {
+                (Control::Displacement(st), f)
+            } else {
+                (Control::Force(st), st)
+            };
             let opts = self.minimize_options();
             let res = minimize(
                 &mut self.sys,
                 &mut self.solver,
                 &self.mass,
                 &mut trial,
-                Control::Force(ft),
-                ft,
+                control,
+                start,
                 &opts,
             );
+            let debug = std::env::var_os("MEMBRANE_DEBUG").is_some();
             match res {
                 Ok(rep) => {
                     iterations += rep.iterations;
+                    let ft = if displacement { rep.lambda } else { st };
                     let mv = self.max_node_move(x, &trial);
-                    if std::env::var_os("MEMBRANE_DEBUG").is_some() {
-                        eprintln!("follow {f:.6} -> {ft:.6}: {} its, {} shifted, {} escapes, move {mv:.3e}", rep.iterations, rep.shifted, rep.escapes);
+                    if debug {
+                        eprintln!(
+                            "follow {s:.6} -> {st:.6}: load {ft:.6}, {} its, {} shifted, {} escapes, move {mv:.3e}",
+                            rep.iterations, rep.shifted, rep.escapes
+                        );
                     }
-                    if mv > self.max_move && (ft - f).abs() > min_df {
-                        df = 0.5 * (ft - f).abs();
+                    if mv > self.max_move && (st - s).abs() > min_step {
+                        ds = 0.5 * (st - s).abs();
                         continue;
                     }
                     if mv > self.max_move {
                         self.snaps += 1;
                         rate = None;
-                    } else {
-                        let inv = 1.0 / (ft - f);
+                    } else if !displacement {
+                        let inv = 1.0 / (st - s);
                         rate = Some(
                             trial
                                 .iter()
@@ -525,110 +574,31 @@ impl FlexibleModel {
                     if let Some(r) = &mut self.recorder {
                         r.push((ft, trial.clone()));
                     }
+                    work += 0.5 * (f + ft) * (st - s);
                     // Next increment: aim at half the allowed motion.
                     let grow = (0.5 * self.max_move / mv.max(1e-300)).clamp(0.5, 2.0);
-                    df = (grow * (ft - f).abs()).clamp(min_df, scale);
+                    ds = (grow * (st - s).abs()).clamp(min_step, max_step);
+                    s = st;
                     f = ft;
                 }
                 Err(e) => {
-                    if std::env::var_os("MEMBRANE_DEBUG").is_some() {
-                        eprintln!("follow {f:.6} -> {ft:.6}: failed {e:?}");
+                    if debug {
+                        eprintln!("follow {s:.6} -> {st:.6}: failed {e:?}");
                     }
-                    df = 0.5 * (ft - f).abs();
-                    if df < 0.5 * min_df {
-                        return Err(StepError::NotConverged {
-                            detail: format!(
-                                "no stable equilibrium found from input {f} towards {f1}: {e:?}"
-                            ),
-                        });
-                    }
-                }
-            }
-        }
-        Ok(iterations)
-    }
-
-    /// Follows the path of stable equilibria under displacement control from `x` (at Qᵀx = `ua`,
-    /// holding load `fa`) to Qᵀx = `ub`, with the increments of [`Self::follow`] in U. Returns
-    /// the iterations, the actuator work ∫F dU (trapezoid over the increments) and the final
-    /// load.
-    fn follow_displacement(
-        &mut self,
-        x: &mut [f64],
-        ua: f64,
-        ub: f64,
-        fa: f64,
-    ) -> Result<(usize, f64, f64), StepError> {
-        let min_du = 1e-3 * self.max_move;
-        let (mut u, mut f) = (ua, fa);
-        // First increment from the tangent (the state alone decides it, so that a restored FMU
-        // state continues bit for bit): dU = c·dF with c = QᵀK⁻¹Q.
-        let mut du = (ub - ua).abs();
-        if let Some((m, c)) = self.compliance(x, fa) {
-            du = du.min((0.5 * self.max_move * c / m).max(min_du));
-        } else {
-            du = du.min(self.max_move);
-        }
-        let (mut iterations, mut work) = (0, 0.0);
-        let mut trial = x.to_vec();
-        while u != ub {
-            let ut = if (ub - u).abs() <= du * (1.0 + 1e-12) {
-                ub
-            } else {
-                u + du * (ub - u).signum()
-            };
-            trial.copy_from_slice(x);
-            let opts = self.minimize_options();
-            let res = minimize(
-                &mut self.sys,
-                &mut self.solver,
-                &self.mass,
-                &mut trial,
-                Control::Displacement(ut),
-                f,
-                &opts,
-            );
-            match res {
-                Ok(rep) => {
-                    iterations += rep.iterations;
-                    let mv = self.max_node_move(x, &trial);
-                    if std::env::var_os("MEMBRANE_DEBUG").is_some() {
-                        eprintln!("follow U {:.6} -> {:.6}: F {:.5}, {} its, {} shifted, {} escapes, move {mv:.3e}", u - self.u_ref, ut - self.u_ref, rep.lambda, rep.iterations, rep.shifted, rep.escapes);
-                    }
-                    if mv > self.max_move && (ut - u).abs() > min_du {
-                        du = 0.5 * (ut - u).abs();
-                        continue;
-                    }
-                    if mv > self.max_move {
-                        self.snaps += 1;
-                    }
-                    x.copy_from_slice(&trial);
-                    if let Some(r) = &mut self.recorder {
-                        r.push((rep.lambda, trial.clone()));
-                    }
-                    work += 0.5 * (f + rep.lambda) * (ut - u);
-                    let grow = (0.5 * self.max_move / mv.max(1e-300)).clamp(0.5, 2.0);
-                    du = (grow * (ut - u).abs()).max(min_du);
-                    u = ut;
-                    f = rep.lambda;
-                }
-                Err(e) => {
-                    if std::env::var_os("MEMBRANE_DEBUG").is_some() {
-                        eprintln!(
-                            "follow U {:.6} -> {:.6}: failed {e:?}",
-                            u - self.u_ref,
-                            ut - self.u_ref
-                        );
-                    }
-                    du = 0.5 * (ut - u).abs();
-                    if du < 0.5 * min_du {
-                        return Err(StepError::NotConverged {
-                            detail: format!(
+                    ds = 0.5 * (st - s).abs();
+                    if ds < 0.5 * min_step {
+                        let detail = if displacement {
+                            format!(
                                 "no stable equilibrium found from U = {} towards {}: {e:?}",
-                                u - self.u_ref,
-                                ub - self.u_ref
-                            ),
-                        });
+                                s - self.u_ref,
+                                to - self.u_ref
+                            )
+                        } else {
+                            format!(
+                                "no stable equilibrium found from input {s} towards {to}: {e:?}"
+                            )
+                        };
+                        return Err(StepError::NotConverged { detail });
                     }
                 }
             }
@@ -647,11 +617,6 @@ impl FlexibleModel {
     /// Whether the input is the work-conjugate displacement (displacement control).
     pub fn is_displacement_controlled(&self) -> bool {
         self.displacement
-    }
-
-    /// Node motion per unit input along the tangent, max|K⁻¹Q|, where K is positive definite.
-    fn compliance_motion(&mut self, x: &[f64], f: f64) -> Option<f64> {
-        self.compliance(x, f).map(|(m, _)| m)
     }
 
     /// (max|K⁻¹Q|, QᵀK⁻¹Q) where the tangent K is positive definite.

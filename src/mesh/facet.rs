@@ -50,51 +50,40 @@ pub enum Refine {
     End,
 }
 
-/// Node fractions of an edge with `n` elements, grading `p` refined as `refine` says.
-pub fn fractions(n: usize, p: f64, refine: Refine) -> Vec<f64> {
-    match refine {
-        Refine::Uniform => grading_fractions(n, 1.0),
-        Refine::Both => grading_fractions(n, p),
-        Refine::Start | Refine::End => {
-            assert!(n > 0, "need at least one element");
-            assert!(p >= 1.0, "grading exponent must be >= 1, got {p}");
-            (0..=n)
-                .map(|i| {
-                    let t = i as f64 / n as f64;
-                    if p == 1.0 {
-                        t
-                    } else if refine == Refine::Start {
-                        t.powf(p)
-                    } else {
-                        1.0 - (1.0 - t).powf(p)
-                    }
-                })
-                .collect()
-        }
-    }
-}
-
-/// Node fractions `0 = s_0 < … < s_n = 1` of an edge with `n` elements and
-/// grading `p`: `s(t) = (2t)^p / 2` for `t = i/n ≤ ½`, mirrored for `t > ½`
-/// (`p = 1`: the uniform `i/n`, bit for bit).
+/// Node fractions `0 = s_0 < … < s_n = 1` of an edge with `n` elements, grading `p` refined as
+/// `refine` says (`p = 1` or [`Refine::Uniform`]: the uniform `i/n`, bit for bit).
 ///
 /// # Panics
-/// If `p < 1` (the spacing would coarsen towards the ends; not needed) or `n = 0`.
-pub fn grading_fractions(n: usize, p: f64) -> Vec<f64> {
+/// If `n = 0`, or `p < 1` for a graded direction (the spacing would coarsen towards the refined
+/// end; not needed).
+pub fn fractions(n: usize, p: f64, refine: Refine) -> Vec<f64> {
     assert!(n > 0, "need at least one element");
-    assert!(p >= 1.0, "grading exponent must be >= 1, got {p}");
+    assert!(
+        refine == Refine::Uniform || p >= 1.0,
+        "grading exponent must be >= 1, got {p}"
+    );
     (0..=n)
         .map(|i| {
             let t = i as f64 / n as f64;
-            if p == 1.0 {
-                t
-            } else if 2 * i <= n {
-                0.5 * (2.0 * t).powf(p)
-            } else {
-                1.0 - 0.5 * (2.0 * (1.0 - t)).powf(p)
+            match refine {
+                _ if p == 1.0 => t,
+                Refine::Uniform => t,
+                Refine::Both if 2 * i <= n => 0.5 * (2.0 * t).powf(p),
+                Refine::Both => 1.0 - 0.5 * (2.0 * (1.0 - t)).powf(p),
+                Refine::Start => t.powf(p),
+                Refine::End => 1.0 - (1.0 - t).powf(p),
             }
         })
         .collect()
+}
+
+/// Symmetric grading towards both ends of an edge: `s(t) = (2t)^p / 2` for `t = i/n ≤ ½`,
+/// mirrored for `t > ½` ([`fractions`] with [`Refine::Both`]).
+///
+/// # Panics
+/// If `p < 1` or `n = 0`.
+pub fn grading_fractions(n: usize, p: f64) -> Vec<f64> {
+    fractions(n, p, Refine::Both)
 }
 
 /// Nodes and elements of one facet with their flat reference coordinates.

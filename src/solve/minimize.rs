@@ -105,7 +105,6 @@ pub fn minimize<S: EnergySystem>(
 ) -> Result<MinimizeReport, SolveError> {
     let n = x.len();
     let q = system.load_vector().to_vec();
-    let pattern = system.pattern().clone();
     let displacement = matches!(control, Control::Displacement(_));
     let mut lambda = match control {
         Control::Force(l) => l,
@@ -118,7 +117,7 @@ pub fn minimize<S: EnergySystem>(
         for &i in &nz {
             for &j in &nz {
                 if i >= j {
-                    let pos = pattern.position(i, j).ok_or_else(|| {
+                    let pos = system.pattern().position(i, j).ok_or_else(|| {
                         SolveError::Linear(super::linear::LinearError::Symbolic(
                             "the sparse pattern has no load stencil: displacement control unavailable"
                                 .into(),
@@ -130,15 +129,17 @@ pub fn minimize<S: EnergySystem>(
         }
     }
     let qq_norm2 = dot(&q, &q).max(f64::MIN_POSITIVE);
-    let metric_scale = (0..n)
-        .map(|j| metric.values[pattern.col_ptr[j]])
-        .fold(0.0, f64::max);
+    // Positions of the diagonal entries (first of each lower CSC column).
+    let diag: Vec<usize> = system.pattern().col_ptr[..n].to_vec();
+    let nnz = system.pattern().nnz();
+    let metric_scale = diag.iter().map(|&d| metric.values[d]).fold(0.0, f64::max);
     let mut r = vec![0.0; n];
     let mut rt = vec![0.0; n];
     let mut p = vec![0.0; n];
     let mut a = vec![0.0; n];
     let mut xt = vec![0.0; n];
-    let mut values = vec![0.0; pattern.nnz()];
+    let mut values = vec![0.0; nnz];
+    let mut k = vec![0.0; nnz];
     let mut mu = 0.0f64;
     let mut report = MinimizeReport::default();
     let mut w = system.internal_energy(x);
@@ -150,10 +151,8 @@ pub fn minimize<S: EnergySystem>(
         if !norms.residual.is_finite() {
             return Err(SolveError::Diverged { iteration: it });
         }
-        let k: Vec<f64> = system.tangent_values().to_vec();
-        let diag_max = (0..n)
-            .map(|j| k[pattern.col_ptr[j]].abs())
-            .fold(0.0, f64::max);
+        k.copy_from_slice(system.tangent_values());
+        let diag_max = diag.iter().map(|&d| k[d].abs()).fold(0.0, f64::max);
         // Penalty of the positive-definiteness test on the plane QᵀΔx = 0 (as stiff as the
         // stiffest coordinate, whatever the scale of Q).
         let kq = diag_max.max(f64::MIN_POSITIVE) / qq_norm2;
@@ -183,15 +182,7 @@ pub fn minimize<S: EnergySystem>(
         // applies to a positive definite tangent (a shorter, more gradient-like step).
         let mut mu_try = if search_failed && !small { mu } else { 0.0 };
         let stable = loop {
-            values.copy_from_slice(&k);
-            if mu_try > 0.0 {
-                for (v, m) in values.iter_mut().zip(&metric.values) {
-                    *v += mu_try * m;
-                }
-            }
-            for &(pos, v) in &qq {
-                values[pos] += kq * v;
-            }
+            shifted(&mut values, &k, metric, mu_try, &qq, kq);
             // A matrix that no factorization takes (exactly singular) is shifted like an
             // indefinite one.
             let kind = solver.factorize(&values).unwrap_or(FactorKind::Lu);
@@ -224,35 +215,26 @@ pub fn minimize<S: EnergySystem>(
             // A saddle: leave it along a direction of negative curvature.
             // The smallest shift that keeps A positive definite (halving μ): inverse iteration
             // then converges fast to the lowest mode.
-            let assemble = |values: &mut Vec<f64>, m: f64| {
-                values.copy_from_slice(&k);
-                for (v, mm) in values.iter_mut().zip(&metric.values) {
-                    *v += m * mm;
-                }
-                for &(pos, v) in &qq {
-                    values[pos] += kq * v;
-                }
-            };
             for _ in 0..20 {
                 let half = 0.5 * mu;
                 if half < mu0 {
                     break;
                 }
-                assemble(&mut values, half);
+                shifted(&mut values, &k, metric, half, &qq, kq);
                 if solver.factorize(&values) == Ok(FactorKind::Cholesky) {
                     mu = half;
                 } else {
                     break;
                 }
             }
-            assemble(&mut values, mu);
+            shifted(&mut values, &k, metric, mu, &qq, kq);
             if solver.factorize(&values) != Ok(FactorKind::Cholesky) {
                 return Err(SolveError::NotConverged {
                     iterations: it,
                     residual: norms.residual,
                 });
             }
-            let found = negative_curvature(solver, &pattern, metric, &k, &qq, kq)?;
+            let found = negative_curvature(solver, system.pattern(), metric, &k, &qq, kq)?;
             // Eigenvalues of (K, M) below this are rounding of the stiffest terms.
             let rq_noise = 1e-10 * diag_max / metric_scale.max(f64::MIN_POSITIVE);
             let (rq, mut v) = match found {
@@ -391,6 +373,26 @@ pub fn minimize<S: EnergySystem>(
     })
 }
 
+/// `values` = K + μM + kq·QQᵀ (the matrix every factorization of [`minimize`] takes).
+fn shifted(
+    values: &mut [f64],
+    k: &[f64],
+    metric: &SparseMatrix,
+    mu: f64,
+    qq: &[(usize, f64)],
+    kq: f64,
+) {
+    values.copy_from_slice(k);
+    if mu > 0.0 {
+        for (v, m) in values.iter_mut().zip(&metric.values) {
+            *v += mu * m;
+        }
+    }
+    for &(pos, v) in qq {
+        values[pos] += kq * v;
+    }
+}
+
 /// A direction of negative curvature of K (+ kq·QQᵀ) from the current (shifted, positive
 /// definite) factorization: inverse iteration v ← A⁻¹Mv converges to the eigenvector of the
 /// lowest eigenvalue of (K, M). `None` when its Rayleigh quotient is not negative.
@@ -403,10 +405,8 @@ fn negative_curvature(
     kq: f64,
 ) -> Result<Option<(f64, Vec<f64>)>, SolveError> {
     let n = pattern.n;
-    let mut kvals = k.to_vec();
-    for &(pos, v) in qq {
-        kvals[pos] += kq * v;
-    }
+    let mut kvals = vec![0.0; k.len()];
+    shifted(&mut kvals, k, metric, 0.0, qq, kq);
     let kmat = SparseMatrix { values: kvals };
     let mut v = start_vector(n);
     let mut mv = vec![0.0; n];
