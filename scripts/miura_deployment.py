@@ -72,6 +72,7 @@ def simulate_flexible(unzipdir: str, mesh: int, logger):
         fmu.setInteger([vr["fidelity"], vr["mode"], vr["mesh"]], [2, QUASISTATIC, mesh])
         fmu.exitInitializationMode()
         n = int(round(RAMP_TIME / STEP))
+        t_start = time.perf_counter()
         rows.append((0.0, *fmu.getReal([vr[o] for o in OUTPUTS])))
         for k in range(n):
             fmu.setReal([vr["F1"]], [FULL_LOAD * (k + 1) / n])
@@ -81,6 +82,9 @@ def simulate_flexible(unzipdir: str, mesh: int, logger):
                 why = f"stopped at F1 = {FULL_LOAD * (k + 1) / n:.3f} N: {e}"
                 break
             rows.append(((k + 1) * STEP, *fmu.getReal([vr[o] for o in OUTPUTS])))
+            if (k + 1) % 100 == 0:
+                print(f"  [flexible {mesh}x{mesh}] step {k + 1}/{n}: F1 = {FULL_LOAD * (k + 1) / n:.3f} N, "
+                      f"rho = {rows[-1][1]:.4f}, {time.perf_counter() - t_start:.1f} s", flush=True)
         else:
             done = True
         fmu.terminate()

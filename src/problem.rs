@@ -53,9 +53,11 @@
 use nalgebra::{DMatrix, Vector3};
 
 use crate::assembly::{SparseMatrix, SparsePattern, StencilId};
-use crate::crease::spring::{fold_angle_value, spring_force_tangent};
+use crate::crease::spring::{fold_angle_value, spring_force, spring_force_tangent};
 use crate::crease::CreaseLaw;
-use crate::element::{flat_reference, Mat36, PlateMaterial, Quadrature, ThinPlate, Vec36};
+use crate::element::{
+    flat_reference, Mat36, PlateMaterial, PlateScratch, Quadrature, ThinPlate, Vec36,
+};
 use crate::mesh::{slot, DofMap, DofMapBuilder, Facet, Mesh};
 use crate::solve::newton::{NonlinearSystem, ResidualNorms};
 use nalgebra::{SMatrix, SVector};
@@ -227,7 +229,11 @@ pub struct StaticModel {
     f_full: Vec<f64>,
     fe: Vec36,
     ke: Mat36,
-    diag_max: f64,
+    scratch: PlateScratch,
+    /// Largest diagonal entry of the tangent in the reference configuration (N/m): the
+    /// stiffness scale of the rounding floor of the residual, fixed at build so that a residual
+    /// depends on `x` alone, not on what was evaluated before it.
+    stiffness_scale: f64,
     /// Crease springs with their 12 slots, orientation and the law.
     springs: Vec<Spring>,
     law: Option<CreaseLaw>,
@@ -378,7 +384,7 @@ impl StaticModel {
         let load_norm = norm(&load);
         let tangent = SparseMatrix::zeros(&pattern);
         let nslots = mesh.num_slots();
-        StaticModel {
+        let mut model = StaticModel {
             mesh,
             dofs,
             elements,
@@ -393,12 +399,31 @@ impl StaticModel {
             f_full: vec![0.0; nslots],
             fe: Vec36::zeros(),
             ke: Mat36::zeros(),
-            diag_max: 0.0,
+            scratch: PlateScratch::default(),
+            stiffness_scale: 0.0,
             springs,
             law: p.crease_law.clone(),
             position_unknowns,
-        }
+        };
+        let x0 = model.initial_state();
+        let mut r = vec![0.0; model.dofs.num_free];
+        model.evaluate(&x0, 0.0, &mut r, Evaluation::ForceTangent);
+        model.stiffness_scale = (0..model.pattern.n)
+            .map(|j| model.tangent.values[model.pattern.col_ptr[j]].abs())
+            .fold(0.0, f64::max);
+        model
     }
+}
+
+/// What one pass over the elements and springs computes besides the force.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Evaluation {
+    /// The force only (no Hessians).
+    Force,
+    /// The internal energy and the force (line-search trials).
+    EnergyForce,
+    /// The force and the tangent.
+    ForceTangent,
 }
 
 /// Loaded unknowns up to which the pattern holds the QQᵀ block of displacement control.
@@ -621,30 +646,44 @@ impl StaticModel {
         self.tangent.to_dense(&self.pattern)
     }
 
+    /// One pass over elements and springs at unknowns `x`: writes `r(x, λ)`, refills the tangent
+    /// for [`Evaluation::ForceTangent`], and returns the internal energy for
+    /// [`Evaluation::EnergyForce`] (0 otherwise) and the residual norms.
     fn evaluate(
         &mut self,
         x: &[f64],
         lambda: f64,
         r: &mut [f64],
-        with_tangent: bool,
-    ) -> ResidualNorms {
+        what: Evaluation,
+    ) -> (f64, ResidualNorms) {
+        let with_tangent = what == Evaluation::ForceTangent;
         self.dofs.expand_into(x, &mut self.q);
         self.f_full.iter_mut().for_each(|v| *v = 0.0);
         if with_tangent {
             self.tangent.clear();
         }
+        let mut energy = 0.0;
         for ei in 0..self.elements.len() {
             let s = &self.element_slots[ei];
             let e = Vec36::from_fn(|i, _| self.q[s[i]]);
-            if with_tangent {
-                self.elements[ei].force_and_tangent_into(&e, &mut self.fe, &mut self.ke);
-                self.pattern.scatter_add(
-                    StencilId(ei),
-                    self.ke.as_slice(),
-                    &mut self.tangent.values,
-                );
-            } else {
-                self.elements[ei].elastic_force_into(&e, &mut self.fe);
+            match what {
+                Evaluation::ForceTangent => {
+                    self.elements[ei].force_and_tangent_with(
+                        &e,
+                        &mut self.fe,
+                        &mut self.ke,
+                        &mut self.scratch,
+                    );
+                    self.pattern.scatter_add(
+                        StencilId(ei),
+                        self.ke.as_slice(),
+                        &mut self.tangent.values,
+                    );
+                }
+                Evaluation::EnergyForce => {
+                    energy += self.elements[ei].energy_and_force_into(&e, &mut self.fe);
+                }
+                Evaluation::Force => self.elements[ei].elastic_force_into(&e, &mut self.fe),
             }
             for (&slot, f) in s.iter().zip(self.fe.iter()) {
                 self.f_full[slot] += f;
@@ -656,25 +695,35 @@ impl StaticModel {
         for (si, s) in self.springs.iter().enumerate() {
             let law = self.law.as_ref().expect("checked in new");
             let x = SVector::<f64, 12>::from_fn(|k, _| self.q[s.slots[k]]);
-            let theta =
-                crate::crease::spring::fold_angle_value(&x, s.couple.tangent, s.orientation);
-            let (m, dm) = law.moment_theta(theta);
             let l = s.couple.length;
-            spring_force_tangent(
-                &x,
-                s.couple.tangent,
-                s.orientation,
-                l * m,
-                l * dm,
-                &mut qc,
-                &mut kc,
-            );
             if with_tangent {
+                let theta = fold_angle_value(&x, s.couple.tangent, s.orientation);
+                let (m, dm) = law.moment_theta(theta);
+                spring_force_tangent(
+                    &x,
+                    s.couple.tangent,
+                    s.orientation,
+                    l * m,
+                    l * dm,
+                    &mut qc,
+                    &mut kc,
+                );
                 self.pattern.scatter_add(
                     StencilId(n_el + si),
                     kc.as_slice(),
                     &mut self.tangent.values,
                 );
+            } else {
+                let theta = spring_force(
+                    &x,
+                    s.couple.tangent,
+                    s.orientation,
+                    |th| l * law.moment_theta(th).0,
+                    &mut qc,
+                );
+                if what == Evaluation::EnergyForce {
+                    energy += l * law.energy_theta(theta);
+                }
             }
             for (&slot, f) in s.slots.iter().zip(qc.iter()) {
                 self.f_full[slot] += f;
@@ -691,21 +740,17 @@ impl StaticModel {
         for (ri, li) in r.iter_mut().zip(&self.load) {
             *ri -= lambda * li;
         }
-        if with_tangent {
-            self.diag_max = (0..self.pattern.n)
-                .map(|j| self.tangent.values[self.pattern.col_ptr[j]].abs())
-                .fold(0.0, f64::max);
-        }
         // Rounding floor: each residual entry sums terms of size ~ K_ii·|q|;
         // ε √n of that is unreachable noise (see `ResidualNorms::floor`).
         let q_max = self.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
-        let floor = f64::EPSILON * (r.len() as f64).sqrt() * self.diag_max * q_max;
-        ResidualNorms {
+        let floor = f64::EPSILON * (r.len() as f64).sqrt() * self.stiffness_scale * q_max;
+        let norms = ResidualNorms {
             residual: norm(r),
             load: lambda.abs() * self.load_norm,
             reaction: reaction.sqrt(),
             floor,
-        }
+        };
+        (energy, norms)
     }
 }
 
@@ -717,10 +762,10 @@ impl NonlinearSystem for StaticModel {
         &self.pattern
     }
     fn residual(&mut self, x: &[f64], lambda: f64, r: &mut [f64]) -> ResidualNorms {
-        self.evaluate(x, lambda, r, false)
+        self.evaluate(x, lambda, r, Evaluation::Force).1
     }
     fn residual_and_tangent(&mut self, x: &[f64], lambda: f64, r: &mut [f64]) -> ResidualNorms {
-        self.evaluate(x, lambda, r, true)
+        self.evaluate(x, lambda, r, Evaluation::ForceTangent).1
     }
     fn tangent_values(&self) -> &[f64] {
         &self.tangent.values
@@ -761,6 +806,14 @@ pub fn solve_plate_scene(
 impl crate::solve::minimize::EnergySystem for StaticModel {
     fn internal_energy(&mut self, x: &[f64]) -> f64 {
         self.strain_energy(x) + self.crease_energy(x)
+    }
+    fn energy_and_residual(
+        &mut self,
+        x: &[f64],
+        lambda: f64,
+        r: &mut [f64],
+    ) -> (f64, ResidualNorms) {
+        self.evaluate(x, lambda, r, Evaluation::EnergyForce)
     }
     fn load_vector(&self) -> &[f64] {
         &self.load

@@ -197,7 +197,9 @@ fn planned_force_from_the_flexible_path_gives_a_linear_rise_of_rho() {
     let law = CreaseLaw::default_law();
     let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
     sc.mesh.n = 4;
-    let run = miura::flexible_path(&sc, &law, 4, 20).unwrap();
+    // 200 output steps, as `membrane plan` takes: the solver's increments are sized by its
+    // convergence, and the plan interpolates the path between the recorded points.
+    let run = miura::flexible_path(&sc, &law, 4, 200).unwrap();
     let path = Path {
         points: run
             .points

@@ -83,6 +83,14 @@ enum Cmd {
     Bench {
         #[arg(long, default_value_t = 5)]
         repeats: usize,
+        /// Instead of the plate benchmarks: the flexible quasi-static paths (Miura-ori ramp on
+        /// these meshes, comma-separated, and the Z-fold 20x10), with the solver's work counters,
+        /// wall time split by stage, the floor and the fitted cost exponent.
+        #[arg(long)]
+        paths: Option<String>,
+        /// With --paths: leave out the Z-fold.
+        #[arg(long)]
+        no_zfold: bool,
     },
     /// Plan the driving force: F(t) for a linear rise of rho from its initial value to --rho-end
     /// in --time seconds, from the quasi-static path (CSV in fmpy's input format to stdout).
@@ -310,11 +318,13 @@ fn run(cli: Cli) -> Result<(), String> {
             let dir = scene.parent().unwrap_or(Path::new("."));
             let path = if sc.simulation.fidelity == Fidelity::Flexible {
                 // Every converged increment of the flexible path (adaptive, finer than any
-                // fixed step where the path is steep).
+                // fixed step where the path is steep) and 200 output steps: the solver's
+                // increments are sized by its convergence, the plan needs the path sampled
+                // finely where it is flat too.
                 let law = membrane::crease::CreaseLaw::from_csv_file(&sc.crease_law_path(dir))
                     .map_err(|e| e.to_string())?;
                 let run =
-                    membrane::verify::miura::flexible_path(&sc, &law, sc.mesh.n as usize, 20)?;
+                    membrane::verify::miura::flexible_path(&sc, &law, sc.mesh.n as usize, 200)?;
                 membrane::plan::Path {
                     points: run
                         .points
@@ -334,7 +344,22 @@ fn run(cli: Cli) -> Result<(), String> {
             let plan = path.plan(rho_end, time, samples)?;
             print!("{}", membrane::plan::to_csv(&plan, &sc.actuators[0].name));
         }
-        Cmd::Bench { repeats } => membrane::verify::bench::print_bench(repeats),
+        Cmd::Bench {
+            repeats,
+            paths: None,
+            ..
+        } => membrane::verify::bench::print_bench(repeats),
+        Cmd::Bench {
+            repeats,
+            paths: Some(meshes),
+            no_zfold,
+        } => {
+            let meshes: Vec<u32> = meshes
+                .split(',')
+                .map(|m| m.trim().parse().map_err(|_| format!("bad mesh {m:?}")))
+                .collect::<Result<_, String>>()?;
+            membrane::verify::bench::print_path_bench(&meshes, !no_zfold, repeats)?
+        }
         Cmd::ModelDescription { scene } => print!("{}", model_description(&load_scene(&scene)?)),
         Cmd::Law { out } => {
             std::fs::write(&out, AnalyticLaw::default().to_csv()).map_err(|e| e.to_string())?

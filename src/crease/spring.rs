@@ -145,6 +145,73 @@ fn multilinear(
     }
 }
 
+/// Gradient of `F = (p1 × p2)ᵀ B (q1 × q2)` (the first half of [`multilinear`]).
+fn multilinear_grad(
+    p1: &Vector3<f64>,
+    p2: &Vector3<f64>,
+    q1: &Vector3<f64>,
+    q2: &Vector3<f64>,
+    b: &Matrix3<f64>,
+) -> SVector<f64, 12> {
+    let ni = p1.cross(p2);
+    let nj = q1.cross(q2);
+    let v = b * nj;
+    let w = b.transpose() * ni;
+    let mut grad = SVector::<f64, 12>::zeros();
+    grad.fixed_rows_mut::<3>(0).copy_from(&p2.cross(&v));
+    grad.fixed_rows_mut::<3>(3).copy_from(&v.cross(p1));
+    grad.fixed_rows_mut::<3>(6).copy_from(&q2.cross(&w));
+    grad.fixed_rows_mut::<3>(9).copy_from(&w.cross(q1));
+    grad
+}
+
+/// Signed fold angle and its gradient, without the Hessian (residual-only evaluations): the
+/// same θ and ∂θ/∂x as [`fold_angle`], in a fraction of its work.
+pub fn fold_angle_gradient(
+    x: &SVector<f64, 12>,
+    tangent: usize,
+    orientation: f64,
+) -> (f64, SVector<f64, 12>) {
+    assert!(tangent < 4, "tangent must be in 0..4");
+    let (p1, p2, q1, q2) = (blk(x, 0), blk(x, 1), blk(x, 2), blk(x, 3));
+    let ni = p1.cross(&p2);
+    let nj = q1.cross(&q2);
+    let t = blk(x, tangent);
+    let r = t.norm();
+    let u = t / r;
+    let wv = ni.cross(&nj);
+    let a = ni.dot(&nj);
+    let ga = multilinear_grad(&p1, &p2, &q1, &q2, &Matrix3::identity());
+    let b = wv.dot(&t) / r;
+    let mut gb = multilinear_grad(&p1, &p2, &q1, &q2, &(-skew(&u)));
+    let proj = Matrix3::identity() - u * u.transpose();
+    {
+        let mut g = gb.fixed_rows_mut::<3>(3 * tangent);
+        g += proj * wv / r;
+    }
+    let rho = a * a + b * b;
+    let gamma = b.atan2(a);
+    let s = orientation;
+    (
+        std::f64::consts::PI - s * gamma,
+        (gb * a - ga * b) * (-s / rho),
+    )
+}
+
+/// Crease spring generalised force `q = M ∂θ/∂x` only (see [`spring_force_tangent`]); returns
+/// θ. `moment` is evaluated by the caller at θ, so it is passed as a function.
+pub fn spring_force(
+    x: &SVector<f64, 12>,
+    tangent: usize,
+    orientation: f64,
+    moment: impl FnOnce(f64) -> f64,
+    q: &mut SVector<f64, 12>,
+) -> f64 {
+    let (theta, grad) = fold_angle_gradient(x, tangent, orientation);
+    *q = grad * moment(theta);
+    theta
+}
+
 /// Signed fold angle with exact analytic gradient and Hessian
 /// (see module docs for formulation, ordering of `x` and sign convention).
 ///
@@ -503,6 +570,31 @@ mod tests {
                         assert!((t - th).abs() < 1e-12);
                         check_fd(&x, tan, s, "near-singular");
                     }
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn gradient_only_evaluation_equals_the_full_one() {
+        let mut rng = Rng(0x0BAD_5EED_1234_5678);
+        for tan in 0..4 {
+            for s in [1.0, -1.0] {
+                for k in 0..60 {
+                    let x = if k % 2 == 0 {
+                        random_x(&mut rng)
+                    } else {
+                        let th = rng.range(1e-3, 2.0 * PI - 1e-3);
+                        geometric(&mut rng, th, tan, true)
+                    };
+                    let full = fold_angle(&x, tan, s);
+                    let (th, g) = fold_angle_gradient(&x, tan, s);
+                    assert_eq!(th, full.theta);
+                    let e = (g - full.grad).norm() / full.grad.norm().max(1e-300);
+                    assert!(e < 1e-12, "gradient differs by {e:e}");
+                    let mut q = SVector::<f64, 12>::zeros();
+                    spring_force(&x, tan, s, |t| 2.0 * t, &mut q);
+                    assert!((q - full.grad * (2.0 * full.theta)).norm() <= 1e-12 * q.norm());
                 }
             }
         }

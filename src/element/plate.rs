@@ -137,6 +137,14 @@ struct GaussPoint {
     k0: Vector3<f64>,
 }
 
+/// Scratch of [`ThinPlate::force_and_tangent_with`]: the stacked right factor and the product.
+/// Workspace, reusable across elements of any quadrature order.
+#[derive(Clone, Debug, Default)]
+pub struct PlateScratch {
+    t: Vec<f64>,
+    k: Vec<f64>,
+}
+
 /// Hessian of the energy density with respect to `g` in 3×3 blocks.
 type Hess15 = [[Matrix3<f64>; 5]; 5];
 
@@ -156,6 +164,9 @@ pub struct ThinPlate {
     d_mem: Matrix3<f64>,
     d_bend: Matrix3<f64>,
     gauss: Vec<GaussPoint>,
+    /// The derivative rows of all stiffness Gauss points, 5·n_gauss × 12 column-major: row
+    /// `5g + p` is row `p` of Gauss point `g` (the right factor of the tangent's product).
+    s_rows: Vec<f64>,
     /// Scalar mass matrix; the full one is `mass12 ⊗ I₃`.
     mass12: SMatrix<f64, 12, 12>,
     /// `(weight · dA0, S)` at the mass/load Gauss points.
@@ -279,7 +290,17 @@ impl ThinPlate {
             }
         }
 
+        let nr = 5 * gauss.len();
+        let mut s_rows = vec![0.0; 12 * nr];
+        for (gi, gp) in gauss.iter().enumerate() {
+            for (p, row) in gp.d.iter().enumerate() {
+                for k in 0..12 {
+                    s_rows[5 * gi + p + nr * k] = row[k];
+                }
+            }
+        }
         ThinPlate {
+            s_rows,
             a,
             b,
             alpha,
@@ -420,29 +441,44 @@ impl ThinPlate {
             hm[0][1] += id * (0.5 * sm[2]);
             hm[1][0] += id * (0.5 * sm[2]);
 
-            // Bending: Gkᵀ D_b Gk + Σ σb_i ∂²k_i.
+            // Bending: Gkᵀ D_b Gk + Σ σb_i ∂²k_i, with Gk's rows gk[i] = (∂n̂ᵀ/∂r_x r_{2+i},
+            // ∂n̂ᵀ/∂r_y r_{2+i}, n̂ in slot 2+i, zeros): with dg[j][p] = Σ_i D_ij gk[i][p]
+            // (p = 0, 1) the blocks are Σ_i gk[i][p] dg[i][q]ᵀ (p, q < 2), dg[j][p] n̂ᵀ
+            // (q = 2 + j), n̂ dg[i][q]ᵀ (p = 2 + i) and D_ij n̂n̂ᵀ.
             let jcx = -skew(&ry);
             let jcy = skew(&rx);
             let nx = proj * jcx / cn; // ∂n̂/∂r_x
             let ny = proj * jcy / cn; // ∂n̂/∂r_y
             let (nxt, nyt) = (nx.transpose(), ny.transpose());
-            let mut gk = [[Vector3::zeros(); 5]; 3];
+            let mut gk = [[Vector3::zeros(); 2]; 3];
             for i in 0..3 {
                 gk[i][0] = nxt * g[2 + i];
                 gk[i][1] = nyt * g[2 + i];
-                gk[i][2 + i] = n;
             }
-            for p in 0..5 {
-                for q in 0..5 {
-                    let mut blk = Matrix3::zeros();
-                    for i in 0..3 {
-                        let mut u = Vector3::zeros();
-                        for j in 0..3 {
-                            u += gk[j][q] * self.d_bend[(i, j)];
-                        }
-                        blk += gk[i][p] * u.transpose();
-                    }
-                    hm[p][q] += blk;
+            let db = &self.d_bend;
+            let mut dg = [[Vector3::zeros(); 2]; 3];
+            for j in 0..3 {
+                for p in 0..2 {
+                    dg[j][p] =
+                        gk[0][p] * db[(j, 0)] + gk[1][p] * db[(j, 1)] + gk[2][p] * db[(j, 2)];
+                }
+            }
+            for p in 0..2 {
+                for q in 0..2 {
+                    hm[p][q] += gk[0][p] * dg[0][q].transpose()
+                        + gk[1][p] * dg[1][q].transpose()
+                        + gk[2][p] * dg[2][q].transpose();
+                }
+                for j in 0..3 {
+                    let blk = dg[j][p] * n.transpose();
+                    hm[p][2 + j] += blk;
+                    hm[2 + j][p] += blk.transpose();
+                }
+            }
+            let nn = n * n.transpose();
+            for i in 0..3 {
+                for j in 0..3 {
+                    hm[2 + i][2 + j] += nn * db[(i, j)];
                 }
             }
             for i in 0..3 {
@@ -506,6 +542,28 @@ impl ThinPlate {
         }
     }
 
+    /// Strain energy and elastic force in one pass (the kinematics shared): returns `U(e)`,
+    /// writes `Q_s` into `out` (overwritten). Allocation-free; what a line search on the
+    /// potential needs at each trial point.
+    pub fn energy_and_force_into(&self, e: &Vec36, out: &mut Vec36) -> f64 {
+        out.fill(0.0);
+        let mut energy = 0.0;
+        for gp in &self.gauss {
+            let g = Self::gather_g(e, &gp.d);
+            let (w, grad) = self.density(&g, &gp.t0, &gp.k0, None);
+            energy += gp.weight * w;
+            for k in 0..12 {
+                let mut f = Vector3::zeros();
+                for p in 0..5 {
+                    f += grad[p] * gp.d[p][k];
+                }
+                let mut dst = out.fixed_rows_mut::<3>(3 * k);
+                dst += f * gp.weight;
+            }
+        }
+        energy
+    }
+
     /// Tangent stiffness `K = ∂Q_s/∂e` (exact, symmetric), written into `out`
     /// (overwritten). Allocation-free.
     pub fn tangent_into(&self, e: &Vec36, out: &mut Mat36) {
@@ -557,6 +615,73 @@ impl ThinPlate {
             for l in 0..k {
                 let blk = tangent.fixed_view::<3, 3>(3 * l, 3 * k).transpose();
                 tangent.fixed_view_mut::<3, 3>(3 * k, 3 * l).copy_from(&blk);
+            }
+        }
+    }
+
+    /// Elastic force and tangent in one pass, the tangent as one matrix product.
+    ///
+    /// `K_{(k,α),(l,β)} = Σ_g w_g Σ_pq s_p[k] H_pq[α,β] s_q[l]`: for each of the six component
+    /// pairs (α ≤ β) the 12×12 block is `Σ_g (w_g H^{αβ}_g S_g)ᵀ S_g`, so all six are one product
+    /// of the stacked `(w H^{αβ} S)ᵀ` (72 × 5n_g) with the stacked derivative rows `S`
+    /// (5n_g × 12, fixed), which runs at the speed of a tuned matrix kernel instead of 3×3
+    /// block updates. The same numbers as [`Self::force_and_tangent_into`] to rounding;
+    /// `scratch` holds the factors (no allocation once sized).
+    pub fn force_and_tangent_with(
+        &self,
+        e: &Vec36,
+        force: &mut Vec36,
+        tangent: &mut Mat36,
+        scratch: &mut PlateScratch,
+    ) {
+        const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
+        let nr = 5 * self.gauss.len();
+        scratch.t.resize(nr * 72, 0.0);
+        scratch.k.resize(72 * 12, 0.0);
+        force.fill(0.0);
+        let mut hm: Hess15 = [[Matrix3::zeros(); 5]; 5];
+        for (gi, gp) in self.gauss.iter().enumerate() {
+            let g = Self::gather_g(e, &gp.d);
+            let (_, grad) = self.density(&g, &gp.t0, &gp.k0, Some(&mut hm));
+            let w = gp.weight;
+            for k in 0..12 {
+                let mut f = Vector3::zeros();
+                for p in 0..5 {
+                    f += grad[p] * gp.d[p][k];
+                }
+                let mut dst = force.fixed_rows_mut::<3>(3 * k);
+                dst += f * w;
+            }
+            for p in 0..5 {
+                // Column 5g + p of the left factor: for each pair, row p of w·H^{ab}·S.
+                let col = &mut scratch.t[72 * (5 * gi + p)..72 * (5 * gi + p + 1)];
+                for (pi, &(a, b)) in PAIRS.iter().enumerate() {
+                    let mut row = gp.d[0] * (w * hm[p][0][(a, b)]);
+                    for q in 1..5 {
+                        row.axpy(w * hm[p][q][(a, b)], &gp.d[q], 1.0);
+                    }
+                    col[12 * pi..12 * pi + 12].copy_from_slice(row.as_slice());
+                }
+            }
+        }
+        let lhs = faer::MatRef::from_column_major_slice(&scratch.t, 72, nr);
+        let rhs = faer::MatRef::from_column_major_slice(&self.s_rows, nr, 12);
+        let dst = faer::MatMut::from_column_major_slice_mut(&mut scratch.k, 72, 12);
+        faer::linalg::matmul::matmul(dst, faer::Accum::Replace, lhs, rhs, 1.0, faer::Par::Seq);
+        // scratch.k[(12 pi + l) + 72 k] = K^{ab}_{kl}.
+        let kk = &scratch.k;
+        let out = tangent.as_mut_slice();
+        for (pi, &(a, b)) in PAIRS.iter().enumerate() {
+            for k in 0..12 {
+                let col = &kk[72 * k + 12 * pi..72 * k + 12 * pi + 12];
+                // A symmetric block (a = b): its upper half, mirrored, so K is exactly symmetric.
+                let l0 = if a == b { k } else { 0 };
+                for l in l0..12 {
+                    let v = col[l];
+                    let (i, j) = (3 * k + a, 3 * l + b);
+                    out[i + 36 * j] = v;
+                    out[j + 36 * i] = v;
+                }
             }
         }
     }
@@ -773,11 +898,39 @@ mod tests {
                         qfd[i] = (p.strain_energy(&ep) - p.strain_energy(&em)) / (2.0 * h);
                     }
                     let rel = (qfd - q).norm() / q.norm();
+                    // The fused evaluation gives the same energy and force.
+                    let mut q2 = Vec36::zeros();
+                    let u = p.energy_and_force_into(&e, &mut q2);
+                    assert!((u - p.strain_energy(&e)).abs() <= 1e-13 * u.abs());
+                    assert!((q2 - q).norm() <= 1e-13 * q.norm());
                     println!(
                         "FD force  alpha={al:>5} h={:<6} rel err {rel:.2e}",
                         mat.thickness
                     );
                     assert!(rel < 1e-6, "alpha={al} h={} rel={rel:e}", mat.thickness);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn product_form_of_the_tangent_equals_the_block_form() {
+        let mut rng = XorShift(0xC0FFEE);
+        let mut scratch = PlateScratch::default();
+        for mat in materials() {
+            for &al in &ANGLES {
+                let rot = rng.rotation();
+                let p = make_plate(1.2, 0.8, al, &rot, Vector3::new(0.3, -0.2, 0.5), mat);
+                for _ in 0..3 {
+                    let e = perturbed(&mut rng, p.reference(), 1.0);
+                    let (mut f1, mut k1) = (Vec36::zeros(), Mat36::zeros());
+                    let (mut f2, mut k2) = (Vec36::zeros(), Mat36::zeros());
+                    p.force_and_tangent_into(&e, &mut f1, &mut k1);
+                    p.force_and_tangent_with(&e, &mut f2, &mut k2, &mut scratch);
+                    assert_eq!(f1, f2);
+                    let rel = (k1 - k2).norm() / k1.norm();
+                    assert!(rel < 1e-13, "alpha={al}: {rel:e}");
+                    assert_eq!(k2, k2.transpose(), "exactly symmetric");
                 }
             }
         }

@@ -23,10 +23,10 @@ use crate::rigid::mechanism::projected_area;
 use crate::rigid::RigidModel;
 use crate::scene::{ActuatorControl, Mode, Scene, SceneError};
 use crate::simulation::{BuildError, Model, Outputs, State, StepError};
-use crate::solve::linear::{FactorKind, SparseSolver};
-use crate::solve::minimize::EnergySystem;
-use crate::solve::minimize::{minimize, Control, MinimizeOptions};
+use crate::solve::linear::SparseSolver;
+use crate::solve::minimize::{minimize, Control, IterationMatrix, MinimizeOptions};
 use crate::solve::newton::{newton_solve, NewtonOptions, NonlinearSystem};
+use crate::solve::Counters;
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
@@ -42,10 +42,81 @@ pub struct FormFinding {
     pub residual: f64,
 }
 
+/// Parameters of the path following of flexible models: plain data, lengths relative to the
+/// structure's size ([`Layout::size`]) and increments relative to the actuator's full load, so
+/// that crease patterns of any size behave alike.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PathParameters {
+    /// Largest node motion of an accepted increment, × size (default 0.1); a longer increment
+    /// is cut in half. The next increment aims at half of it.
+    pub max_motion: f64,
+    /// Largest distance, × size, of an increment's solution from its predictor (default 0.05):
+    /// farther, the path is not smooth over the increment (a jump), which is cut in half
+    /// until it persists at the smallest increment (a snap). Under displacement control,
+    /// which has no predictor, the increment's whole motion is held to this.
+    pub jump_motion: f64,
+    /// Load increment, × the input scale (default 1e-3), down to which a jump is cut: one that
+    /// persists at this size is a snap (a jump between stable branches at a fixed load),
+    /// located to this resolution of the load.
+    pub snap_resolution: f64,
+    /// Smallest load increment of a smooth stretch, × the input scale (default 1e-5): the
+    /// first increment and the floor of the increments' adaptation (the start of the Miura-ori
+    /// path is steep: ρ doubles within 1e-3 of the load).
+    pub min_increment: f64,
+    /// Smallest increment of U under displacement control, × `jump_motion` × size
+    /// (default 1e-3).
+    pub displacement_resolution: f64,
+    /// Largest node motion of one minimizer iteration, × `jump_motion` × size (default 5).
+    pub max_step: f64,
+    /// An iteration that reduces the residual by less than this factor triggers a new tangent
+    /// (default 0.5; see [`MinimizeOptions::refresh_ratio`]).
+    pub refresh_ratio: f64,
+    /// Node motion from the last certified tangent, × size, up to which a converged increment is
+    /// accepted as stable without a new tangent, and under which the kept factor serves as the
+    /// iteration matrix from the start of an increment (default 0.002, 0.1 mm on the 50 mm
+    /// Miura-ori unit; see [`MinimizeOptions::stale_motion`]). The small steps of a controller's
+    /// loop then cost about a residual and a solve; a loss of stability is seen at the latest
+    /// after this much motion. 0 certifies every increment.
+    pub stale_motion: f64,
+    /// Where no extrapolation applies, an increment starts from the tangent predictor of the
+    /// kept factor (default true).
+    pub tangent_predictor: bool,
+    /// Degree of the polynomial through the last converged points of the path (kept across
+    /// steps in [`State::path`]) that predicts the next one (default 2; 1 is the secant, 0
+    /// none). The facets' membranes are nearly inextensible, so a linear predictor leaves the
+    /// path by its curvature, which costs membrane forces that the solver must remove.
+    pub predictor_order: usize,
+}
+
+impl Default for PathParameters {
+    fn default() -> Self {
+        PathParameters {
+            max_motion: 0.1,
+            jump_motion: 0.05,
+            snap_resolution: 1e-3,
+            min_increment: 1e-5,
+            displacement_resolution: 1e-3,
+            max_step: 5.0,
+            refresh_ratio: 0.5,
+            stale_motion: 0.002,
+            tangent_predictor: true,
+            predictor_order: 2,
+        }
+    }
+}
+
 /// A flexible model of a scene.
 pub struct FlexibleModel {
     pub sys: StaticModel,
-    solver: SparseSolver,
+    /// The kept iteration matrix (workspace; rebuilt from [`State::lin`] after a restore).
+    kept: IterationMatrix,
+    /// Path-following parameters.
+    pub path: PathParameters,
+    /// Increments of the last step (accepted and rejected).
+    pub last_increments: usize,
+    /// The converged points before the current one (load control), handed from the state to
+    /// the predictor of [`Self::trace_path`] and back.
+    prior: Vec<(f64, Vec<f64>)>,
     pub layout: Layout,
     newton: NewtonOptions,
     /// Full-slot load vector per unit input (for the work).
@@ -57,9 +128,8 @@ pub struct FlexibleModel {
     pub form_finding: FormFinding,
     /// Newton iterations of the last step (all sub-increments).
     pub last_iterations: usize,
-    /// Largest node motion per path increment (m), and the matching increment of U.
-    max_move: f64,
-    max_du: f64,
+    /// Sum of |unit load| over the slots: U per metre of motion of the loaded points.
+    load_total: f64,
     /// Mass matrix: the metric of the energy minimization.
     mass: SparseMatrix,
     /// Full load of the actuator (scale of the input).
@@ -95,6 +165,35 @@ fn nodes_of(sys_mesh: &crate::mesh::Mesh, p: &Place) -> Vec<(usize, usize)> {
             .into_iter()
             .map(|n| (facet, n))
             .collect(),
+    }
+}
+
+/// Bounds of the path increments of [`FlexibleModel::trace_path`] (in the path parameter).
+#[derive(Clone, Copy, Debug)]
+struct Increments {
+    /// Smallest increment of a smooth stretch, and the floor below which a failing solve is an
+    /// error.
+    min: f64,
+    /// Jumps are cut down to this; one that persists at it is a snap.
+    snap: f64,
+    /// Largest increment.
+    max: f64,
+}
+
+/// Lagrange extrapolation through the points of `history` (parameter, unknowns) to `s`,
+/// written into `out`.
+fn extrapolate(history: &[(f64, Vec<f64>)], s: f64, out: &mut [f64]) {
+    out.iter_mut().for_each(|v| *v = 0.0);
+    for (i, (si, xi)) in history.iter().enumerate() {
+        let mut w = 1.0;
+        for (j, (sj, _)) in history.iter().enumerate() {
+            if i != j {
+                w *= (s - sj) / (si - sj);
+            }
+        }
+        for (o, v) in out.iter_mut().zip(xi) {
+            *o += w * v;
+        }
     }
 }
 
@@ -296,6 +395,8 @@ impl FlexibleModel {
         let mut sys = StaticModel::new(&problem);
         let mut solver = SparseSolver::new(&sys.pattern)
             .map_err(|e| BuildError::Initial(format!("symbolic factorization: {e:?}")))?;
+        let kept = IterationMatrix::new(&sys.pattern)
+            .map_err(|e| BuildError::Initial(format!("symbolic factorization: {e:?}")))?;
         let newton = NewtonOptions {
             tol_residual: scene.solver.tolerance.max(1e-13),
             max_iterations: scene.solver.max_iterations as usize,
@@ -364,10 +465,16 @@ impl FlexibleModel {
             inputs: vec![0.0],
             w_ext: 0.0,
             e_dissipated: 0.0,
+            lin: Vec::new(),
+            path: Vec::new(),
         };
+        drop(solver);
         let mut m = FlexibleModel {
             sys,
-            solver,
+            kept,
+            path: PathParameters::default(),
+            last_increments: 0,
+            prior: Vec::new(),
             layout,
             newton,
             unit_load,
@@ -380,8 +487,7 @@ impl FlexibleModel {
                 residual: report.residual,
             },
             last_iterations: 0,
-            max_move: 0.0,
-            max_du: 0.0,
+            load_total: 0.0,
             mass,
             input_scale,
             snaps: 0,
@@ -397,10 +503,7 @@ impl FlexibleModel {
             m.force = m.reaction(&x);
         }
         m.disp_rest = m.displacements_abs(&m.sys.coordinates(&m.state.q));
-        // Increments of U move the loaded points by about 2% of the structure's size.
-        m.max_move = 0.02 * m.layout.size;
-        let total: f64 = m.unit_load.iter().map(|v| v.abs()).sum();
-        m.max_du = m.max_move * total;
+        m.load_total = m.unit_load.iter().map(|v| v.abs()).sum();
         Ok(m)
     }
 
@@ -464,7 +567,12 @@ impl FlexibleModel {
     /// on failure `x` is unspecified.
     fn follow(&mut self, x: &mut [f64], f0: f64, f1: f64) -> Result<usize, StepError> {
         let scale = self.input_scale.max((f1 - f0).abs());
-        self.trace_path(x, (f0, f1), f0, (1e-5 * scale, scale), false)
+        let steps = Increments {
+            min: self.path.min_increment * scale,
+            snap: self.path.snap_resolution * scale,
+            max: scale,
+        };
+        self.trace_path(x, (f0, f1), f0, steps, false)
             .map(|(iterations, _, _)| iterations)
     }
 
@@ -479,8 +587,13 @@ impl FlexibleModel {
         ub: f64,
         fa: f64,
     ) -> Result<(usize, f64, f64), StepError> {
-        let min_du = 1e-3 * self.max_move;
-        self.trace_path(x, (ua, ub), fa, (min_du, f64::INFINITY), true)
+        let min_du = self.path.displacement_resolution * self.path.jump_motion * self.layout.size;
+        let steps = Increments {
+            min: min_du,
+            snap: min_du,
+            max: f64::INFINITY,
+        };
+        self.trace_path(x, (ua, ub), fa, steps, true)
     }
 
     /// The increment loop of [`Self::follow`] (`displacement = false`: the path parameter is the
@@ -494,38 +607,74 @@ impl FlexibleModel {
         x: &mut [f64],
         (from, to): (f64, f64),
         load: f64,
-        (min_step, max_step): (f64, f64),
+        steps: Increments,
         displacement: bool,
     ) -> Result<(usize, f64, f64), StepError> {
         let (mut s, mut f) = (from, load);
         // First increment: the one that moves the structure by half `max_move` along the tangent
-        // (dU = c·dF with c = QᵀK⁻¹Q under displacement control).
+        // of the kept factor (dU = c·dF with c = QᵀK⁻¹Q under displacement control).
         let mut ds = (to - from).abs();
-        match self.compliance(x, load) {
-            Some((m, c)) if displacement => {
-                ds = ds.min((0.5 * self.max_move * c / m).max(min_step))
-            }
-            Some((m, _)) => ds = ds.min((0.5 * self.max_move / m).max(min_step)),
-            None if displacement => ds = ds.min(self.max_move),
+        // Under displacement control (no predictor) the increments' motion is held to the jump
+        // limit.
+        let max_move = if displacement {
+            self.path.jump_motion * self.layout.size
+        } else {
+            self.max_move()
+        };
+        let compliance = self
+            .kept
+            .point()
+            .and_then(|_| self.kept.compliance(&self.sys));
+        match compliance {
+            Some((m, c)) if displacement => ds = ds.min((0.5 * max_move * c / m).max(steps.min)),
+            Some((m, _)) => ds = ds.min((0.5 * max_move / m).max(steps.min)),
+            None if displacement => ds = ds.min(max_move),
             None => {}
         }
         let (mut iterations, mut work) = (0, 0.0);
+        let stale = self.path.stale_motion * self.layout.size;
         let mut trial = x.to_vec();
-        // Secant predictor under load control: dx/dF of the last increment of this call (none
-        // after a snap).
-        let mut rate: Option<Vec<f64>> = None;
+        let mut pred = x.to_vec();
+        // The last converged states of this call (none after a snap): (parameter, unknowns),
+        // newest last, for the polynomial predictor.
+        let mut history = std::mem::take(&mut self.prior);
+        history.push((s, x.to_vec()));
         while s != to {
             let st = if (to - s).abs() <= ds * (1.0 + 1e-12) {
                 to
             } else {
                 s + ds * (to - s).signum()
             };
+            // Predictor, taken whole (its energy is not checked: the structure is moved along
+            // the path, the minimization then settles it): under load control the polynomial
+            // through the last path points, else the tangent of the kept factor; under
+            // displacement control the minimizer's first step restores Qᵀx = U.
             trial.copy_from_slice(x);
-            if let Some(rt) = &rate {
-                for (t, d) in trial.iter_mut().zip(rt) {
-                    *t += d * (st - s);
+            if !displacement {
+                // Extrapolation no farther than twice the closest spacing of the points it
+                // uses (their solver error is amplified by the inverse spacing).
+                let spacing = history
+                    .windows(2)
+                    .map(|w| (w[1].0 - w[0].0).abs())
+                    .fold(f64::INFINITY, f64::min);
+                if history.len() >= 2
+                    && self.path.predictor_order > 0
+                    && (st - s).abs() <= 2.0 * spacing
+                {
+                    extrapolate(&history, st, &mut trial);
+                } else if self.path.tangent_predictor {
+                    // Small steps leave the tangent predictor to the minimizer's first
+                    // iteration (the same step, line-searched).
+                    let small = compliance.is_some_and(|(m, _)| m * (st - s).abs() <= stale);
+                    if let (Some(aq), false) = (self.kept.load_compliance(), small) {
+                        for (t, d) in trial.iter_mut().zip(aq) {
+                            *t += d * (st - s);
+                        }
+                    }
                 }
             }
+            self.last_increments += 1;
+            pred.copy_from_slice(&trial);
             let (control, start) = if displacement {
                 (Control::Displacement(st), f)
             } else {
@@ -534,7 +683,7 @@ impl FlexibleModel {
             let opts = self.minimize_options();
             let res = minimize(
                 &mut self.sys,
-                &mut self.solver,
+                &mut self.kept,
                 &self.mass,
                 &mut trial,
                 control,
@@ -549,35 +698,52 @@ impl FlexibleModel {
                     let mv = self.max_node_move(x, &trial);
                     if debug {
                         eprintln!(
-                            "follow {s:.6} -> {st:.6}: load {ft:.6}, {} its, {} shifted, {} escapes, move {mv:.3e}",
-                            rep.iterations, rep.shifted, rep.escapes
+                            "follow {s:.6} -> {st:.6}: load {ft:.6}, {} its, {} shifted, {} escapes, move {mv:.3e}, {:?}",
+                            rep.iterations, rep.shifted, rep.escapes, self.kept.counters
                         );
                     }
-                    if mv > self.max_move && (st - s).abs() > min_step {
+                    // A jump: the solution lies farther from the predictor than a smooth path
+                    // allows (the predictor's error falls with the increment, a jump's does
+                    // not). It is cut until it persists at the smallest increment: a snap.
+                    let corr = if displacement {
+                        mv
+                    } else {
+                        self.max_node_move(&pred, &trial)
+                    };
+                    let jump = self.path.jump_motion * self.layout.size;
+                    let too_far = mv > max_move || corr > jump;
+                    if too_far && (st - s).abs() > steps.snap {
                         ds = 0.5 * (st - s).abs();
                         continue;
                     }
-                    if mv > self.max_move {
+                    if too_far {
                         self.snaps += 1;
-                        rate = None;
-                    } else if !displacement {
-                        let inv = 1.0 / (st - s);
-                        rate = Some(
-                            trial
-                                .iter()
-                                .zip(x.iter())
-                                .map(|(b, a)| (b - a) * inv)
-                                .collect(),
-                        );
+                        history.clear();
                     }
+                    // A point much closer to the last than that one to its predecessor
+                    // replaces it, so that the spacing stays even.
+                    let n_h = history.len();
+                    if n_h >= 2
+                        && (st - history[n_h - 1].0).abs()
+                            < 0.25 * (history[n_h - 1].0 - history[n_h - 2].0).abs()
+                    {
+                        history.pop();
+                    }
+                    if history.len() > self.path.predictor_order {
+                        history.remove(0);
+                    }
+                    history.push((st, trial.clone()));
                     x.copy_from_slice(&trial);
                     if let Some(r) = &mut self.recorder {
                         r.push((ft, trial.clone()));
                     }
                     work += 0.5 * (f + ft) * (st - s);
-                    // Next increment: aim at half the allowed motion.
-                    let grow = (0.5 * self.max_move / mv.max(1e-300)).clamp(0.5, 2.0);
-                    ds = (grow * (st - s).abs()).clamp(min_step, max_step);
+                    // Next increment: aim at half the allowed motion and half the jump limit of
+                    // the predictor's error.
+                    let grow = (0.5 * max_move / mv.max(1e-300))
+                        .min(0.5 * jump / corr.max(1e-300))
+                        .clamp(0.5, 2.0);
+                    ds = (grow * (st - s).abs()).clamp(steps.min, steps.max);
                     s = st;
                     f = ft;
                 }
@@ -586,7 +752,7 @@ impl FlexibleModel {
                         eprintln!("follow {s:.6} -> {st:.6}: failed {e:?}");
                     }
                     ds = 0.5 * (st - s).abs();
-                    if ds < 0.5 * min_step {
+                    if ds < 0.5 * steps.min {
                         let detail = if displacement {
                             format!(
                                 "no stable equilibrium found from U = {} towards {}: {e:?}",
@@ -602,6 +768,10 @@ impl FlexibleModel {
                     }
                 }
             }
+        }
+        if !displacement {
+            history.pop();
+            self.prior = history;
         }
         Ok((iterations, work, f))
     }
@@ -619,26 +789,13 @@ impl FlexibleModel {
         self.displacement
     }
 
-    /// (max|K⁻¹Q|, QᵀK⁻¹Q) where the tangent K is positive definite.
-    fn compliance(&mut self, x: &[f64], f: f64) -> Option<(f64, f64)> {
-        let mut r = vec![0.0; x.len()];
-        self.sys.residual_and_tangent(x, f, &mut r);
-        let kind = self.solver.factorize(self.sys.tangent_values()).ok()?;
-        if kind != FactorKind::Cholesky {
-            return None;
-        }
-        let mut a = self.sys.load.clone();
-        self.solver.solve_in_place(&mut a).ok()?;
-        let m = self.sys.motion(&a);
-        let c = dot(&self.sys.load, &a);
-        (m > 0.0 && m.is_finite() && c > 0.0).then_some((m, c))
-    }
-
     fn minimize_options(&self) -> MinimizeOptions {
         MinimizeOptions {
             tol_residual: self.newton.tol_residual,
             max_iterations: 4 * self.newton.max_iterations,
-            max_step: 5.0 * self.max_move,
+            max_step: self.path.max_step * self.path.jump_motion * self.layout.size,
+            refresh_ratio: self.path.refresh_ratio,
+            stale_motion: self.path.stale_motion * self.layout.size,
         }
     }
 
@@ -665,7 +822,9 @@ impl FlexibleModel {
                     .map_err(|e| StepError::NotConverged {
                         detail: format!("displacement control stalled at U = {u}, F = {f}: {e}"),
                     })?;
-            if self.max_node_move(&x, &x1) > self.max_move && du > 1e-6 * du_max {
+            if self.max_node_move(&x, &x1) > self.path.jump_motion * self.layout.size
+                && du > 1e-6 * du_max
+            {
                 du *= 0.5;
                 continue;
             }
@@ -692,7 +851,7 @@ impl FlexibleModel {
         let opts = self.minimize_options();
         let rep = minimize(
             &mut self.sys,
-            &mut self.solver,
+            &mut self.kept,
             &self.mass,
             &mut x1,
             Control::Displacement(u),
@@ -703,9 +862,39 @@ impl FlexibleModel {
         Ok((x1, rep.lambda))
     }
 
-    /// Increment of U that moves the loaded points by about 2% of the structure's size.
+    /// Increment of U that moves the loaded points by about `max_motion` of the structure's size.
     pub fn default_du(&self) -> f64 {
-        self.max_du
+        self.path.jump_motion * self.layout.size * self.load_total
+    }
+
+    /// Largest node motion of an accepted path increment (m).
+    fn max_move(&self) -> f64 {
+        self.path.max_motion * self.layout.size
+    }
+
+    /// Work done by the solver since the model was built.
+    pub fn counters(&self) -> Counters {
+        self.kept.counters
+    }
+
+    /// Makes the kept iteration matrix the one of the state: the tangent at `State::lin`, or at
+    /// the state itself when it has none. Deterministic, so that a restored state continues
+    /// exactly as the original did.
+    fn ensure_iteration_matrix(&mut self) -> Result<(), StepError> {
+        let lin = if self.state.lin.is_empty() {
+            self.state.q.clone()
+        } else {
+            self.state.lin.clone()
+        };
+        if self.kept.point() == Some(&lin[..]) {
+            return Ok(());
+        }
+        self.kept
+            .refresh(&mut self.sys, &self.mass, &lin, 0.0, self.displacement, 0.0)
+            .map(|_| ())
+            .map_err(|e| StepError::NotConverged {
+                detail: format!("the tangent of the state cannot be factorized: {e}"),
+            })
     }
 
     /// Largest node displacement between two states (m).
@@ -749,7 +938,12 @@ impl Model for FlexibleModel {
     }
 
     fn set_state(&mut self, s: State) -> Result<(), String> {
-        if s.q.len() != self.state.q.len() || !s.v.is_empty() || s.inputs.len() != 1 {
+        if s.q.len() != self.state.q.len()
+            || !s.v.is_empty()
+            || s.inputs.len() != 1
+            || !(s.lin.is_empty() || s.lin.len() == s.q.len())
+            || !s.path.len().is_multiple_of(s.q.len() + 1)
+        {
             return Err("state does not belong to this model".into());
         }
         self.state = s;
@@ -778,6 +972,16 @@ impl Model for FlexibleModel {
             )));
         }
         let (f0, f1) = (self.state.inputs[0], inputs[0]);
+        self.ensure_iteration_matrix()?;
+        self.last_increments = 0;
+        // The path points before the state, for the predictor.
+        let n = self.state.q.len();
+        self.prior = self
+            .state
+            .path
+            .chunks_exact(n + 1)
+            .map(|c| (c[0], c[1..].to_vec()))
+            .collect();
         let mut x = self.state.q.clone();
         let e_before = self.sys.strain_energy(&x) + self.sys.crease_energy(&x);
         let q_before = self.sys.coordinates(&x);
@@ -802,6 +1006,12 @@ impl Model for FlexibleModel {
         s.q = x;
         s.inputs[0] = f1;
         s.time += h;
+        s.lin = self.kept.point().map(<[f64]>::to_vec).unwrap_or_default();
+        s.path.clear();
+        for (f, x) in std::mem::take(&mut self.prior) {
+            s.path.push(f);
+            s.path.extend_from_slice(&x);
+        }
         Ok(())
     }
 

@@ -546,6 +546,8 @@ mod tests {
                 inputs: vec![1.5],
                 w_ext: 0.25,
                 e_dissipated: 0.0,
+                lin: Vec::new(),
+                path: Vec::new(),
             },
         };
         let b = s.to_bytes();

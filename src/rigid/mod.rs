@@ -134,6 +134,8 @@ impl RigidModel {
             inputs: vec![0.0; scene.actuators.len()],
             w_ext: 0.0,
             e_dissipated: 0.0,
+            lin: Vec::new(),
+            path: Vec::new(),
         };
         Ok(RigidModel {
             sys,
@@ -308,7 +310,12 @@ impl Model for RigidModel {
     }
 
     fn set_state(&mut self, s: State) -> Result<(), String> {
-        if s.q.len() != 1 || s.v.len() != 1 || s.inputs.len() != self.state.inputs.len() {
+        if s.q.len() != 1
+            || s.v.len() != 1
+            || s.inputs.len() != self.state.inputs.len()
+            || !s.lin.is_empty()
+            || !s.path.is_empty()
+        {
             return Err("state does not belong to this model".into());
         }
         self.state = s;

@@ -24,24 +24,44 @@ pub struct State {
     pub w_ext: f64,
     /// Energy dissipated since initialization: inelastic hard stops, and quasi-static steps (J).
     pub e_dissipated: f64,
+    /// Flexible models: the unknowns where the kept iteration matrix (the factorized tangent
+    /// that the next step starts from) was evaluated; empty when there is none. The factor itself
+    /// is workspace, rebuilt from this point after a restore, so that a step's result is a
+    /// function of the state alone.
+    pub lin: Vec<f64>,
+    /// Flexible models under load control: the last converged points of the path before this
+    /// state, flattened as (input, unknowns…) per point, oldest first; the predictor of the next
+    /// step extrapolates through them and the state. Empty after a snap.
+    pub path: Vec<f64>,
 }
 
 impl State {
-    const MAGIC: u64 = 0x4d454d4252414e31; // "MEMBRAN1"
+    const MAGIC: u64 = 0x4d454d4252414e32; // "MEMBRAN2"
 
     /// Little-endian byte image: magic, counts, then every f64.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut out = Vec::with_capacity(8 * (7 + self.q.len() + self.v.len() + self.inputs.len()));
+        let mut out = Vec::with_capacity(
+            8 * (9
+                + self.q.len()
+                + self.v.len()
+                + self.inputs.len()
+                + self.lin.len()
+                + self.path.len()),
+        );
         let mut put = |x: u64| out.extend_from_slice(&x.to_le_bytes());
         put(Self::MAGIC);
         put(self.q.len() as u64);
         put(self.v.len() as u64);
         put(self.inputs.len() as u64);
+        put(self.lin.len() as u64);
+        put(self.path.len() as u64);
         for x in [self.time, self.w_ext, self.e_dissipated]
             .iter()
             .chain(&self.q)
             .chain(&self.v)
             .chain(&self.inputs)
+            .chain(&self.lin)
+            .chain(&self.path)
         {
             put(x.to_bits());
         }
@@ -49,7 +69,7 @@ impl State {
     }
 
     pub fn from_bytes(bytes: &[u8]) -> Option<State> {
-        if !bytes.len().is_multiple_of(8) || bytes.len() < 32 {
+        if !bytes.len().is_multiple_of(8) || bytes.len() < 48 {
             return None;
         }
         let words: Vec<u64> = bytes
@@ -59,18 +79,34 @@ impl State {
         if words[0] != Self::MAGIC {
             return None;
         }
-        let (nq, nv, ni) = (words[1] as usize, words[2] as usize, words[3] as usize);
-        if words.len() != 7usize.checked_add(nq)?.checked_add(nv)?.checked_add(ni)? {
+        let (nq, nv, ni, nl, np) = (
+            words[1] as usize,
+            words[2] as usize,
+            words[3] as usize,
+            words[4] as usize,
+            words[5] as usize,
+        );
+        let total = 9usize
+            .checked_add(nq)?
+            .checked_add(nv)?
+            .checked_add(ni)?
+            .checked_add(nl)?
+            .checked_add(np)?;
+        if words.len() != total {
             return None;
         }
-        let f: Vec<f64> = words[4..].iter().map(|w| f64::from_bits(*w)).collect();
+        let f: Vec<f64> = words[6..].iter().map(|w| f64::from_bits(*w)).collect();
+        let (a, b, c) = (3 + nq, 3 + nq + nv, 3 + nq + nv + ni);
+        let d = c + nl;
         Some(State {
             time: f[0],
             w_ext: f[1],
             e_dissipated: f[2],
-            q: f[3..3 + nq].to_vec(),
-            v: f[3 + nq..3 + nq + nv].to_vec(),
-            inputs: f[3 + nq + nv..].to_vec(),
+            q: f[3..a].to_vec(),
+            v: f[a..b].to_vec(),
+            inputs: f[b..c].to_vec(),
+            lin: f[c..d].to_vec(),
+            path: f[d..].to_vec(),
         })
     }
 }
@@ -199,6 +235,8 @@ mod tests {
             inputs: vec![12.69],
             w_ext: 1e-300,
             e_dissipated: 2.5,
+            lin: vec![0.5, -1.0],
+            path: vec![1.0, 2.0, 3.0],
         };
         let b = s.to_bytes();
         assert_eq!(State::from_bytes(&b).unwrap(), s);

@@ -118,6 +118,31 @@ impl SparseSolver {
         self.l_values.len()
     }
 
+    /// Numeric `LLᵀ` factorization only: `Ok(true)` when the matrix is positive definite (the
+    /// factor is then kept for [`Self::solve_in_place`]), `Ok(false)` when it is not (no factor
+    /// is kept). The test of positive definiteness that the energy minimizer needs: no `LDLᵀ` or
+    /// `LU` attempt follows a failure.
+    pub fn factorize_llt(&mut self, values: &[f64]) -> bool {
+        self.state = None;
+        self.lu = None;
+        let a = SparseColMatRef::new(self.symbolic_a.as_ref(), values);
+        let llt = self.chol.factorize_numeric_llt::<f64>(
+            &mut self.l_values,
+            a,
+            Side::Lower,
+            LltRegularization::default(),
+            Par::Seq,
+            MemStack::new(&mut self.factor_stack),
+            Default::default(),
+        );
+        // A non-finite matrix (a diverged iterate) never passes as positive definite.
+        let ok = llt.is_ok() && self.l_values.iter().all(|v| v.is_finite());
+        if ok {
+            self.state = Some(FactorKind::Cholesky);
+        }
+        ok
+    }
+
     /// Numeric factorization of the matrix with lower-triangle `values`
     /// (in the pattern's CSC order). Returns the kind that succeeded.
     pub fn factorize(&mut self, values: &[f64]) -> Result<FactorKind, LinearError> {
@@ -248,6 +273,19 @@ mod tests {
     #[test]
     fn cholesky_spd() {
         check(2.5, FactorKind::Cholesky);
+    }
+
+    #[test]
+    fn llt_only_test_of_positive_definiteness() {
+        let (p, v) = tridiag(2.5);
+        let mut s = SparseSolver::new(&p).unwrap();
+        assert!(s.factorize_llt(&v));
+        let mut b = vec![1.0; 5];
+        s.solve_in_place(&mut b).unwrap();
+        let (_, w) = tridiag(0.5);
+        assert!(!s.factorize_llt(&w));
+        // No factor is kept after a failure.
+        assert_eq!(s.solve_in_place(&mut b), Err(LinearError::NotFactorized));
     }
 
     #[test]

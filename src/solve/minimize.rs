@@ -6,30 +6,54 @@
 //! limit point or a bifurcation it stays on the unstable branch (or wanders). A slowly loaded
 //! real structure instead snaps to a neighbouring minimum. This solver follows that physics:
 //!
-//! * each iteration factorizes A = K + μM (M the mass matrix, a positive definite metric) with
-//!   the smallest shift μ ≥ 0 for which the Cholesky factorization succeeds (Levenberg–Marquardt
-//!   / trust region; μ = 0 is a Newton step), and takes p = −A⁻¹r;
-//! * a step is accepted when the actual decrease of Π is a fair share of the decrease the
-//!   quadratic model predicts (ratio test), otherwise μ grows; μ shrinks after good steps;
+//! * the iteration matrix is A = K(x_A) + μM (M the mass matrix, a positive definite metric),
+//!   LLᵀ-factorized with the smallest shift μ ≥ 0 for which the factorization succeeds
+//!   (Levenberg–Marquardt / trust region; μ = 0 is a Newton step). It is **kept**
+//!   ([`IterationMatrix`]) across iterations, increments and steps: each iteration costs one
+//!   residual and one triangular solve, p = −A⁻¹r (modified Newton), and the tangent is
+//!   re-assembled and refactorized only when the residual contracts by less than
+//!   [`MinimizeOptions::refresh_ratio`] per iteration, a line search fails, or at the solution
+//!   to certify stability;
+//! * a step is accepted when Π falls by a fair share of its predicted decrease (Armijo
+//!   backtracking; the energy and the residual of a trial point come from one pass over the
+//!   elements, so the accepted trial's residual is the next iteration's);
 //! * at a stationary point where K is not positive definite (a saddle: the symmetric branch past
 //!   a bifurcation), a direction of negative curvature v (vᵀKv < 0, inverse iteration with the
 //!   shifted factor) is followed downhill in energy;
-//! * converged when the residual is below tolerance and K itself (μ = 0) is positive definite.
+//! * converged when the residual is below tolerance and K is positive definite: certified by a
+//!   fresh LLᵀ of K at the solution, or, when the solution moved by less than
+//!   [`MinimizeOptions::stale_motion`] from the point of the kept unshifted (so positive
+//!   definite) factor, by that factor. The second case is the small step of a controller's
+//!   loop: it costs about one residual and one solve; a loss of stability is then seen at the
+//!   latest after that much motion.
 //!
 //! Under displacement control of the load pattern (Qᵀx = U prescribed, λ the unknown reaction)
 //! the same holds on the constraint plane: the steps keep Qᵀx = U and the test for positive
 //! definiteness is made on K + k QQᵀ with a large k (positive definite exactly when K is on the
 //! plane Qᵀp = 0), so that paths can pass the limit points of λ(U).
 
-use super::linear::{FactorKind, SparseSolver};
-use super::newton::{NonlinearSystem, SolveError};
-use crate::assembly::SparseMatrix;
+use std::time::Instant;
+
+use super::linear::{LinearError, SparseSolver};
+use super::newton::{NonlinearSystem, ResidualNorms, SolveError};
+use super::timing::Counters;
+use crate::assembly::{SparseMatrix, SparsePattern};
 
 /// A static system with a potential.
 pub trait EnergySystem: NonlinearSystem {
     /// Internal energy W(x) (strain + springs), whose gradient is the internal force of
     /// [`NonlinearSystem::residual`] at λ = 0.
     fn internal_energy(&mut self, x: &[f64]) -> f64;
+    /// W(x) and the residual r(x, λ) in one evaluation (no tangent).
+    fn energy_and_residual(
+        &mut self,
+        x: &[f64],
+        lambda: f64,
+        r: &mut [f64],
+    ) -> (f64, ResidualNorms) {
+        let w = self.internal_energy(x);
+        (w, self.residual(x, lambda, r))
+    }
     /// Reduced load vector Q per unit λ (r = ∇W − λQ).
     fn load_vector(&self) -> &[f64];
     /// Largest node motion (m) of a change `dx` of the unknowns.
@@ -45,27 +69,49 @@ pub enum Control {
     Displacement(f64),
 }
 
-/// Options of [`minimize`].
+/// Options of [`minimize`]; plain data.
 #[derive(Clone, Copy, Debug)]
 pub struct MinimizeOptions {
     /// Relative residual tolerance (as in Newton: ‖r‖ ≤ tol·(‖λQ‖ + reaction) + rounding floor).
+    /// Default 1e-10.
     pub tol_residual: f64,
-    /// Iteration limit (factorizations of accepted and rejected steps).
+    /// Iteration limit (directions computed, with a kept or a fresh matrix). Default 200.
     pub max_iterations: usize,
-    /// Largest node motion of one step (m); longer steps are rejected and μ grows.
+    /// Largest node motion of one step (m); longer steps are scaled down. Default ∞.
     pub max_step: f64,
+    /// A step that reduces the residual norm by less than this factor (or needs a shorter
+    /// step than the full one) is followed by a new tangent; after a faster one the matrix is
+    /// kept. Default 0.5: the end game of Newton's method and the small steps of a
+    /// controller's loop, where a quasi-Newton iteration (one residual, one solve) gains a bit
+    /// or more at a tenth of a tangent's cost.
+    pub refresh_ratio: f64,
+    /// Node motion (m) from the point of the kept unshifted factor up to which a converged state
+    /// is accepted as stable without a new tangent. Default 0: every solution certified.
+    pub stale_motion: f64,
+}
+
+impl Default for MinimizeOptions {
+    fn default() -> Self {
+        MinimizeOptions {
+            tol_residual: 1e-10,
+            max_iterations: 200,
+            max_step: f64::INFINITY,
+            refresh_ratio: 0.5,
+            stale_motion: 0.0,
+        }
+    }
 }
 
 /// Outcome of a converged minimization.
 #[derive(Clone, Debug, Default)]
 pub struct MinimizeReport {
-    /// Iterations (residual and tangent evaluations).
+    /// Iterations (directions computed).
     pub iterations: usize,
     /// Final residual norm.
     pub residual: f64,
     /// Load factor at the solution (the reaction under displacement control).
     pub lambda: f64,
-    /// Iterations whose tangent needed a shift (K not positive definite or step too long).
+    /// Tangents whose factorization needed a shift (K not positive definite or a failed search).
     pub shifted: usize,
     /// Steps along a direction of negative curvature (saddles left).
     pub escapes: usize,
@@ -91,12 +137,215 @@ fn start_vector(n: usize) -> Vec<f64> {
         .collect()
 }
 
+/// The iteration matrix that [`minimize`] keeps between iterations, increments and steps: an LLᵀ
+/// factor of A = K(x_A) + μM (+ kq·QQᵀ under displacement control) with A⁻¹Q, and the counters
+/// of the work done. Workspace: it can be dropped at any time ([`Self::invalidate`]); what it
+/// was built from is [`Self::point`].
+pub struct IterationMatrix {
+    solver: SparseSolver,
+    /// x_A (empty: no factor).
+    at: Vec<f64>,
+    mu: f64,
+    /// The last nonzero shift that was needed (the next search starts near it).
+    mu_last: f64,
+    /// Whether A holds the QQᵀ block of displacement control.
+    displacement: bool,
+    kq: f64,
+    diag_max: f64,
+    /// A⁻¹Q.
+    aq: Vec<f64>,
+    /// Lower values of K(x_A), unshifted.
+    k: Vec<f64>,
+    values: Vec<f64>,
+    scratch: Vec<f64>,
+    /// Work done since construction.
+    pub counters: Counters,
+}
+
+impl IterationMatrix {
+    /// Symbolic analysis of the pattern (once); no factor yet.
+    pub fn new(pattern: &SparsePattern) -> Result<IterationMatrix, LinearError> {
+        let nnz = pattern.nnz();
+        Ok(IterationMatrix {
+            solver: SparseSolver::new(pattern)?,
+            at: Vec::new(),
+            mu: 0.0,
+            mu_last: 0.0,
+            displacement: false,
+            kq: 0.0,
+            diag_max: 0.0,
+            aq: vec![0.0; pattern.n],
+            k: vec![0.0; nnz],
+            values: vec![0.0; nnz],
+            scratch: vec![0.0; pattern.n],
+            counters: Counters::default(),
+        })
+    }
+
+    /// Drops the factor.
+    pub fn invalidate(&mut self) {
+        self.at.clear();
+    }
+
+    /// Where the kept factor is an unshifted (positive definite) tangent: its x_A.
+    pub fn point(&self) -> Option<&[f64]> {
+        (!self.at.is_empty() && self.mu == 0.0).then_some(self.at.as_slice())
+    }
+
+    /// A⁻¹Q of the kept factor (where there is one).
+    pub fn load_compliance(&self) -> Option<&[f64]> {
+        (!self.at.is_empty()).then_some(self.aq.as_slice())
+    }
+
+    /// Stored entries of the Cholesky factor.
+    pub fn factor_nnz(&self) -> usize {
+        self.solver.factor_nnz()
+    }
+
+    /// (largest node motion of A⁻¹Q, QᵀA⁻¹Q) of the kept factor: the tangent compliance of the
+    /// load pattern where the factor is an unshifted tangent.
+    pub fn compliance<S: EnergySystem>(&self, system: &S) -> Option<(f64, f64)> {
+        if self.at.is_empty() {
+            return None;
+        }
+        let m = system.motion(&self.aq);
+        let c = dot(system.load_vector(), &self.aq);
+        (m > 0.0 && m.is_finite() && c > 0.0).then_some((m, c))
+    }
+
+    /// Assembles K at `x` and factorizes A = K + μM (+ kq·QQᵀ) with the smallest shift
+    /// μ ∈ {0} ∪ {μ_start·4ᵏ} that the LLᵀ takes (μ_start ≥ `mu_min`); keeps A⁻¹Q. Returns
+    /// whether μ = 0 (K itself positive definite on the constraint plane).
+    #[allow(clippy::too_many_arguments)]
+    pub fn refresh<S: EnergySystem>(
+        &mut self,
+        system: &mut S,
+        metric: &SparseMatrix,
+        x: &[f64],
+        lambda: f64,
+        displacement: bool,
+        mu_start: f64,
+    ) -> Result<bool, SolveError> {
+        let t0 = Instant::now();
+        let mut scratch = std::mem::take(&mut self.scratch);
+        let norms = system.residual_and_tangent(x, lambda, &mut scratch);
+        self.scratch = scratch;
+        self.counters.tangents += 1;
+        self.counters.assembly += t0.elapsed().as_secs_f64();
+        self.at.clear();
+        if !norms.residual.is_finite() {
+            return Err(SolveError::Diverged { iteration: 0 });
+        }
+        self.k.copy_from_slice(system.tangent_values());
+        let pattern = system.pattern();
+        let n = pattern.n;
+        let diag = &pattern.col_ptr[..n];
+        self.diag_max = diag.iter().map(|&d| self.k[d].abs()).fold(0.0, f64::max);
+        let q = system.load_vector();
+        let qq_norm2 = dot(q, q).max(f64::MIN_POSITIVE);
+        // Penalty of the positive-definiteness test on the plane QᵀΔx = 0 (as stiff as the
+        // stiffest coordinate, whatever the scale of Q).
+        self.kq = if displacement {
+            self.diag_max.max(f64::MIN_POSITIVE) / qq_norm2
+        } else {
+            0.0
+        };
+        let mu0 = shift_floor(self.diag_max, metric, pattern);
+        let mut mu = if mu_start > 0.0 {
+            mu_start.max(mu0)
+        } else {
+            0.0
+        };
+        let qq = load_block(pattern, q, displacement)?;
+        loop {
+            shifted(&mut self.values, &self.k, metric, mu, &qq, self.kq);
+            let t1 = Instant::now();
+            let ok = self.solver.factorize_llt(&self.values);
+            self.counters.factorizations += 1;
+            self.counters.factorization += t1.elapsed().as_secs_f64();
+            if ok {
+                break;
+            }
+            mu = if mu == 0.0 {
+                (0.25 * self.mu_last).max(mu0)
+            } else {
+                mu * 4.0
+            };
+            if !mu.is_finite() || mu > 1e20 * mu0.max(f64::MIN_POSITIVE) {
+                return Err(SolveError::NotConverged {
+                    iterations: 0,
+                    residual: norms.residual,
+                });
+            }
+        }
+        self.mu = mu;
+        if mu > 0.0 {
+            self.mu_last = mu;
+        }
+        self.displacement = displacement;
+        self.aq.copy_from_slice(q);
+        self.solve(None)?;
+        self.at.extend_from_slice(x);
+        Ok(mu == 0.0)
+    }
+
+    /// Solves with the kept factor: `rhs` (or, when `None`, A⁻¹Q into the kept `aq`).
+    fn solve(&mut self, rhs: Option<&mut [f64]>) -> Result<(), SolveError> {
+        let t = Instant::now();
+        let res = match rhs {
+            Some(b) => self.solver.solve_in_place(b),
+            None => self.solver.solve_in_place(&mut self.aq),
+        };
+        self.counters.solves += 1;
+        self.counters.solve += t.elapsed().as_secs_f64();
+        res.map_err(SolveError::Linear)
+    }
+}
+
+/// Shifts below this are rounding of the stiffest terms: 1e-8 of the stiffest diagonal entry
+/// in the metric's units.
+fn shift_floor(diag_max: f64, metric: &SparseMatrix, pattern: &SparsePattern) -> f64 {
+    let metric_scale = pattern.col_ptr[..pattern.n]
+        .iter()
+        .map(|&d| metric.values[d])
+        .fold(0.0, f64::max);
+    1e-8 * diag_max / metric_scale.max(f64::MIN_POSITIVE)
+}
+
+/// Positions and values of the entries of QQᵀ in the pattern (displacement control only).
+fn load_block(
+    pattern: &SparsePattern,
+    q: &[f64],
+    displacement: bool,
+) -> Result<Vec<(usize, f64)>, SolveError> {
+    let mut qq = Vec::new();
+    if !displacement {
+        return Ok(qq);
+    }
+    let nz: Vec<usize> = (0..q.len()).filter(|&i| q[i] != 0.0).collect();
+    for &i in &nz {
+        for &j in &nz {
+            if i >= j {
+                let pos = pattern.position(i, j).ok_or_else(|| {
+                    SolveError::Linear(LinearError::Symbolic(
+                        "the sparse pattern has no load stencil: displacement control unavailable"
+                            .into(),
+                    ))
+                })?;
+                qq.push((pos, q[i] * q[j]));
+            }
+        }
+    }
+    Ok(qq)
+}
+
 /// Minimizes the potential from `x` (updated in place) under `control`; `lambda` is the start
 /// (and, under force control, fixed) load factor. `metric` is a positive definite matrix on the
-/// system's pattern (the mass matrix). On error `x` is unspecified.
+/// system's pattern (the mass matrix); `kept` is the iteration matrix, used as it is when it
+/// holds a factor and refreshed by the rules of the module docs. On error `x` is unspecified.
 pub fn minimize<S: EnergySystem>(
     system: &mut S,
-    solver: &mut SparseSolver,
+    kept: &mut IterationMatrix,
     metric: &SparseMatrix,
     x: &mut [f64],
     control: Control,
@@ -110,59 +359,46 @@ pub fn minimize<S: EnergySystem>(
         Control::Force(l) => l,
         Control::Displacement(_) => lambda,
     };
-    // Positions of the entries of QQᵀ in the pattern (displacement control only).
-    let nz: Vec<usize> = (0..n).filter(|&i| q[i] != 0.0).collect();
-    let mut qq = Vec::new();
-    if displacement {
-        for &i in &nz {
-            for &j in &nz {
-                if i >= j {
-                    let pos = system.pattern().position(i, j).ok_or_else(|| {
-                        SolveError::Linear(super::linear::LinearError::Symbolic(
-                            "the sparse pattern has no load stencil: displacement control unavailable"
-                                .into(),
-                        ))
-                    })?;
-                    qq.push((pos, q[i] * q[j]));
-                }
-            }
-        }
-    }
+    let qq = load_block(system.pattern(), &q, displacement)?;
     let qq_norm2 = dot(&q, &q).max(f64::MIN_POSITIVE);
-    // Positions of the diagonal entries (first of each lower CSC column).
-    let diag: Vec<usize> = system.pattern().col_ptr[..n].to_vec();
-    let nnz = system.pattern().nnz();
-    let metric_scale = diag.iter().map(|&d| metric.values[d]).fold(0.0, f64::max);
     let mut r = vec![0.0; n];
     let mut rt = vec![0.0; n];
     let mut p = vec![0.0; n];
-    let mut a = vec![0.0; n];
     let mut xt = vec![0.0; n];
-    let mut values = vec![0.0; nnz];
-    let mut k = vec![0.0; nnz];
-    let mut mu = 0.0f64;
     let mut report = MinimizeReport::default();
-    let mut w = system.internal_energy(x);
-    let mut first = true;
-    let mut search_failed = false;
+    let eval =
+        |system: &mut S, kept: &mut IterationMatrix, x: &[f64], lambda: f64, r: &mut [f64]| {
+            let t = Instant::now();
+            let out = system.energy_and_residual(x, lambda, r);
+            kept.counters.residuals += 1;
+            kept.counters.residual += t.elapsed().as_secs_f64();
+            out
+        };
+    let (mut w, mut norms) = eval(system, kept, x, lambda, &mut r);
+    // Whether a step was taken (before it, the rounding floor does not count: an uncorrected
+    // start is accepted only on the tolerance itself).
+    let mut stepped = false;
+    // A new tangent is needed before the next direction; with the shift to start from.
+    // A kept matrix from farther than `stale_motion` is replaced at once: over the motion of
+    // an increment the membrane stresses, and with them the geometric stiffness, change so much
+    // that it gives poor directions.
+    let mut refresh_next = kept.at.is_empty()
+        || kept.at.len() != n
+        || kept.displacement != displacement
+        || stale_motion(system, &kept.at, x, &mut xt) > opts.stale_motion;
+    let mut mu_next = 0.0;
     for it in 0..opts.max_iterations {
         report.iterations = it + 1;
-        let norms = system.residual_and_tangent(x, lambda, &mut r);
+        report.residual = norms.residual;
         if !norms.residual.is_finite() {
             return Err(SolveError::Diverged { iteration: it });
         }
-        k.copy_from_slice(system.tangent_values());
-        let diag_max = diag.iter().map(|&d| k[d].abs()).fold(0.0, f64::max);
-        // Penalty of the positive-definiteness test on the plane QᵀΔx = 0 (as stiff as the
-        // stiffest coordinate, whatever the scale of Q).
-        let kq = diag_max.max(f64::MIN_POSITIVE) / qq_norm2;
-        let mu0 = 1e-8 * diag_max / metric_scale.max(f64::MIN_POSITIVE);
         let g = match control {
             Control::Displacement(u) => dot(&q, x) - u,
             Control::Force(_) => 0.0,
         };
         let scale = (norms.load + norms.reaction).max(f64::MIN_POSITIVE);
-        let floor = if first { 0.0 } else { norms.floor };
+        let floor = if stepped { norms.floor } else { 0.0 };
         let gscale = match control {
             // The size of the terms of Qᵀx (independent of the coordinate origin's offset).
             Control::Displacement(u) => q
@@ -176,147 +412,50 @@ pub fn minimize<S: EnergySystem>(
         };
         let restoring = displacement && g.abs() > opts.tol_residual * gscale;
         let small = norms.residual <= opts.tol_residual * scale + floor && !restoring;
-        report.residual = norms.residual;
-        // Newton (μ = 0) where the tangent is positive definite, else the smallest shift that
-        // makes it so (growing from the last one); after a failed line search the shift also
-        // applies to a positive definite tangent (a shorter, more gradient-like step).
-        let mut mu_try = if search_failed && !small { mu } else { 0.0 };
-        let stable = loop {
-            shifted(&mut values, &k, metric, mu_try, &qq, kq);
-            // A matrix that no factorization takes (exactly singular) is shifted like an
-            // indefinite one.
-            let kind = solver.factorize(&values).unwrap_or(FactorKind::Lu);
-            if kind == FactorKind::Cholesky {
-                // Stability is judged (and only needed) where the residual is small, with μ = 0.
-                break mu_try == 0.0;
+        if small {
+            // Stability: the kept unshifted factor at this very point, or near enough to it.
+            if kept.mu == 0.0 && kept.at.len() == n && kept.displacement == displacement {
+                let here = kept.at.as_slice() == &x[..];
+                if here || stale_motion(system, &kept.at, x, &mut xt) <= opts.stale_motion {
+                    report.lambda = lambda;
+                    return Ok(report);
+                }
             }
-            mu_try = if mu_try == 0.0 {
-                (0.25 * mu).max(mu0)
-            } else {
-                mu_try * 4.0
-            };
-            if !mu_try.is_finite() || mu_try > 1e20 * mu0.max(f64::MIN_POSITIVE) {
-                return Err(SolveError::NotConverged {
-                    iterations: it,
-                    residual: norms.residual,
-                });
+            if kept.refresh(system, metric, x, lambda, displacement, 0.0)? {
+                report.lambda = lambda;
+                return Ok(report);
             }
-        };
-        mu = mu_try;
-        if !stable {
             report.shifted += 1;
-        }
-        if small && stable && !first {
-            report.residual = norms.residual;
-            report.lambda = lambda;
-            return Ok(report);
-        }
-        if small && !stable {
             // A saddle: leave it along a direction of negative curvature.
-            // The smallest shift that keeps A positive definite (halving μ): inverse iteration
-            // then converges fast to the lowest mode.
-            for _ in 0..20 {
-                let half = 0.5 * mu;
-                if half < mu0 {
-                    break;
-                }
-                shifted(&mut values, &k, metric, half, &qq, kq);
-                if solver.factorize(&values) == Ok(FactorKind::Cholesky) {
-                    mu = half;
-                } else {
-                    break;
-                }
-            }
-            shifted(&mut values, &k, metric, mu, &qq, kq);
-            if solver.factorize(&values) != Ok(FactorKind::Cholesky) {
-                return Err(SolveError::NotConverged {
-                    iterations: it,
-                    residual: norms.residual,
-                });
-            }
-            let found = negative_curvature(solver, system.pattern(), metric, &k, &qq, kq)?;
-            // Eigenvalues of (K, M) below this are rounding of the stiffest terms.
-            let rq_noise = 1e-10 * diag_max / metric_scale.max(f64::MIN_POSITIVE);
-            let (rq, mut v) = match found {
-                Some((rq, v)) if rq < -rq_noise => (rq, v),
-                // The factorization failed by rounding only: no direction of significant
-                // negative curvature.
-                _ => {
+            match escape(system, kept, metric, x, lambda, &q, &qq, qq_norm2, w, opts)? {
+                Escape::Marginal => {
                     report.marginal = true;
                     report.lambda = lambda;
                     return Ok(report);
                 }
-            };
-            if displacement {
-                // Stay on the constraint plane QᵀΔx = 0.
-                let c = dot(&q, &v) / qq_norm2;
-                v.iter_mut().zip(&q).for_each(|(vi, qi)| *vi -= c * qi);
-            }
-            let m = system.motion(&v);
-            if !(m > 0.0 && m.is_finite()) {
-                return Err(SolveError::NotConverged {
-                    iterations: it,
-                    residual: norms.residual,
-                });
-            }
-            let mut best = (0.0, 0.0);
-            let mut s = 1e-3 * opts.max_step / m;
-            for _ in 0..12 {
-                for sign in [1.0, -1.0] {
-                    for i in 0..n {
-                        xt[i] = x[i] + sign * s * v[i];
-                    }
-                    let dw = system.internal_energy(&xt) - w - lambda * sign * s * dot(&q, &v);
-                    if dw < best.0 {
-                        best = (dw, sign * s);
-                    }
+                Escape::Moved => {
+                    report.escapes += 1;
+                    (w, norms) = eval(system, kept, x, lambda, &mut r);
+                    stepped = true;
+                    refresh_next = false;
+                    continue;
                 }
-                if m * s * 2.0 > opts.max_step {
-                    break;
-                }
-                s *= 2.0;
             }
-            // The load term is computed directly; only W(x + sv) − W(x) carries rounding.
-            let noise = 1e-13 * w.abs();
-            if best.0 >= -noise {
-                // A significant negative curvature without a measurable descent: not a minimum
-                // that can be certified; the caller cuts the increment.
-                let _ = rq;
-                return Err(SolveError::NotConverged {
-                    iterations: it,
-                    residual: norms.residual,
-                });
-            }
-            for i in 0..n {
-                x[i] += best.1 * v[i];
-            }
-            w = system.internal_energy(x);
-            report.escapes += 1;
-            first = false;
-            continue;
         }
+        if refresh_next {
+            if !kept.refresh(system, metric, x, lambda, displacement, mu_next)? {
+                report.shifted += 1;
+            }
+            refresh_next = false;
+        }
+        let fresh = kept.at.as_slice() == &x[..];
         // Step p = −A⁻¹r, under displacement control with the bordering that keeps Qᵀx = U.
-        for i in 0..n {
-            p[i] = -r[i];
-        }
-        solver.solve_in_place(&mut p).map_err(SolveError::Linear)?;
-        let mut dl = 0.0;
-        if displacement {
-            a.copy_from_slice(&q);
-            solver.solve_in_place(&mut a).map_err(SolveError::Linear)?;
-            let qa = dot(&q, &a);
-            if qa == 0.0 || !qa.is_finite() {
-                return Err(SolveError::Diverged { iteration: it });
-            }
-            dl = (-g - dot(&q, &p)) / qa;
-            for i in 0..n {
-                p[i] += dl * a[i];
-            }
-        }
-        first = false;
+        let dl = direction(kept, &r, &q, g, displacement, &mut p)
+            .ok_or(SolveError::Diverged { iteration: it })??;
+        stepped = true;
         // The load-factor change of the step: A = K + μM + kq·QQᵀ and QᵀΔx = −g give
         // (K + μM)Δx = −r + (dl + kq·g)Q.
-        let dl = if displacement { dl + kq * g } else { 0.0 };
+        let dl = if displacement { dl + kept.kq * g } else { 0.0 };
         if restoring {
             // Restoring the constraint (the predictor of a new U) is taken whole.
             if !p.iter().all(|v| v.is_finite()) {
@@ -326,7 +465,9 @@ pub fn minimize<S: EnergySystem>(
                 x[i] += p[i];
             }
             lambda += dl;
-            w = system.internal_energy(x);
+            (w, norms) = eval(system, kept, x, lambda, &mut r);
+            refresh_next = !fresh;
+            mu_next = 0.0;
             continue;
         }
         // Backtracking on Π = W − λQᵀx (under displacement control Qᵀp = 0, so Π and W change
@@ -340,37 +481,205 @@ pub fn minimize<S: EnergySystem>(
             for i in 0..n {
                 xt[i] = x[i] + alpha * p[i];
             }
-            let wt = system.internal_energy(&xt);
+            let (wt, nt) = eval(system, kept, &xt, lambda + alpha * dl, &mut rt);
             let actual = wt - w - lambda * alpha * qp;
             let ok = if trial == 0 && (alpha * slope).abs() <= noise && actual.abs() <= 10.0 * noise
             {
                 // Below the rounding of the energy (the end game of Newton, full steps only):
                 // judge by the residual.
-                let nt = system.residual(&xt, lambda + alpha * dl, &mut rt);
                 nt.residual.is_finite() && nt.residual <= norms.residual.max(nt.floor)
             } else {
                 wt.is_finite() && slope < 0.0 && actual <= 1e-4 * alpha * slope
             };
             if ok {
+                let ratio = nt.residual / norms.residual.max(f64::MIN_POSITIVE);
                 x.copy_from_slice(&xt);
                 lambda += alpha * dl;
                 w = wt;
+                std::mem::swap(&mut r, &mut rt);
+                norms = nt;
                 accepted = true;
+                // The kept matrix serves while the residual contracts fast (Newton's end game,
+                // small steps); a shifted one only served to get here. The first step from the
+                // start keeps its matrix whatever it did (it removes the predictor's error, the
+                // next step shows whether the matrix still serves).
+                if kept.mu > 0.0 || trial > 0 || (ratio > opts.refresh_ratio && it > 0) {
+                    refresh_next = true;
+                    mu_next = 0.0;
+                }
                 break;
             }
             alpha *= 0.5;
         }
-        search_failed = !accepted;
-        if accepted {
-            mu *= 0.25;
-        } else {
-            mu = (mu * 4.0).max(mu0);
+        if !accepted {
+            // A kept matrix from elsewhere: a new tangent here. A fresh one: a larger shift
+            // (a shorter, more gradient-like step).
+            refresh_next = true;
+            mu_next = if fresh {
+                (kept.mu * 4.0).max(shift_floor(kept.diag_max, metric, system.pattern()))
+            } else {
+                0.0
+            };
         }
     }
     Err(SolveError::NotConverged {
         iterations: report.iterations,
         residual: report.residual,
     })
+}
+
+/// The direction p = −A⁻¹r with the kept factor, under displacement control with the bordering
+/// that keeps Qᵀ(x + p) = U (`g` = Qᵀx − U); returns the multiplier part dl of the step.
+/// `None` when the bordering is singular.
+fn direction(
+    kept: &mut IterationMatrix,
+    r: &[f64],
+    q: &[f64],
+    g: f64,
+    displacement: bool,
+    p: &mut [f64],
+) -> Option<Result<f64, SolveError>> {
+    for (pi, ri) in p.iter_mut().zip(r) {
+        *pi = -ri;
+    }
+    if let Err(e) = kept.solve(Some(p)) {
+        return Some(Err(e));
+    }
+    if !displacement {
+        return Some(Ok(0.0));
+    }
+    let qa = dot(q, &kept.aq);
+    if qa == 0.0 || !qa.is_finite() {
+        return None;
+    }
+    let dl = (-g - dot(q, p)) / qa;
+    for (pi, ai) in p.iter_mut().zip(&kept.aq) {
+        *pi += dl * ai;
+    }
+    Some(Ok(dl))
+}
+
+/// Largest node motion from `a` to `b` (`tmp` is scratch).
+fn stale_motion<S: EnergySystem>(system: &S, a: &[f64], b: &[f64], tmp: &mut [f64]) -> f64 {
+    for ((t, x), y) in tmp.iter_mut().zip(a).zip(b) {
+        *t = y - x;
+    }
+    system.motion(tmp)
+}
+
+/// What leaving a saddle did.
+enum Escape {
+    /// No direction of significant negative curvature: the tangent failed the test by rounding.
+    Marginal,
+    /// `x` moved downhill along a direction of negative curvature.
+    Moved,
+}
+
+/// At a stationary point whose tangent (just assembled into `kept`) is not positive definite:
+/// finds the smallest shift that keeps A positive definite (halving μ: inverse iteration then
+/// converges fast to the lowest mode), a direction of negative curvature, and moves `x` downhill
+/// in energy along it. `kept` is left with the shifted factor at the old `x`.
+#[allow(clippy::too_many_arguments)]
+fn escape<S: EnergySystem>(
+    system: &mut S,
+    kept: &mut IterationMatrix,
+    metric: &SparseMatrix,
+    x: &mut [f64],
+    lambda: f64,
+    q: &[f64],
+    qq: &[(usize, f64)],
+    qq_norm2: f64,
+    w: f64,
+    opts: &MinimizeOptions,
+) -> Result<Escape, SolveError> {
+    let n = x.len();
+    let mu0 = shift_floor(kept.diag_max, metric, system.pattern());
+    let not_converged = || SolveError::NotConverged {
+        iterations: 0,
+        residual: f64::NAN,
+    };
+    let mut mu = kept.mu;
+    for _ in 0..20 {
+        let half = 0.5 * mu;
+        if half < mu0 {
+            break;
+        }
+        shifted(&mut kept.values, &kept.k, metric, half, qq, kept.kq);
+        kept.counters.factorizations += 1;
+        if kept.solver.factorize_llt(&kept.values) {
+            mu = half;
+        } else {
+            break;
+        }
+    }
+    shifted(&mut kept.values, &kept.k, metric, mu, qq, kept.kq);
+    kept.counters.factorizations += 1;
+    if !kept.solver.factorize_llt(&kept.values) {
+        kept.invalidate();
+        return Err(not_converged());
+    }
+    kept.mu = mu;
+    kept.aq.copy_from_slice(q);
+    kept.solve(None)?;
+    let found = negative_curvature(
+        &mut kept.solver,
+        system.pattern(),
+        metric,
+        &kept.k,
+        qq,
+        kept.kq,
+    )?;
+    // Eigenvalues of (K, M) below this are rounding of the stiffest terms.
+    let rq_noise = 1e-2 * mu0;
+    let mut v = match found {
+        Some((rq, v)) if rq < -rq_noise => v,
+        // The factorization failed by rounding only: no direction of significant negative
+        // curvature.
+        _ => return Ok(Escape::Marginal),
+    };
+    if kept.kq > 0.0 {
+        // Stay on the constraint plane QᵀΔx = 0.
+        let c = dot(q, &v) / qq_norm2;
+        v.iter_mut().zip(q).for_each(|(vi, qi)| *vi -= c * qi);
+    }
+    let m = system.motion(&v);
+    if !(m > 0.0 && m.is_finite()) {
+        return Err(not_converged());
+    }
+    let mut xt = vec![0.0; n];
+    let mut best = (0.0, 0.0);
+    let mut s = 1e-3 * opts.max_step.min(1e3 * m) / m;
+    if !s.is_finite() || s <= 0.0 {
+        s = 1e-3;
+    }
+    let qv = dot(q, &v);
+    for _ in 0..12 {
+        for sign in [1.0, -1.0] {
+            for i in 0..n {
+                xt[i] = x[i] + sign * s * v[i];
+            }
+            let dw = system.internal_energy(&xt) - w - lambda * sign * s * qv;
+            kept.counters.residuals += 1;
+            if dw < best.0 {
+                best = (dw, sign * s);
+            }
+        }
+        if m * s * 2.0 > opts.max_step {
+            break;
+        }
+        s *= 2.0;
+    }
+    // The load term is computed directly; only W(x + sv) − W(x) carries rounding.
+    let noise = 1e-13 * w.abs();
+    if best.0 >= -noise {
+        // A significant negative curvature without a measurable descent: not a minimum that can
+        // be certified; the caller cuts the increment.
+        return Err(not_converged());
+    }
+    for i in 0..n {
+        x[i] += best.1 * v[i];
+    }
+    Ok(Escape::Moved)
 }
 
 /// `values` = K + μM + kq·QQᵀ (the matrix every factorization of [`minimize`] takes).
@@ -505,6 +814,7 @@ mod tests {
             tol_residual: 1e-12,
             max_iterations: 200,
             max_step: 0.2,
+            ..MinimizeOptions::default()
         }
     }
 
@@ -527,9 +837,10 @@ mod tests {
         .unwrap();
         assert_eq!(xn[1], 0.0);
         let mut x = vec![0.0, 0.0];
+        let mut kept = IterationMatrix::new(&toy.pattern).unwrap();
         let rep = minimize(
             &mut toy,
-            &mut solver,
+            &mut kept,
             &metric,
             &mut x,
             Control::Force(0.0),
@@ -548,7 +859,7 @@ mod tests {
     #[test]
     fn snaps_under_force_and_follows_under_displacement_control() {
         let mut toy = Toy::new();
-        let mut solver = SparseSolver::new(&toy.pattern).unwrap();
+        let mut kept = IterationMatrix::new(&toy.pattern).unwrap();
         let metric = SparseMatrix {
             values: vec![1.0, 0.0, 1.0],
         };
@@ -560,7 +871,7 @@ mod tests {
         let mut x = vec![y0, y0];
         let rep = minimize(
             &mut toy,
-            &mut solver,
+            &mut kept,
             &metric,
             &mut x,
             Control::Force(1.01 * lstar),
@@ -585,7 +896,7 @@ mod tests {
             let u = y + lam / KS;
             let rep = minimize(
                 &mut toy,
-                &mut solver,
+                &mut kept,
                 &metric,
                 &mut x,
                 Control::Displacement(u),
@@ -598,5 +909,64 @@ mod tests {
             assert!((x[1] - y).abs() < 1e-8, "{} vs {y}", x[1]);
             assert!((lambda - lam).abs() < 1e-9, "{lambda} vs {lam}");
         }
+    }
+
+    #[test]
+    fn kept_matrix_serves_many_small_increments_and_certifies_each_solution() {
+        let mut toy = Toy::new();
+        let metric = SparseMatrix {
+            values: vec![1.0, 0.0, 1.0],
+        };
+        let y0 = -(C / B).sqrt();
+        // Certified every time (stale_motion = 0): one tangent per increment at most, fewer
+        // iterations of Newton type than increments × iterations.
+        let mut kept = IterationMatrix::new(&toy.pattern).unwrap();
+        let mut x = vec![y0, y0];
+        let steps = 20;
+        for i in 1..=steps {
+            let l = 0.05 * i as f64 / steps as f64;
+            minimize(
+                &mut toy,
+                &mut kept,
+                &metric,
+                &mut x,
+                Control::Force(l),
+                l,
+                &opts(),
+            )
+            .unwrap();
+            // The equilibrium of the left well: λ = k(x − y) = b y³ − c y, y < 0, stable.
+            assert!((B * x[1].powi(3) - C * x[1] - l).abs() < 1e-10);
+            assert!((KS * (x[0] - x[1]) - l).abs() < 1e-10);
+            assert_eq!(kept.point(), Some(&x[..]), "certified at the solution");
+        }
+        assert!(kept.counters.tangents <= steps + 1, "{:?}", kept.counters);
+        // With a motion budget the small increments are accepted with the kept factor.
+        let mut lazy = IterationMatrix::new(&toy.pattern).unwrap();
+        let mut x = vec![y0, y0];
+        let o = MinimizeOptions {
+            stale_motion: 1.0,
+            ..opts()
+        };
+        for i in 1..=steps {
+            let l = 0.05 * i as f64 / steps as f64;
+            minimize(
+                &mut toy,
+                &mut lazy,
+                &metric,
+                &mut x,
+                Control::Force(l),
+                l,
+                &o,
+            )
+            .unwrap();
+            assert!((B * x[1].powi(3) - C * x[1] - l).abs() < 1e-10);
+        }
+        assert!(
+            lazy.counters.tangents < kept.counters.tangents / 2,
+            "{:?} vs {:?}",
+            lazy.counters,
+            kept.counters
+        );
     }
 }

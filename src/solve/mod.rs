@@ -16,4 +16,4 @@ pub mod timing;
 pub use linear::{FactorKind, LinearError, SparseSolver};
 pub use newton::{newton_solve, NewtonOptions, NewtonReport, NonlinearSystem, SolveError};
 pub use path::{solve_path, PathError, PathOptions, PathReport, StepRecord};
-pub use timing::{IterationTiming, Timings};
+pub use timing::{Counters, IterationTiming, Timings};

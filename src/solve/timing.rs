@@ -50,3 +50,39 @@ impl Timings {
             .sum()
     }
 }
+
+/// Work counters of the energy minimizer and the continuation driver: how many of each costly
+/// operation ran and the wall time they took, so that a bench can print where the time goes
+/// beside the floor (one tangent assembly and one factorization per increment).
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Counters {
+    /// Tangent assemblies (each with its residual).
+    pub tangents: usize,
+    /// Numeric factorizations (LLᵀ attempts, failed ones included).
+    pub factorizations: usize,
+    /// Residual evaluations without a tangent (with the energy where a line search needs it).
+    pub residuals: usize,
+    /// Triangular solves with a kept factor.
+    pub solves: usize,
+    /// Time in tangent assembly (s).
+    pub assembly: f64,
+    /// Time in factorization (s).
+    pub factorization: f64,
+    /// Time in triangular solves (s).
+    pub solve: f64,
+    /// Time in residual evaluations (s).
+    pub residual: f64,
+}
+
+impl std::ops::AddAssign for Counters {
+    fn add_assign(&mut self, o: Counters) {
+        self.tangents += o.tangents;
+        self.factorizations += o.factorizations;
+        self.residuals += o.residuals;
+        self.solves += o.solves;
+        self.assembly += o.assembly;
+        self.factorization += o.factorization;
+        self.solve += o.solve;
+        self.residual += o.residual;
+    }
+}

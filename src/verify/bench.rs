@@ -144,3 +144,145 @@ pub fn print_bench(repeats: usize) {
         );
     }
 }
+
+/// One row of the flexible-path benchmark: a quasi-static ramp of a flexible scene to full load
+/// in `steps` communication steps, with the solver's work counters.
+#[derive(Clone, Debug)]
+pub struct PathBenchRow {
+    /// Problem name.
+    pub name: String,
+    /// Free unknowns.
+    pub unknowns: usize,
+    /// Path increments (accepted and rejected), minimizer iterations, snaps.
+    pub increments: usize,
+    /// Minimizer iterations (directions computed).
+    pub iterations: usize,
+    /// Snaps counted along the ramp.
+    pub snaps: usize,
+    /// Work counters of the last repeat.
+    pub counters: crate::solve::Counters,
+    /// Median wall time of the ramp over the repeats (s), and that repeat's counters' times.
+    pub total: f64,
+}
+
+/// Times the quasi-static ramp of `scene` (flexible) to its full load in `steps` steps,
+/// `repeats` times; the row of the median run.
+pub fn path_bench(
+    name: &str,
+    scene: &crate::Scene,
+    steps: usize,
+    repeats: usize,
+) -> Result<PathBenchRow, String> {
+    use crate::flexible::FlexibleModel;
+    use crate::simulation::Model;
+    let law = crate::crease::CreaseLaw::default_law();
+    let full = scene.actuators[0].full_load;
+    let mut runs = Vec::new();
+    for _ in 0..repeats.max(1) {
+        let mut m = FlexibleModel::new(scene, law.clone()).map_err(|e| e.to_string())?;
+        let c0 = m.counters();
+        let t = Instant::now();
+        let (mut increments, mut iterations) = (0, 0);
+        for k in 1..=steps {
+            m.step(&[full * k as f64 / steps as f64], 1.0)
+                .map_err(|e| format!("{name}, step {k}: {e}"))?;
+            increments += m.last_increments;
+            iterations += m.last_iterations;
+        }
+        let total = t.elapsed().as_secs_f64();
+        let mut c = m.counters();
+        c.tangents -= c0.tangents;
+        c.factorizations -= c0.factorizations;
+        c.residuals -= c0.residuals;
+        c.solves -= c0.solves;
+        c.assembly -= c0.assembly;
+        c.factorization -= c0.factorization;
+        c.solve -= c0.solve;
+        c.residual -= c0.residual;
+        runs.push(PathBenchRow {
+            name: name.into(),
+            unknowns: m.state().q.len(),
+            increments,
+            iterations,
+            snaps: m.snaps,
+            counters: c,
+            total,
+        });
+    }
+    runs.sort_by(|a, b| a.total.partial_cmp(&b.total).unwrap());
+    Ok(runs.swap_remove(runs.len() / 2))
+}
+
+/// The flexible-path benchmark: the Miura-ori ramp to 12.69 N in 20 steps on the given meshes
+/// and the Z-fold 20×10 ramp to 1.46 N/mm in 20 steps, median of `repeats`; prints the table and
+/// the fitted exponent of time against unknowns over the Miura-ori meshes.
+pub fn print_path_bench(meshes: &[u32], zfold: bool, repeats: usize) -> Result<(), String> {
+    let miura = crate::Scene::from_toml_str(include_str!("../../fmu/scenes/miura.toml"))
+        .map_err(|e| e.to_string())?;
+    let mut rows = Vec::new();
+    for &n in meshes {
+        let mut sc = miura.clone();
+        sc.simulation.fidelity = crate::scene::Fidelity::Flexible;
+        sc.mesh.n = n;
+        rows.push(path_bench(&format!("miura {n}x{n}"), &sc, 20, repeats)?);
+        print_path_rows(&rows[rows.len() - 1..], rows.len() == 1);
+    }
+    if zfold {
+        let sc = super::zfold::scene(20, 10, 1.0);
+        rows.push(path_bench("zfold 20x10", &sc, 20, repeats)?);
+        print_path_rows(&rows[rows.len() - 1..], rows.len() == 1);
+    }
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.name.starts_with("miura"))
+        .map(|r| ((r.unknowns as f64).ln(), r.total.ln()))
+        .collect();
+    if pts.len() >= 2 {
+        let n = pts.len() as f64;
+        let (mx, my) = (
+            pts.iter().map(|p| p.0).sum::<f64>() / n,
+            pts.iter().map(|p| p.1).sum::<f64>() / n,
+        );
+        let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
+        let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+        println!(
+            "\nfitted exponent of wall time against unknowns (Miura-ori meshes {meshes:?}): {:.2}",
+            sxy / sxx
+        );
+    }
+    Ok(())
+}
+
+fn print_path_rows(rows: &[PathBenchRow], header: bool) {
+    if header {
+        println!("| problem | unknowns | increments | iterations | snaps | tangents | factorizations | residuals | solves | assembly [s] | factorization [s] | solve [s] | residuals [s] | rest [s] | total [s] | floor [s] |");
+        println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    }
+    for r in rows {
+        let c = &r.counters;
+        let rest = r.total - c.assembly - c.factorization - c.solve - c.residual;
+        // The floor: one tangent assembly and one factorization per increment.
+        let per_tangent = c.assembly / c.tangents.max(1) as f64;
+        let per_factor = c.factorization / c.factorizations.max(1) as f64;
+        let floor = r.increments as f64 * (per_tangent + per_factor);
+        println!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} |",
+            r.name,
+            r.unknowns,
+            r.increments,
+            r.iterations,
+            r.snaps,
+            c.tangents,
+            c.factorizations,
+            c.residuals,
+            c.solves,
+            c.assembly,
+            c.factorization,
+            c.solve,
+            c.residual,
+            rest,
+            r.total,
+            floor
+        );
+    }
+}

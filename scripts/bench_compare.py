@@ -1,0 +1,87 @@
+#!/usr/bin/env python3
+"""Speed of this tree against an old commit (default 92c496b, the landed main before the solver
+core of issue 9), built beside it in a git worktree (target/bench/old) and timed in the same run.
+
+Times, median of --repeats runs each, release builds, one process at a time:
+  * the Miura-ori quasi-static ramp to 12.69 N (`membrane study fmu/scenes/miura.toml --meshes N`,
+    20 load steps) for each of --meshes;
+  * the Z-fold 20x10 ramp to 1.46 N/mm in 20 steps (`membrane run ... --mesh 20x10`);
+  * FMU stepping at a controller's rate (scripts/bench_stepping.py: 1 ms steps, dF1 = 1 mN, from
+    0.5 N) through fmpy on both builds' MiuraOri.fmu.
+Prints one table with old, new and the ratio. Run it with nothing else on the machine.
+
+Usage: .venv/bin/python scripts/bench_compare.py [--old 92c496b] [--meshes 4,8] [--repeats 3]
+"""
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def sh(cmd, cwd=ROOT, **kw):
+    return subprocess.run(cmd, cwd=cwd, check=True, **kw)
+
+
+def timed(cmd, cwd, repeats):
+    ts = []
+    for _ in range(repeats):
+        t = time.perf_counter()
+        subprocess.run(cmd, cwd=cwd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        ts.append(time.perf_counter() - t)
+    return statistics.median(ts)
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--old", default="92c496b")
+    ap.add_argument("--meshes", default="4,8")
+    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--stepping-meshes", default="4,8")
+    ap.add_argument("--steps", type=int, default=100)
+    a = ap.parse_args()
+    old = ROOT / "target" / "bench" / "old"
+    if not old.exists():
+        sh(["git", "worktree", "add", "--detach", str(old), a.old])
+    for d in (old, ROOT):
+        sh(["cargo", "build", "--release", "--quiet"], cwd=d)
+        sh(["./target/release/membrane", "fmu", "fmu/scenes/miura.toml"], cwd=d,
+           stdout=subprocess.DEVNULL)
+    rows = []
+    for n in a.meshes.split(","):
+        cmd = ["./target/release/membrane", "study", "fmu/scenes/miura.toml", "--meshes", n,
+               "--out", "target/bench/study"]
+        t_old = timed(cmd, old, a.repeats)
+        t_new = timed(cmd, ROOT, a.repeats)
+        rows.append((f"Miura-ori {n}x{n} ramp to 12.69 N [s]", t_old, t_new))
+        print(rows[-1], flush=True)
+    cmd = ["./target/release/membrane", "run", "fmu/scenes/zfold.toml", "--fidelity", "flexible",
+           "--mesh", "20x10", "--time", "20", "--step", "1"]
+    rows.append(("Z-fold 20x10 ramp to 1.46 N/mm [s]", timed(cmd, old, a.repeats),
+                 timed(cmd, ROOT, a.repeats)))
+    print(rows[-1], flush=True)
+    out = subprocess.run(
+        [sys.executable, "scripts/bench_stepping.py", str(old / "target/fmu/MiuraOri.fmu"),
+         str(ROOT / "target/fmu/MiuraOri.fmu"), "--meshes", a.stepping_meshes,
+         "--steps", str(a.steps)], cwd=ROOT, check=True, capture_output=True, text=True).stdout
+    print(out, flush=True)
+    med = {}
+    for line in out.splitlines():
+        cells = [c.strip() for c in line.strip("|").split("|")]
+        if len(cells) == 6 and cells[1].endswith(tuple("0123456789")) and "x" in cells[1]:
+            med.setdefault(cells[1], []).append(float(cells[2]))
+    for mesh, (o, nw) in med.items():
+        rows.append((f"FMU step at 1 ms / 1 mN, {mesh}, median [ms]", o, nw))
+    print(f"\nold = {a.old} (worktree target/bench/old), new = this tree; median of {a.repeats}")
+    print("| case | old | new | speed-up |")
+    print("|---|---|---|---|")
+    for name, o, nw in rows:
+        print(f"| {name} | {o:.2f} | {nw:.2f} | {o / nw:.1f}x |")
+
+
+if __name__ == "__main__":
+    main()
