@@ -40,8 +40,8 @@ def main():
     ap.add_argument("--margin", type=float, default=0.01)
     ap.add_argument("--snap-dl-old", type=float, default=2e-5,
                     help="snap resolution of the old run (load factor), default 2e-5 (92c496b)")
-    ap.add_argument("--snap-dl-new", type=float, default=2e-3,
-                    help="snap resolution of the new run, default 2e-3")
+    ap.add_argument("--snap-dl-new", type=float, default=1.05e-3,
+                    help="snap resolution of the new run, default 1.05e-3")
     ap.add_argument("--snap-dtheta", type=float, default=0.5)
     a = ap.parse_args()
     lo, ro, to = load(a.old)

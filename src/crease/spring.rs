@@ -118,14 +118,9 @@ fn multilinear(
     grad: &mut SVector<f64, 12>,
     hess: &mut SMatrix<f64, 12, 12>,
 ) {
-    let ni = p1.cross(p2);
-    let nj = q1.cross(q2);
-    let v = b * nj; // ∂F/∂n_i
-    let w = b.transpose() * ni; // ∂F/∂n_j
-    grad.fixed_rows_mut::<3>(0).copy_from(&p2.cross(&v));
-    grad.fixed_rows_mut::<3>(3).copy_from(&v.cross(p1));
-    grad.fixed_rows_mut::<3>(6).copy_from(&q2.cross(&w));
-    grad.fixed_rows_mut::<3>(9).copy_from(&w.cross(q1));
+    *grad = multilinear_grad(p1, p2, q1, q2, b);
+    let v = b * q1.cross(q2); // ∂F/∂n_i
+    let w = b.transpose() * p1.cross(p2); // ∂F/∂n_j
 
     let (sp1, sp2, sq1, sq2) = (skew(p1), skew(p2), skew(q1), skew(q2));
     // ∂n_i/∂p1 = −[p2]×, ∂n_i/∂p2 = [p1]×, ∂n_j/∂q1 = −[q2]×, ∂n_j/∂q2 = [q1]×.

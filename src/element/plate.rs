@@ -527,19 +527,7 @@ impl ThinPlate {
     /// Elastic force `Q_s = ∂U/∂e` (generalised forces, N for position DOFs),
     /// written into `out` (overwritten). Allocation-free.
     pub fn elastic_force_into(&self, e: &Vec36, out: &mut Vec36) {
-        out.fill(0.0);
-        for gp in &self.gauss {
-            let g = Self::gather_g(e, &gp.d);
-            let (_, grad) = self.density(&g, &gp.t0, &gp.k0, None);
-            for k in 0..12 {
-                let mut f = Vector3::zeros();
-                for p in 0..5 {
-                    f += grad[p] * gp.d[p][k];
-                }
-                let mut dst = out.fixed_rows_mut::<3>(3 * k);
-                dst += f * gp.weight;
-            }
-        }
+        self.energy_and_force_into(e, out);
     }
 
     /// Strain energy and elastic force in one pass (the kinematics shared): returns `U(e)`,

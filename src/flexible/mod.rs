@@ -561,10 +561,10 @@ impl FlexibleModel {
     /// `f1` under load control: each increment minimizes the potential ([`minimize`]) from the
     /// last state, so that where the path has a limit point or a bifurcation the structure snaps
     /// to the neighbouring stable equilibrium, as a slowly loaded real one does. Increments are
-    /// halved while the state moves by more than `max_move` (a steep but smooth stretch is
-    /// resolved) down to 1e-5 of the full load; a motion that persists at that size is a snap and
-    /// is counted in [`Self::snaps`]. Increments grow after easy ones. Returns the iterations;
-    /// on failure `x` is unspecified.
+    /// sized by [`PathParameters`]: halved while the state moves by more than `max_motion` or
+    /// its solution lies farther than `jump_motion` from the predictor; a jump that persists at
+    /// `snap_resolution` of the full load is a snap and is counted in [`Self::snaps`].
+    /// Increments grow after easy ones. Returns the iterations; on failure `x` is unspecified.
     fn follow(&mut self, x: &mut [f64], f0: f64, f1: f64) -> Result<usize, StepError> {
         let scale = self.input_scale.max((f1 - f0).abs());
         let steps = Increments {
@@ -577,9 +577,9 @@ impl FlexibleModel {
     }
 
     /// Follows the path of stable equilibria under displacement control from `x` (at Qᵀx = `ua`,
-    /// holding load `fa`) to Qᵀx = `ub`, with the increments of [`Self::follow`] in U (smallest
-    /// 1e-3 of `max_move`). Returns the iterations, the actuator work ∫F dU (trapezoid over the
-    /// increments) and the final load.
+    /// holding load `fa`) to Qᵀx = `ub`, with increments of U that move the structure by at most
+    /// `jump_motion` (smallest `displacement_resolution` of that). Returns the iterations, the
+    /// actuator work ∫F dU (trapezoid over the increments) and the final load.
     fn follow_displacement(
         &mut self,
         x: &mut [f64],
@@ -598,10 +598,11 @@ impl FlexibleModel {
 
     /// The increment loop of [`Self::follow`] (`displacement = false`: the path parameter is the
     /// load) and [`Self::follow_displacement`] (the parameter is Qᵀx, the load the multiplier),
-    /// from parameter `from` (state `x`, load `load`) to `to`, with increments between `bounds`.
-    /// The first increment comes from the tangent, so that the state alone decides it and a
-    /// restored FMU state continues bit for bit. Returns the iterations, the trapezoidal work
-    /// ∫F d(parameter) and the final load.
+    /// from parameter `from` (state `x`, load `load`) to `to`, with increments within `steps`.
+    /// The first increment comes from the kept tangent and the predictor from the path points
+    /// of the state, so that the state alone decides them and a restored FMU state continues
+    /// bit for bit. Returns the iterations, the trapezoidal work ∫F d(parameter) and the final
+    /// load.
     fn trace_path(
         &mut self,
         x: &mut [f64],

@@ -118,9 +118,9 @@ impl SparseSolver {
         self.l_values.len()
     }
 
-    /// Numeric `LLᵀ` factorization only: `Ok(true)` when the matrix is positive definite (the
-    /// factor is then kept for [`Self::solve_in_place`]), `Ok(false)` when it is not (no factor
-    /// is kept). The test of positive definiteness that the energy minimizer needs: no `LDLᵀ` or
+    /// Numeric `LLᵀ` factorization only: `true` when the matrix is positive definite (the
+    /// factor is then kept for [`Self::solve_in_place`]), `false` when it is not (no factor is
+    /// kept). The test of positive definiteness that the energy minimizer needs: no `LDLᵀ` or
     /// `LU` attempt follows a failure.
     pub fn factorize_llt(&mut self, values: &[f64]) -> bool {
         self.state = None;
@@ -146,22 +146,10 @@ impl SparseSolver {
     /// Numeric factorization of the matrix with lower-triangle `values`
     /// (in the pattern's CSC order). Returns the kind that succeeded.
     pub fn factorize(&mut self, values: &[f64]) -> Result<FactorKind, LinearError> {
-        self.state = None;
-        self.lu = None;
-        let a = SparseColMatRef::new(self.symbolic_a.as_ref(), values);
-        let llt = self.chol.factorize_numeric_llt::<f64>(
-            &mut self.l_values,
-            a,
-            Side::Lower,
-            LltRegularization::default(),
-            Par::Seq,
-            MemStack::new(&mut self.factor_stack),
-            Default::default(),
-        );
-        if llt.is_ok() {
-            self.state = Some(FactorKind::Cholesky);
+        if self.factorize_llt(values) {
             return Ok(FactorKind::Cholesky);
         }
+        let a = SparseColMatRef::new(self.symbolic_a.as_ref(), values);
         let ldlt = self.chol.factorize_numeric_ldlt::<f64>(
             &mut self.l_values,
             a,
