@@ -1052,3 +1052,24 @@ impl FlexibleModel {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::extrapolate;
+
+    #[test]
+    fn extrapolation_is_exact_for_polynomials_of_its_degree() {
+        // x(s) = (1 + 2s − 3s², −s + s²) through three unevenly spaced points, extrapolated.
+        let f = |s: f64| vec![1.0 + 2.0 * s - 3.0 * s * s, -s + s * s];
+        let history: Vec<(f64, Vec<f64>)> = [0.1, 0.25, 0.3].iter().map(|&s| (s, f(s))).collect();
+        let mut out = vec![0.0; 2];
+        extrapolate(&history, 0.42, &mut out);
+        for (a, b) in out.iter().zip(f(0.42)) {
+            assert!((a - b).abs() < 1e-13, "{a} vs {b}");
+        }
+        // Two points: the secant.
+        extrapolate(&history[1..], 0.4, &mut out);
+        let secant = |k: usize| f(0.3)[k] + (f(0.3)[k] - f(0.25)[k]) * (0.4 - 0.3) / 0.05;
+        assert!((out[0] - secant(0)).abs() < 1e-13 && (out[1] - secant(1)).abs() < 1e-13);
+    }
+}
