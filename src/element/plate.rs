@@ -190,6 +190,19 @@ fn gather(e: &Vec36, s: &Shape12) -> Vector3<f64> {
     r
 }
 
+/// Adds one Gauss point's share `w Σ_p s_p[k] ∂W/∂g_p` of the elastic force (node k's 3-block).
+#[inline]
+fn add_gauss_force(force: &mut Vec36, grad: &[Vector3<f64>; 5], d: &[Shape12; 5], w: f64) {
+    for k in 0..12 {
+        let mut f = Vector3::zeros();
+        for p in 0..5 {
+            f += grad[p] * d[p][k];
+        }
+        let mut dst = force.fixed_rows_mut::<3>(3 * k);
+        dst += f * w;
+    }
+}
+
 /// Flat, stress-free reference of a parallelogram with corner `origin` and
 /// edges `edge_a` (node 1 → 2) and `edge_b` (node 1 → 4), anywhere in 3D.
 ///
@@ -540,14 +553,7 @@ impl ThinPlate {
             let g = Self::gather_g(e, &gp.d);
             let (w, grad) = self.density(&g, &gp.t0, &gp.k0, None);
             energy += gp.weight * w;
-            for k in 0..12 {
-                let mut f = Vector3::zeros();
-                for p in 0..5 {
-                    f += grad[p] * gp.d[p][k];
-                }
-                let mut dst = out.fixed_rows_mut::<3>(3 * k);
-                dst += f * gp.weight;
-            }
+            add_gauss_force(out, &grad, &gp.d, gp.weight);
         }
         energy
     }
@@ -568,14 +574,7 @@ impl ThinPlate {
             let g = Self::gather_g(e, &gp.d);
             let (_, grad) = self.density(&g, &gp.t0, &gp.k0, Some(&mut hm));
             let w = gp.weight;
-            for k in 0..12 {
-                let mut f = Vector3::zeros();
-                for p in 0..5 {
-                    f += grad[p] * gp.d[p][k];
-                }
-                let mut dst = force.fixed_rows_mut::<3>(3 * k);
-                dst += f * w;
-            }
+            add_gauss_force(force, &grad, &gp.d, w);
             // K_kl = Σ_pq s_p[k] H_pq s_q[l]; contract p first (12×5 blocks).
             let mut left = [[Matrix3::zeros(); 5]; 12];
             for k in 0..12 {
@@ -632,14 +631,7 @@ impl ThinPlate {
             let g = Self::gather_g(e, &gp.d);
             let (_, grad) = self.density(&g, &gp.t0, &gp.k0, Some(&mut hm));
             let w = gp.weight;
-            for k in 0..12 {
-                let mut f = Vector3::zeros();
-                for p in 0..5 {
-                    f += grad[p] * gp.d[p][k];
-                }
-                let mut dst = force.fixed_rows_mut::<3>(3 * k);
-                dst += f * w;
-            }
+            add_gauss_force(force, &grad, &gp.d, w);
             for p in 0..5 {
                 // Column 5g + p of the left factor: for each pair, row p of w·H^{ab}·S.
                 let col = &mut scratch.t[72 * (5 * gi + p)..72 * (5 * gi + p + 1)];
