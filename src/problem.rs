@@ -191,18 +191,63 @@ impl PlateProblem {
     }
 }
 
-/// Index (0, 1, 2) of the global axis the facet normal is aligned with.
-///
-/// # Panics
-/// If the normal is not a coordinate axis.
-fn normal_axis(f: &Facet) -> usize {
+/// Why a [`PlateProblem`] cannot be built into a [`StaticModel`].
+#[derive(Clone, Debug, PartialEq)]
+pub enum ModelError {
+    /// `supports` must hold one array per facet.
+    SupportCount { supports: usize, facets: usize },
+    /// An out-of-plane support on a facet whose normal is not a global axis.
+    SupportNotAxisAligned { facet: usize },
+    /// A crease whose two facets are coplanar in the reference: the fold direction (mountain
+    /// or valley) is undefined. Facet and facet-local node of both sides.
+    FlatCrease {
+        crease: usize,
+        node_i: (usize, usize),
+        node_j: (usize, usize),
+    },
+    /// Creases without a crease law.
+    MissingCreaseLaw,
+}
+
+impl std::fmt::Display for ModelError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            ModelError::SupportCount { supports, facets } => {
+                write!(
+                    f,
+                    "{supports} support arrays for {facets} facets (one per facet)"
+                )
+            }
+            ModelError::SupportNotAxisAligned { facet } => write!(
+                f,
+                "facet {facet}: out-of-plane supports need a facet normal along a global axis"
+            ),
+            ModelError::FlatCrease {
+                crease,
+                node_i,
+                node_j,
+            } => write!(
+                f,
+                "crease {crease} is flat in the reference (facet {} node {} against facet {} \
+                 node {}): the fold direction is undefined; fold the reference state",
+                node_i.0, node_i.1, node_j.0, node_j.1
+            ),
+            ModelError::MissingCreaseLaw => write!(f, "creases need a crease law"),
+        }
+    }
+}
+
+impl std::error::Error for ModelError {}
+
+/// Index (0, 1, 2) of the global axis the normal of facet `fi` is aligned with.
+fn normal_axis(f: &Facet, fi: usize) -> Result<usize, ModelError> {
     let n = f.a.cross(&f.b).normalize();
     let ax = n.iamax();
-    assert!(
-        n[ax].abs() > 1.0 - 1e-9,
-        "out-of-plane supports need a facet normal along a global axis"
-    );
-    ax
+    if n[ax].abs() > 1.0 - 1e-9 {
+        Ok(ax)
+    } else {
+        Err(ModelError::SupportNotAxisAligned { facet: fi })
+    }
 }
 
 /// Mesh + DOF map + elements + pattern + loads, and the residual/tangent.
@@ -252,13 +297,23 @@ struct Spring {
 }
 
 impl StaticModel {
-    /// Builds everything from the problem.
+    /// Builds everything from a problem known to be valid (the built-in verification problems).
+    ///
+    /// # Panics
+    /// Where [`Self::try_new`] returns an error.
     pub fn new(p: &PlateProblem) -> StaticModel {
-        assert_eq!(
-            p.supports.len(),
-            p.facets.len(),
-            "one support array per facet"
-        );
+        Self::try_new(p).unwrap_or_else(|e| panic!("{e}"))
+    }
+
+    /// Builds everything from the problem; a problem that cannot be built (from a user's scene)
+    /// is an error naming what is wrong.
+    pub fn try_new(p: &PlateProblem) -> Result<StaticModel, ModelError> {
+        if p.supports.len() != p.facets.len() {
+            return Err(ModelError::SupportCount {
+                supports: p.supports.len(),
+                facets: p.facets.len(),
+            });
+        }
         let mesh = Mesh::new(&p.facets);
         let mut b = DofMapBuilder::new(mesh.reference_coordinates());
         for (fi, sup) in p.supports.iter().enumerate() {
@@ -271,7 +326,7 @@ impl StaticModel {
                 let mut coords: Vec<usize> = match s {
                     EdgeSupport::FullyFixed => (0..9).collect(),
                     _ => {
-                        let ax = normal_axis(&fm.facet);
+                        let ax = normal_axis(&fm.facet, fi)?;
                         let mut c = vec![ax, 3 * kt + ax];
                         if *s == EdgeSupport::Clamped {
                             c.push(3 * kc + ax);
@@ -298,7 +353,7 @@ impl StaticModel {
         }
         if p.remove_inplane_rigid {
             let f0 = &p.facets[0];
-            let ax = normal_axis(f0);
+            let ax = normal_axis(f0, 0)?;
             let inplane: Vec<usize> = (0..3).filter(|c| *c != ax).collect();
             let n0 = mesh.corner_node(0, 0);
             for &c in &inplane {
@@ -343,22 +398,22 @@ impl StaticModel {
             let x0 = SVector::<f64, 12>::from_fn(|k, _| reference[slots[k]]);
             // θ(s = +1) = π − γ: the reference γ fixes the branch (folded references only).
             let gamma = std::f64::consts::PI - fold_angle_value(&x0, c.tangent, 1.0);
-            assert!(
-                gamma.abs() > 1e-9,
-                "crease couple {:?}-{:?} is flat in the reference: the fold direction is undefined",
-                c.node_i,
-                c.node_j
-            );
+            if gamma.abs() <= 1e-9 || !gamma.is_finite() {
+                return Err(ModelError::FlatCrease {
+                    crease: c.crease,
+                    node_i: c.node_i,
+                    node_j: c.node_j,
+                });
+            }
             springs.push(Spring {
                 couple: c.clone(),
                 slots,
                 orientation: gamma.signum(),
             });
         }
-        assert!(
-            springs.is_empty() || p.crease_law.is_some(),
-            "creases need a crease law"
-        );
+        if !springs.is_empty() && p.crease_law.is_none() {
+            return Err(ModelError::MissingCreaseLaw);
+        }
         let mut stencils: Vec<Vec<Option<usize>>> =
             element_dofs.iter().map(|d| d.to_vec()).collect();
         for s in &springs {
@@ -411,7 +466,7 @@ impl StaticModel {
         model.stiffness_scale = (0..model.pattern.n)
             .map(|j| model.tangent.values[model.pattern.col_ptr[j]].abs())
             .fold(0.0, f64::max);
-        model
+        Ok(model)
     }
 }
 
@@ -786,7 +841,7 @@ pub fn solve_plate_scene(
     use crate::solve::newton::NewtonOptions;
     use crate::solve::path::{solve_path, PathOptions};
     let problem = sc.to_problem().map_err(|e| e.to_string())?;
-    let mut model = StaticModel::new(&problem);
+    let mut model = StaticModel::try_new(&problem).map_err(|e| e.to_string())?;
     let mut solver = SparseSolver::new(&model.pattern).map_err(|e| format!("{e:?}"))?;
     let mut x = model.initial_state();
     let opts = PathOptions {
@@ -829,5 +884,77 @@ impl crate::solve::minimize::EnergySystem for StaticModel {
                     .sqrt()
             })
             .fold(0.0, f64::max)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::mesh::facet::Refine;
+
+    fn facet(origin: Vector3<f64>, b: Vector3<f64>) -> Facet {
+        Facet {
+            origin,
+            a: Vector3::new(0.0, 1.0, 0.0),
+            b,
+            nx: 1,
+            ny: 1,
+            grading: 1.0,
+            refine: [Refine::Both; 2],
+        }
+    }
+
+    /// Two unit facets meeting along the edge x = 0, y ∈ [0, 1]; facet 1 folded by `fold` (rad)
+    /// out of the plane of facet 0; one crease couple at the corner nodes (0, 0, 0).
+    fn two_facets(fold: f64, law: bool) -> PlateProblem {
+        let f0 = facet(Vector3::zeros(), Vector3::new(-1.0, 0.0, 0.0));
+        let f1 = facet(Vector3::zeros(), Vector3::new(fold.cos(), 0.0, fold.sin()));
+        let material = PlateMaterial {
+            young: 1e9,
+            poisson: 0.3,
+            thickness: 1e-3,
+            density: 1000.0,
+        };
+        let mut p = PlateProblem::single(f0, material);
+        p.facets.push(f1);
+        p.supports.push([EdgeSupport::Free; 4]);
+        p.creases.push(CreaseCouple {
+            crease: 3,
+            node_i: (0, 0),
+            node_j: (1, 0),
+            flip_i: false,
+            flip_j: true,
+            tangent: 0,
+            length: 0.5,
+        });
+        if law {
+            p.crease_law = Some(CreaseLaw::default_law());
+        }
+        p
+    }
+
+    #[test]
+    fn a_flat_crease_is_a_build_error_naming_it() {
+        assert!(StaticModel::try_new(&two_facets(0.5, true)).is_ok());
+        let err = StaticModel::try_new(&two_facets(0.0, true)).err().unwrap();
+        assert_eq!(
+            err,
+            ModelError::FlatCrease {
+                crease: 3,
+                node_i: (0, 0),
+                node_j: (1, 0)
+            }
+        );
+        assert!(err.to_string().contains("crease 3 is flat"), "{err}");
+        assert_eq!(
+            StaticModel::try_new(&two_facets(0.5, false)).err(),
+            Some(ModelError::MissingCreaseLaw)
+        );
+        let mut p = two_facets(0.5, true);
+        p.supports.pop();
+        assert!(matches!(
+            StaticModel::try_new(&p),
+            Err(ModelError::SupportCount { .. })
+        ));
     }
 }

@@ -93,6 +93,16 @@ impl PlateMaterial {
     }
 }
 
+/// Which instruction-set variant of the element kernels runs.
+#[cfg(target_arch = "x86_64")]
+mod simd {
+    /// Whether the CPU has AVX2 and FMA (std caches the detection).
+    #[inline]
+    pub fn avx2_fma() -> bool {
+        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+    }
+}
+
 /// Gauss–Legendre orders (points per parameter direction).
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Quadrature {
@@ -176,12 +186,13 @@ pub struct ThinPlate {
 }
 
 /// `[u]×`, so that `[u]× v = u × v`.
+#[inline(always)]
 fn skew(u: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -u.z, u.y, u.z, 0.0, -u.x, -u.y, u.x, 0.0)
 }
 
 /// `Σ_k s[k] e_k` for the 3-vectors `e_k = e[3k..3k+3]`.
-#[inline]
+#[inline(always)]
 fn gather(e: &Vec36, s: &Shape12) -> Vector3<f64> {
     let mut r = Vector3::zeros();
     for k in 0..12 {
@@ -191,7 +202,7 @@ fn gather(e: &Vec36, s: &Shape12) -> Vector3<f64> {
 }
 
 /// Adds one Gauss point's share `w Σ_p s_p[k] ∂W/∂g_p` of the elastic force (node k's 3-block).
-#[inline]
+#[inline(always)]
 fn add_gauss_force(force: &mut Vec36, grad: &[Vector3<f64>; 5], d: &[Shape12; 5], w: f64) {
     for k in 0..12 {
         let mut f = Vector3::zeros();
@@ -395,6 +406,7 @@ impl ThinPlate {
 
     /// Energy density `W(g)` (per unit reference area), its gradient and,
     /// optionally, its Hessian with respect to `g = (r_x, r_y, r_xx, r_yy, r_xy)`.
+    #[inline(always)]
     fn density(
         &self,
         g: &[Vector3<f64>; 5],
@@ -515,7 +527,7 @@ impl ThinPlate {
         (w, grad)
     }
 
-    #[inline]
+    #[inline(always)]
     fn gather_g(e: &Vec36, d: &[Shape12; 5]) -> [Vector3<f64>; 5] {
         [
             gather(e, &d[0]),
@@ -547,6 +559,24 @@ impl ThinPlate {
     /// writes `Q_s` into `out` (overwritten). Allocation-free; what a line search on the
     /// potential needs at each trial point.
     pub fn energy_and_force_into(&self, e: &Vec36, out: &mut Vec36) -> f64 {
+        #[cfg(target_arch = "x86_64")]
+        if simd::avx2_fma() {
+            // SAFETY: the CPU has the features the function is compiled for (checked above).
+            return unsafe { self.energy_and_force_avx2(e, out) };
+        }
+        self.energy_and_force_body(e, out)
+    }
+
+    /// [`Self::energy_and_force_into`] compiled for AVX2 and FMA (same operations, in the same
+    /// order: the results are bit-identical; the compiler only uses wider registers).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn energy_and_force_avx2(&self, e: &Vec36, out: &mut Vec36) -> f64 {
+        self.energy_and_force_body(e, out)
+    }
+
+    #[inline(always)]
+    fn energy_and_force_body(&self, e: &Vec36, out: &mut Vec36) -> f64 {
         out.fill(0.0);
         let mut energy = 0.0;
         for gp in &self.gauss {
@@ -615,6 +645,36 @@ impl ThinPlate {
     /// block updates. The same numbers as [`Self::force_and_tangent_into`] to rounding;
     /// `scratch` holds the factors (no allocation once sized).
     pub fn force_and_tangent_with(
+        &self,
+        e: &Vec36,
+        force: &mut Vec36,
+        tangent: &mut Mat36,
+        scratch: &mut PlateScratch,
+    ) {
+        #[cfg(target_arch = "x86_64")]
+        if simd::avx2_fma() {
+            // SAFETY: the CPU has the features the function is compiled for (checked above).
+            return unsafe { self.force_and_tangent_avx2(e, force, tangent, scratch) };
+        }
+        self.force_and_tangent_body(e, force, tangent, scratch)
+    }
+
+    /// [`Self::force_and_tangent_with`] compiled for AVX2 and FMA (bit-identical results, see
+    /// [`Self::energy_and_force_avx2`]).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn force_and_tangent_avx2(
+        &self,
+        e: &Vec36,
+        force: &mut Vec36,
+        tangent: &mut Mat36,
+        scratch: &mut PlateScratch,
+    ) {
+        self.force_and_tangent_body(e, force, tangent, scratch)
+    }
+
+    #[inline(always)]
+    fn force_and_tangent_body(
         &self,
         e: &Vec36,
         force: &mut Vec36,
@@ -914,6 +974,34 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// The AVX2 variants run the same operations in the same order as the portable code: the
+    /// results are equal bit for bit, so a machine's CPU never changes a path.
+    #[test]
+    fn cpu_variants_of_the_kernels_are_bit_identical() {
+        let mut rng = XorShift(0xFEED_BEEF);
+        let mut scratch = PlateScratch::default();
+        for mat in materials() {
+            for &al in &ANGLES {
+                let rot = rng.rotation();
+                let p = make_plate(1.1, 0.7, al, &rot, Vector3::new(0.1, 0.4, -0.3), mat);
+                let e = perturbed(&mut rng, p.reference(), 1.0);
+                let (mut f1, mut k1) = (Vec36::zeros(), Mat36::zeros());
+                let (mut f2, mut k2) = (Vec36::zeros(), Mat36::zeros());
+                p.force_and_tangent_body(&e, &mut f1, &mut k1, &mut scratch);
+                p.force_and_tangent_with(&e, &mut f2, &mut k2, &mut scratch);
+                assert_eq!(f1, f2);
+                assert_eq!(k1, k2);
+                let (mut g1, mut g2) = (Vec36::zeros(), Vec36::zeros());
+                let u1 = p.energy_and_force_body(&e, &mut g1);
+                let u2 = p.energy_and_force_into(&e, &mut g2);
+                assert_eq!(u1.to_bits(), u2.to_bits());
+                assert_eq!(g1, g2);
+            }
+        }
+        #[cfg(target_arch = "x86_64")]
+        println!("AVX2+FMA variant in use: {}", super::simd::avx2_fma());
     }
 
     #[test]

@@ -82,9 +82,12 @@ pub struct PathParameters {
     /// kept factor (default true).
     pub tangent_predictor: bool,
     /// Degree of the polynomial through the last converged points of the path (kept across
-    /// steps in [`State::path`]) that predicts the next one (default 2; 1 is the secant, 0
-    /// none). The facets' membranes are nearly inextensible, so a linear predictor leaves the
-    /// path by its curvature, which costs membrane forces that the solver must remove.
+    /// steps in [`State::path`]) that predicts the next one (1 is the secant; default 0: none,
+    /// the tangent predictor). Measured on the Miura-ori ramp (`membrane bench --paths`), the
+    /// tangent predictor needs the fewest tangents: at 8×8, 551 against 621 (secant) and 987
+    /// (quadratic), with 719, 782 and 1701 factorizations. An extrapolation through points of
+    /// a path that turns leaves the stable branch by more than the tangent does, and the
+    /// minimizer pays for it with shifted (Levenberg–Marquardt) steps.
     pub predictor_order: usize,
 }
 
@@ -100,7 +103,7 @@ impl Default for PathParameters {
             refresh_ratio: 0.5,
             stale_motion: 0.002,
             tangent_predictor: true,
-            predictor_order: 2,
+            predictor_order: 0,
         }
     }
 }
@@ -392,7 +395,8 @@ impl FlexibleModel {
         let rigid = RigidModel::new(scene, law.clone())?;
         let layout = Layout::new(scene, rigid.rest_coordinate());
         let problem = plate_problem(scene, &layout, law)?;
-        let mut sys = StaticModel::new(&problem);
+        let mut sys =
+            StaticModel::try_new(&problem).map_err(|e| scene_err("geometry", e.to_string()))?;
         let mut solver = SparseSolver::new(&sys.pattern)
             .map_err(|e| BuildError::Initial(format!("symbolic factorization: {e:?}")))?;
         let kept = IterationMatrix::new(&sys.pattern)
