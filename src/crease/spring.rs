@@ -75,6 +75,52 @@ fn skew(a: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -a.z, a.y, a.z, 0.0, -a.x, -a.y, a.x, 0.0)
 }
 
+/// What θ and its derivatives are built from: the gradients `p1, p2` (facet i) and `q1, q2`
+/// (facet j), the normals `n_i = p1 × p2`, `n_j = q1 × q2`, `w = n_i × n_j`, the along-crease
+/// gradient's length `r = |t|`, direction `u = t/r` and projector `I − u uᵀ`, and the atan2
+/// arguments `a = X = n_i·n_j`, `b = y = w·t/r` (the rounding of [`fold_angle_value`]).
+struct Frame {
+    p1: Vector3<f64>,
+    p2: Vector3<f64>,
+    q1: Vector3<f64>,
+    q2: Vector3<f64>,
+    ni: Vector3<f64>,
+    nj: Vector3<f64>,
+    wv: Vector3<f64>,
+    r: f64,
+    u: Vector3<f64>,
+    proj: Matrix3<f64>,
+    a: f64,
+    b: f64,
+}
+
+impl Frame {
+    fn new(x: &SVector<f64, 12>, tangent: usize) -> Frame {
+        assert!(tangent < 4, "tangent must be in 0..4");
+        let (p1, p2, q1, q2) = (blk(x, 0), blk(x, 1), blk(x, 2), blk(x, 3));
+        let ni = p1.cross(&p2);
+        let nj = q1.cross(&q2);
+        let t = blk(x, tangent);
+        let r = t.norm();
+        let u = t / r;
+        let wv = ni.cross(&nj);
+        Frame {
+            p1,
+            p2,
+            q1,
+            q2,
+            ni,
+            nj,
+            wv,
+            r,
+            u,
+            proj: Matrix3::identity() - u * u.transpose(),
+            a: ni.dot(&nj),
+            b: wv.dot(&t) / r,
+        }
+    }
+}
+
 /// `(y, X)` with `y = (n_i × n_j)·t/|t|`, `X = n_i·n_j`.
 #[inline]
 fn atan2_args(x: &SVector<f64, 12>, tangent: usize) -> (f64, f64) {
@@ -167,19 +213,21 @@ pub fn fold_angle_gradient(
     tangent: usize,
     orientation: f64,
 ) -> (f64, SVector<f64, 12>) {
-    assert!(tangent < 4, "tangent must be in 0..4");
-    let (p1, p2, q1, q2) = (blk(x, 0), blk(x, 1), blk(x, 2), blk(x, 3));
-    let ni = p1.cross(&p2);
-    let nj = q1.cross(&q2);
-    let t = blk(x, tangent);
-    let r = t.norm();
-    let u = t / r;
-    let wv = ni.cross(&nj);
-    let a = ni.dot(&nj);
+    let Frame {
+        p1,
+        p2,
+        q1,
+        q2,
+        wv,
+        r,
+        u,
+        proj,
+        a,
+        b,
+        ..
+    } = Frame::new(x, tangent);
     let ga = multilinear_grad(&p1, &p2, &q1, &q2, &Matrix3::identity());
-    let b = wv.dot(&t) / r;
     let mut gb = multilinear_grad(&p1, &p2, &q1, &q2, &(-skew(&u)));
-    let proj = Matrix3::identity() - u * u.transpose();
     {
         let mut g = gb.fixed_rows_mut::<3>(3 * tangent);
         g += proj * wv / r;
@@ -213,17 +261,22 @@ pub fn spring_force(
 /// Requires `|t| > 0` and `X² + y² > 0` (true whenever `t` lies in both facet
 /// planes and the facets are non-degenerate).
 pub fn fold_angle(x: &SVector<f64, 12>, tangent: usize, orientation: f64) -> FoldAngle {
-    assert!(tangent < 4, "tangent must be in 0..4");
-    let (p1, p2, q1, q2) = (blk(x, 0), blk(x, 1), blk(x, 2), blk(x, 3));
-    let ni = p1.cross(&p2);
-    let nj = q1.cross(&q2);
-    let t = blk(x, tangent);
-    let r = t.norm();
-    let u = t / r;
-    let wv = ni.cross(&nj);
+    let Frame {
+        p1,
+        p2,
+        q1,
+        q2,
+        ni,
+        nj,
+        wv,
+        r,
+        u,
+        proj,
+        a,
+        b,
+    } = Frame::new(x, tangent);
 
     // a = X = n_i·n_j.
-    let a = ni.dot(&nj);
     let mut ga = SVector::<f64, 12>::zeros();
     let mut ha = SMatrix::<f64, 12, 12>::zeros();
     multilinear(&p1, &p2, &q1, &q2, &Matrix3::identity(), &mut ga, &mut ha);
@@ -231,13 +284,11 @@ pub fn fold_angle(x: &SVector<f64, 12>, tangent: usize, orientation: f64) -> Fol
     // b = y = w·u with w = n_i × n_j.  Differentiate as a function of the
     // four vectors plus an extra independent copy of t (through u = t/|t|),
     // then fold the extra copy into block `tangent` (chain rule for z = E x).
-    let b = wv.dot(&t) / r; // same rounding as fold_angle_value
     let mut gb = SVector::<f64, 12>::zeros();
     let mut hb = SMatrix::<f64, 12, 12>::zeros();
     multilinear(&p1, &p2, &q1, &q2, &(-skew(&u)), &mut gb, &mut hb);
 
     // ∂u/∂t = P/r with P = I − u uᵀ.
-    let proj = Matrix3::identity() - u * u.transpose();
     let gt = proj * wv / r; // ∂y/∂t (through u only)
     let wu = wv.dot(&u);
     let htt = (-(wv * u.transpose() + u * wv.transpose()) - Matrix3::identity() * wu

@@ -87,7 +87,9 @@ pub struct PathParameters {
     /// tangent predictor needs the fewest tangents: at 8×8, 551 against 621 (secant) and 987
     /// (quadratic), with 719, 782 and 1701 factorizations. An extrapolation through points of
     /// a path that turns leaves the stable branch by more than the tangent does, and the
-    /// minimizer pays for it with shifted (Levenberg–Marquardt) steps.
+    /// minimizer pays for it with shifted (Levenberg–Marquardt) steps. The recorded paths
+    /// (`scripts/compare_paths.py`) stay within 7.6e-5 (4×4) and 5.4e-4 (8×8) in ρ and
+    /// 0.026° in the crease angles of those of the old solver (92c496b).
     pub predictor_order: usize,
 }
 
@@ -399,8 +401,6 @@ impl FlexibleModel {
             StaticModel::try_new(&problem).map_err(|e| scene_err("geometry", e.to_string()))?;
         let mut solver = SparseSolver::new(&sys.pattern)
             .map_err(|e| BuildError::Initial(format!("symbolic factorization: {e:?}")))?;
-        let kept = IterationMatrix::new(&sys.pattern)
-            .map_err(|e| BuildError::Initial(format!("symbolic factorization: {e:?}")))?;
         let newton = NewtonOptions {
             tol_residual: scene.solver.tolerance.max(1e-13),
             max_iterations: scene.solver.max_iterations as usize,
@@ -472,7 +472,8 @@ impl FlexibleModel {
             lin: Vec::new(),
             path: Vec::new(),
         };
-        drop(solver);
+        // The form-finding's symbolic analysis serves the path following.
+        let kept = IterationMatrix::with_solver(solver, &sys.pattern);
         let mut m = FlexibleModel {
             sys,
             kept,
@@ -591,7 +592,7 @@ impl FlexibleModel {
         ub: f64,
         fa: f64,
     ) -> Result<(usize, f64, f64), StepError> {
-        let min_du = self.path.displacement_resolution * self.path.jump_motion * self.layout.size;
+        let min_du = self.path.displacement_resolution * self.jump_limit();
         let steps = Increments {
             min: min_du,
             snap: min_du,
@@ -622,7 +623,7 @@ impl FlexibleModel {
         // Under displacement control (no predictor) the increments' motion is held to the jump
         // limit.
         let max_move = if displacement {
-            self.path.jump_motion * self.layout.size
+            self.jump_limit()
         } else {
             self.max_move()
         };
@@ -715,7 +716,7 @@ impl FlexibleModel {
                     } else {
                         self.max_node_move(&pred, &trial)
                     };
-                    let jump = self.path.jump_motion * self.layout.size;
+                    let jump = self.jump_limit();
                     let too_far = mv > max_move || corr > jump;
                     if too_far && (st - s).abs() > steps.snap {
                         ds = 0.5 * (st - s).abs();
@@ -798,7 +799,7 @@ impl FlexibleModel {
         MinimizeOptions {
             tol_residual: self.newton.tol_residual,
             max_iterations: 4 * self.newton.max_iterations,
-            max_step: self.path.max_step * self.path.jump_motion * self.layout.size,
+            max_step: self.path.max_step * self.jump_limit(),
             refresh_ratio: self.path.refresh_ratio,
             stale_motion: self.path.stale_motion * self.layout.size,
         }
@@ -827,9 +828,7 @@ impl FlexibleModel {
                     .map_err(|e| StepError::NotConverged {
                         detail: format!("displacement control stalled at U = {u}, F = {f}: {e}"),
                     })?;
-            if self.max_node_move(&x, &x1) > self.path.jump_motion * self.layout.size
-                && du > 1e-6 * du_max
-            {
+            if self.max_node_move(&x, &x1) > self.jump_limit() && du > 1e-6 * du_max {
                 du *= 0.5;
                 continue;
             }
@@ -867,14 +866,20 @@ impl FlexibleModel {
         Ok((x1, rep.lambda))
     }
 
-    /// Increment of U that moves the loaded points by about `max_motion` of the structure's size.
+    /// Increment of U that moves the loaded points by about the jump limit (`jump_motion` of
+    /// the structure's size).
     pub fn default_du(&self) -> f64 {
-        self.path.jump_motion * self.layout.size * self.load_total
+        self.jump_limit() * self.load_total
     }
 
     /// Largest node motion of an accepted path increment (m).
     fn max_move(&self) -> f64 {
         self.path.max_motion * self.layout.size
+    }
+
+    /// Largest distance of an increment's solution from its predictor (m): the jump limit.
+    fn jump_limit(&self) -> f64 {
+        self.path.jump_motion * self.layout.size
     }
 
     /// Work done by the solver since the model was built.

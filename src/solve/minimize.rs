@@ -165,9 +165,15 @@ pub struct IterationMatrix {
 impl IterationMatrix {
     /// Symbolic analysis of the pattern (once); no factor yet.
     pub fn new(pattern: &SparsePattern) -> Result<IterationMatrix, LinearError> {
+        Ok(Self::with_solver(SparseSolver::new(pattern)?, pattern))
+    }
+
+    /// Takes over a solver whose symbolic analysis is of `pattern` (one made for an earlier
+    /// solve on the same system); whatever factor it holds is not used.
+    pub fn with_solver(solver: SparseSolver, pattern: &SparsePattern) -> IterationMatrix {
         let nnz = pattern.nnz();
-        Ok(IterationMatrix {
-            solver: SparseSolver::new(pattern)?,
+        IterationMatrix {
+            solver,
             at: Vec::new(),
             mu: 0.0,
             mu_last: 0.0,
@@ -179,7 +185,7 @@ impl IterationMatrix {
             values: vec![0.0; nnz],
             scratch: vec![0.0; pattern.n],
             counters: Counters::default(),
-        })
+        }
     }
 
     /// Drops the factor.
