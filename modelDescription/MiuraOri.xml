@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MiuraOri" guid="{37856388-b402-902f-abde-e0eefd136f40}" description="Miura-ori unit membrane deployed by dragging forces at its corners (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="MiuraOri" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraOri" guid="{baee1bfd-b516-77e4-010d-386ef1f9c9d7}" description="Miura-ori unit membrane deployed by dragging forces at its corners (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="MiuraOri" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -26,6 +26,12 @@
     </Unit>
     <Unit name="kg/m3">
       <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
@@ -87,53 +93,71 @@
     <ScalarVariable name="E_kinetic" valueReference="12" description="kinetic energy" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <ScalarVariable name="E_dissipated" valueReference="13" description="energy dissipated since initialization (hard stops; quasi-static steps)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="E_dissipated" valueReference="13" description="energy dissipated since initialization (hard stops; quasi-static steps; flexible dynamics: E_damping + E_num)" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <ScalarVariable name="W_ext" valueReference="14" description="work done by the actuators since initialization" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="E_damping" valueReference="14" description="flexible dynamics: energy dissipated by the Rayleigh damping, integrated from v&apos;Cv" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma_vm_max" valueReference="15" description="largest von Mises stress in the facets (0 for rigid panels)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="E_num" valueReference="15" description="flexible dynamics: numerical dissipation of the integrator, W_ext - dE_strain - dE_crease - E_kinetic - E_damping" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="W_ext" valueReference="16" description="work done by the actuators since initialization" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_vm_max" valueReference="17" description="largest von Mises stress in the facets (0 for rigid panels)" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <ScalarVariable name="fidelity" valueReference="16" description="facet model" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fidelity" valueReference="18" description="facet model" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Fidelity" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="mode" valueReference="17" description="quasi-static equilibrium per step or dynamics" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mode" valueReference="19" description="quasi-static equilibrium per step or dynamics" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Mode" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="E" valueReference="18" description="Young&apos;s modulus of the membrane" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="E" valueReference="20" description="Young&apos;s modulus of the membrane" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" start="4800000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="nu" valueReference="19" description="Poisson&apos;s ratio of the membrane" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="nu" valueReference="21" description="Poisson&apos;s ratio of the membrane" causality="parameter" variability="fixed" initial="exact">
       <Real start="3e-1"/>
     </ScalarVariable>
-    <ScalarVariable name="h" valueReference="20" description="membrane thickness" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="h" valueReference="22" description="membrane thickness" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="1e-4"/>
     </ScalarVariable>
-    <ScalarVariable name="density" valueReference="21" description="membrane density" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="density" valueReference="23" description="membrane density" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" start="1420.0"/>
     </ScalarVariable>
-    <ScalarVariable name="L" valueReference="22" description="crease length (side of the rhombic facets)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="L" valueReference="24" description="crease length (side of the rhombic facets)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="5e-2"/>
     </ScalarVariable>
-    <ScalarVariable name="gamma0" valueReference="23" description="obtuse sector angle of the facets" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="gamma0" valueReference="25" description="obtuse sector angle of the facets" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" displayUnit="deg" start="1.8151424220741028e0"/>
     </ScalarVariable>
-    <ScalarVariable name="mesh" valueReference="24" description="flexible model: elements along each facet edge" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mesh" valueReference="26" description="flexible model: elements along each facet edge" causality="parameter" variability="fixed" initial="exact">
       <Integer start="8"/>
     </ScalarVariable>
-    <ScalarVariable name="mesh_crease_grading" valueReference="25" description="flexible model: power grading p &gt;= 1 of the facet meshes towards the creases (node fractions t^p from a crease; 1 = uniform)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mesh_crease_grading" valueReference="27" description="flexible model: power grading p &gt;= 1 of the facet meshes towards the creases (node fractions t^p from a crease; 1 = uniform)" causality="parameter" variability="fixed" initial="exact">
       <Real start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="crease_law_file" valueReference="26" description="crease law CSV in the FMU resources (phi in deg, M in N*m/m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="crease_law_file" valueReference="28" description="crease law CSV in the FMU resources (phi in deg, M in N*m/m)" causality="parameter" variability="fixed" initial="exact">
       <String start="crease_law.csv"/>
     </ScalarVariable>
-    <ScalarVariable name="tolerance" valueReference="27" description="relative tolerance of equilibrium solves and of the time integrator" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tolerance" valueReference="29" description="relative tolerance of equilibrium solves and of the time integrator" causality="parameter" variability="fixed" initial="exact">
       <Real start="1e-10"/>
     </ScalarVariable>
-    <ScalarVariable name="max_iterations" valueReference="28" description="maximum Newton iterations per solve" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="max_iterations" valueReference="30" description="maximum Newton iterations per solve" causality="parameter" variability="fixed" initial="exact">
       <Integer start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="integrator_tolerance" valueReference="31" description="flexible dynamics: local position error per time step, relative to the structure&apos;s size" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-4"/>
+    </ScalarVariable>
+    <ScalarVariable name="spectral_radius" valueReference="32" description="flexible dynamics: generalized-alpha spectral radius at infinite frequency (1 = no numerical dissipation)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="9e-1"/>
+    </ScalarVariable>
+    <ScalarVariable name="rayleigh_alpha" valueReference="33" description="flexible dynamics: mass-proportional Rayleigh damping" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="rayleigh_beta" valueReference="34" description="flexible dynamics: stiffness-proportional Rayleigh damping (tangent at the initial state)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -152,6 +176,8 @@
       <Unknown index="13"/>
       <Unknown index="14"/>
       <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="2"/>
@@ -168,6 +194,8 @@
       <Unknown index="13"/>
       <Unknown index="14"/>
       <Unknown index="15"/>
+      <Unknown index="16"/>
+      <Unknown index="17"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

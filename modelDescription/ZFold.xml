@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{7cdae36c-1361-006f-7703-6537726e10ed}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="ZFold" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{abdd3db2-c786-e34c-fdd6-ca662be28919}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="ZFold" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -26,6 +26,12 @@
     </Unit>
     <Unit name="kg/m3">
       <BaseUnit kg="1" m="-3"/>
+    </Unit>
+    <Unit name="s">
+      <BaseUnit s="1"/>
+    </Unit>
+    <Unit name="1/s">
+      <BaseUnit s="-1"/>
     </Unit>
   </UnitDefinitions>
   <TypeDefinitions>
@@ -78,56 +84,74 @@
     <ScalarVariable name="E_kinetic" valueReference="9" description="kinetic energy" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <ScalarVariable name="E_dissipated" valueReference="10" description="energy dissipated since initialization (hard stops; quasi-static steps)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="E_dissipated" valueReference="10" description="energy dissipated since initialization (hard stops; quasi-static steps; flexible dynamics: E_damping + E_num)" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <ScalarVariable name="W_ext" valueReference="11" description="work done by the actuators since initialization" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="E_damping" valueReference="11" description="flexible dynamics: energy dissipated by the Rayleigh damping, integrated from v&apos;Cv" causality="output" variability="continuous" initial="calculated">
       <Real unit="J"/>
     </ScalarVariable>
-    <ScalarVariable name="sigma_vm_max" valueReference="12" description="largest von Mises stress in the facets (0 for rigid panels)" causality="output" variability="continuous" initial="calculated">
+    <ScalarVariable name="E_num" valueReference="12" description="flexible dynamics: numerical dissipation of the integrator, W_ext - dE_strain - dE_crease - E_kinetic - E_damping" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="W_ext" valueReference="13" description="work done by the actuators since initialization" causality="output" variability="continuous" initial="calculated">
+      <Real unit="J"/>
+    </ScalarVariable>
+    <ScalarVariable name="sigma_vm_max" valueReference="14" description="largest von Mises stress in the facets (0 for rigid panels)" causality="output" variability="continuous" initial="calculated">
       <Real unit="Pa"/>
     </ScalarVariable>
-    <ScalarVariable name="fidelity" valueReference="13" description="facet model" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="fidelity" valueReference="15" description="facet model" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Fidelity" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="mode" valueReference="14" description="quasi-static equilibrium per step or dynamics" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mode" valueReference="16" description="quasi-static equilibrium per step or dynamics" causality="parameter" variability="fixed" initial="exact">
       <Enumeration declaredType="Mode" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="E" valueReference="15" description="Young&apos;s modulus of the membrane" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="E" valueReference="17" description="Young&apos;s modulus of the membrane" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" start="4800000000.0"/>
     </ScalarVariable>
-    <ScalarVariable name="nu" valueReference="16" description="Poisson&apos;s ratio of the membrane" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="nu" valueReference="18" description="Poisson&apos;s ratio of the membrane" causality="parameter" variability="fixed" initial="exact">
       <Real start="3e-1"/>
     </ScalarVariable>
-    <ScalarVariable name="h" valueReference="17" description="membrane thickness" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="h" valueReference="19" description="membrane thickness" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="1e-4"/>
     </ScalarVariable>
-    <ScalarVariable name="density" valueReference="18" description="membrane density" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="density" valueReference="20" description="membrane density" causality="parameter" variability="fixed" initial="exact">
       <Real unit="kg/m3" start="1420.0"/>
     </ScalarVariable>
-    <ScalarVariable name="facet_length" valueReference="19" description="facet length in the deployment direction" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="facet_length" valueReference="21" description="facet length in the deployment direction" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="2.5e-2"/>
     </ScalarVariable>
-    <ScalarVariable name="facet_width" valueReference="20" description="facet width along the crease (crease length)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="facet_width" valueReference="22" description="facet width along the crease (crease length)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="5e-2"/>
     </ScalarVariable>
-    <ScalarVariable name="mesh_x" valueReference="21" description="flexible model: elements per facet along the deployment direction" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mesh_x" valueReference="23" description="flexible model: elements per facet along the deployment direction" causality="parameter" variability="fixed" initial="exact">
       <Integer start="20"/>
     </ScalarVariable>
-    <ScalarVariable name="mesh_y" valueReference="22" description="flexible model: elements per facet along the crease" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mesh_y" valueReference="24" description="flexible model: elements per facet along the crease" causality="parameter" variability="fixed" initial="exact">
       <Integer start="10"/>
     </ScalarVariable>
-    <ScalarVariable name="mesh_crease_grading" valueReference="23" description="flexible model: power grading p &gt;= 1 of the facet meshes towards the creases (node fractions t^p from a crease; 1 = uniform)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="mesh_crease_grading" valueReference="25" description="flexible model: power grading p &gt;= 1 of the facet meshes towards the creases (node fractions t^p from a crease; 1 = uniform)" causality="parameter" variability="fixed" initial="exact">
       <Real start="1.0"/>
     </ScalarVariable>
-    <ScalarVariable name="crease_law_file" valueReference="24" description="crease law CSV in the FMU resources (phi in deg, M in N*m/m)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="crease_law_file" valueReference="26" description="crease law CSV in the FMU resources (phi in deg, M in N*m/m)" causality="parameter" variability="fixed" initial="exact">
       <String start="crease_law.csv"/>
     </ScalarVariable>
-    <ScalarVariable name="tolerance" valueReference="25" description="relative tolerance of equilibrium solves and of the time integrator" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="tolerance" valueReference="27" description="relative tolerance of equilibrium solves and of the time integrator" causality="parameter" variability="fixed" initial="exact">
       <Real start="1e-10"/>
     </ScalarVariable>
-    <ScalarVariable name="max_iterations" valueReference="26" description="maximum Newton iterations per solve" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="max_iterations" valueReference="28" description="maximum Newton iterations per solve" causality="parameter" variability="fixed" initial="exact">
       <Integer start="50"/>
+    </ScalarVariable>
+    <ScalarVariable name="integrator_tolerance" valueReference="29" description="flexible dynamics: local position error per time step, relative to the structure&apos;s size" causality="parameter" variability="fixed" initial="exact">
+      <Real start="1e-4"/>
+    </ScalarVariable>
+    <ScalarVariable name="spectral_radius" valueReference="30" description="flexible dynamics: generalized-alpha spectral radius at infinite frequency (1 = no numerical dissipation)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="9e-1"/>
+    </ScalarVariable>
+    <ScalarVariable name="rayleigh_alpha" valueReference="31" description="flexible dynamics: mass-proportional Rayleigh damping" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="1/s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="rayleigh_beta" valueReference="32" description="flexible dynamics: stiffness-proportional Rayleigh damping (tangent at the initial state)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -143,6 +167,8 @@
       <Unknown index="10"/>
       <Unknown index="11"/>
       <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="2"/>
@@ -156,6 +182,8 @@
       <Unknown index="10"/>
       <Unknown index="11"/>
       <Unknown index="12"/>
+      <Unknown index="13"/>
+      <Unknown index="14"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

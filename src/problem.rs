@@ -694,6 +694,34 @@ impl StaticModel {
         m
     }
 
+    /// Reduced generalized force of a uniform acceleration field `g` (m/s², gravity) on the
+    /// facets' mass: Σ_e M_e e_g with e_g the rigid translation by g (position coordinates g,
+    /// gradients 0), which is the consistent load ∫ Sᵀ ρh g dA exactly.
+    pub fn gravity_load(&self, g: Vector3<f64>) -> Vec<f64> {
+        let mut f_full = vec![0.0; self.dofs.slot_dof.len()];
+        let mut me = Mat36::zeros();
+        let mut eg = Vec36::zeros();
+        for k in [0, 3, 6, 9] {
+            for i in 0..3 {
+                eg[3 * k + i] = g[i];
+            }
+        }
+        for (el, s) in self.elements.iter().zip(&self.element_slots) {
+            el.mass_matrix_into(&mut me);
+            let fe = me * eg;
+            for (&slot, f) in s.iter().zip(fe.iter()) {
+                f_full[slot] += f;
+            }
+        }
+        let mut r = vec![0.0; self.dofs.num_free];
+        for (s, d) in self.dofs.slot_dof.iter().enumerate() {
+            if let Some(k) = d {
+                r[*k] += f_full[s];
+            }
+        }
+        r
+    }
+
     /// Dense tangent at unknowns `x` (small problems: eigenvalues, tests).
     pub fn dense_tangent(&mut self, x: &[f64]) -> DMatrix<f64> {
         let mut r = vec![0.0; self.dofs.num_free];

@@ -69,6 +69,16 @@ enum Cmd {
         /// (node, facet, reference and current positions) to stdout, the steps to stderr.
         #[arg(long = "static")]
         is_static: bool,
+        /// Flexible dynamics: local position error per step × size (solver.integrator_tolerance).
+        #[arg(long)]
+        integrator_tolerance: Option<f64>,
+        /// Flexible dynamics: generalized-α spectral radius ρ∞ (solver.spectral_radius).
+        #[arg(long)]
+        spectral_radius: Option<f64>,
+        /// Flexible dynamics: fixed time step (s) instead of adaptive steps
+        /// (solver.integrator_fixed_step).
+        #[arg(long)]
+        fixed_step: Option<f64>,
     },
     /// Run the verification benchmarks (plates and shells); non-zero exit status when a case fails.
     Verify {
@@ -183,6 +193,7 @@ fn run(cli: Cli) -> Result<(), String> {
             rows.extend(verify::vibration::cases(16));
             rows.extend(verify::crease::cases());
             rows.extend(verify::zfold::cases());
+            rows.extend(verify::falling_plate::cases());
             if full && !json {
                 let meshes = [
                     (8, 10),
@@ -376,6 +387,9 @@ fn run(cli: Cli) -> Result<(), String> {
             crease_grading,
             is_static,
             displacement,
+            integrator_tolerance,
+            spectral_radius,
+            fixed_step,
         } => {
             if is_static {
                 return run_static(&scene);
@@ -400,6 +414,15 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             if let Some(p) = crease_grading {
                 sc.mesh.crease_grading = p;
+            }
+            if let Some(t) = integrator_tolerance {
+                sc.solver.integrator_tolerance = t;
+            }
+            if let Some(r) = spectral_radius {
+                sc.solver.spectral_radius = r;
+            }
+            if let Some(h) = fixed_step {
+                sc.solver.integrator_fixed_step = h;
             }
             if let Some(f) = fidelity {
                 sc.simulation.fidelity = if f == "rigid" {
@@ -442,7 +465,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 .map(|i| format!("theta{i}_deg"))
                 .collect();
             println!(
-                "t,input,load,rho,d_e,{},E_crease,E_kinetic,E_dissipated,W_ext",
+                "t,input,load,rho,d_e,{},E_crease,E_kinetic,E_dissipated,W_ext,E_strain,E_damping,E_num,sigma_vm_max",
                 head.join(",")
             );
             let print = |t: f64, f: f64, m: &dyn Model| {
@@ -454,7 +477,7 @@ fn run(cli: Cli) -> Result<(), String> {
                     .collect();
                 // Full precision: tests compare these rows with the FMU.
                 println!(
-                    "{t:.4},{f:e},{:e},{:e},{:e},{},{:e},{:e},{:e},{:e}",
+                    "{t:.4},{f:e},{:e},{:e},{:e},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{:e}",
                     o.actuator_force.first().copied().unwrap_or(f),
                     o.rho,
                     o.d_e,
@@ -462,16 +485,32 @@ fn run(cli: Cli) -> Result<(), String> {
                     o.e_crease,
                     o.e_kinetic,
                     o.e_dissipated,
-                    o.w_ext
+                    o.w_ext,
+                    o.e_strain,
+                    o.e_damping,
+                    o.e_num,
+                    o.sigma_vm_max
                 );
             };
             print(0.0, 0.0, model.as_ref());
+            // Quasi-static: the equilibrium at each step's end load. Dynamic: the slope
+            // F = full·t/time ramped inside each step (input derivatives).
+            let dynamic = sc.simulation.mode == Mode::Dynamic;
+            let wall = std::time::Instant::now();
             for k in 1..=n {
                 let f = full * (k as f64 / n as f64);
-                model
-                    .step(&[f], step)
-                    .map_err(|e| format!("t = {}: {e}", k as f64 * step))?;
+                let res = if dynamic {
+                    let f0 = full * ((k - 1) as f64 / n as f64);
+                    model.step_ramp(&[f0], &[(f - f0) / step], step)
+                } else {
+                    model.step(&[f], step)
+                };
+                res.map_err(|e| format!("t = {}: {e}", k as f64 * step))?;
                 print(k as f64 * step, f, model.as_ref());
+            }
+            eprintln!("wall time {:.3} s", wall.elapsed().as_secs_f64());
+            if let Some(r) = model.work_report() {
+                eprintln!("{r}");
             }
         }
         Cmd::Study {

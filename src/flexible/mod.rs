@@ -23,6 +23,7 @@ use crate::rigid::mechanism::projected_area;
 use crate::rigid::RigidModel;
 use crate::scene::{ActuatorControl, Mode, Scene, SceneError};
 use crate::simulation::{BuildError, Model, Outputs, State, StepError};
+use crate::solve::dynamics::{DynError, DynState, Integrator, IntegratorOptions, StepCounters};
 use crate::solve::linear::SparseSolver;
 use crate::solve::minimize::{minimize, Control, IterationMatrix, MinimizeOptions};
 use crate::solve::newton::{newton_solve, NewtonOptions, NonlinearSystem};
@@ -151,6 +152,15 @@ pub struct FlexibleModel {
     /// control).
     force: f64,
     state: State,
+    /// The time integrator of mode = dynamic (None: quasi-static).
+    dynamics: Option<Dynamics>,
+}
+
+/// Workspace of flexible dynamics.
+struct Dynamics {
+    integ: Integrator,
+    /// Internal energy (strain + creases) of the initial state (J).
+    e_int0: f64,
 }
 
 fn scene_err(key: &str, message: String) -> BuildError {
@@ -389,9 +399,11 @@ pub fn plate_problem(
 
 impl FlexibleModel {
     pub fn new(scene: &Scene, law: CreaseLaw) -> Result<FlexibleModel, BuildError> {
-        if scene.simulation.mode == Mode::Dynamic {
+        if scene.simulation.mode == Mode::Dynamic
+            && scene.actuators[0].control == ActuatorControl::Displacement
+        {
             return Err(BuildError::NotImplemented(
-                "fidelity = flexible with mode = dynamic: flexible dynamics is not available yet (use mode = quasistatic, or fidelity = rigid for dynamics)".into(),
+                "fidelity = flexible with mode = dynamic and control = displacement: a prescribed U(t) of the work-conjugate displacement is a constraint on the motion (an index-3 DAE with the force as its multiplier), which the integrator does not have; drive the dynamic unit by force (MiuraOri.fmu) or use mode = quasistatic".into(),
             ));
         }
         let rigid = RigidModel::new(scene, law.clone())?;
@@ -471,6 +483,8 @@ impl FlexibleModel {
             e_dissipated: 0.0,
             lin: Vec::new(),
             path: Vec::new(),
+            acc: Vec::new(),
+            hist: Vec::new(),
         };
         // The form-finding's symbolic analysis serves the path following.
         let kept = IterationMatrix::with_solver(solver, &sys.pattern);
@@ -501,6 +515,7 @@ impl FlexibleModel {
             u_ref: 0.0,
             force: 0.0,
             state,
+            dynamics: None,
         };
         m.u_ref = dot(&m.sys.load, &m.state.q);
         if m.displacement {
@@ -509,6 +524,67 @@ impl FlexibleModel {
         }
         m.disp_rest = m.displacements_abs(&m.sys.coordinates(&m.state.q));
         m.load_total = m.unit_load.iter().map(|v| v.abs()).sum();
+        if scene.simulation.mode == Mode::Dynamic {
+            let so = &scene.solver;
+            let opts = IntegratorOptions {
+                spectral_radius: so.spectral_radius,
+                tolerance: so.integrator_tolerance,
+                fixed_step: so.integrator_fixed_step,
+                rayleigh_mass: so.rayleigh_alpha,
+                rayleigh_stiffness: so.rayleigh_beta,
+                ..IntegratorOptions::default()
+            };
+            // Dynamics starts at rest in a stable equilibrium: the form-found state is a
+            // stationary point of the potential, and where it is a saddle (the prestressed
+            // facets can lower their energy by bending) the motion would leave it at the
+            // first step. The stable equilibrium at zero load next to it, as the
+            // quasi-static path's first point, is the rest state.
+            let mut q0 = m.state.q.clone();
+            let mopts = m.minimize_options();
+            let rep = minimize(
+                &mut m.sys,
+                &mut m.kept,
+                &m.mass,
+                &mut q0,
+                Control::Force(0.0),
+                0.0,
+                &mopts,
+            )
+            .map_err(|e| {
+                BuildError::Initial(format!(
+                    "no stable rest state next to the form-found one: {e}"
+                ))
+            })?;
+            if std::env::var_os("MEMBRANE_DEBUG").is_some() {
+                eprintln!(
+                    "dynamic rest state: {} its, {} shifted, {} escapes, moved {:.3e} m",
+                    rep.iterations,
+                    rep.shifted,
+                    rep.escapes,
+                    m.max_node_move(&m.state.q, &q0)
+                );
+            }
+            m.kept.invalidate();
+            m.state.q = q0.clone();
+            m.disp_rest = m.displacements_abs(&m.sys.coordinates(&m.state.q));
+            let g = scene.simulation.gravity;
+            let gravity = m.sys.gravity_load(Vector3::new(g[0], g[1], g[2]));
+            let integ = Integrator::new(
+                &mut m.sys,
+                m.mass.clone(),
+                gravity,
+                m.layout.size,
+                &q0,
+                opts,
+            )
+            .map_err(|e| BuildError::Initial(format!("time integrator: {e}")))?;
+            let n = q0.len();
+            m.state.v = vec![0.0; n];
+            m.dynamics = Some(Dynamics {
+                integ,
+                e_int0: m.sys.strain_energy(&q0) + m.sys.crease_energy(&q0),
+            });
+        }
         Ok(m)
     }
 
@@ -948,8 +1024,18 @@ impl Model for FlexibleModel {
     }
 
     fn set_state(&mut self, s: State) -> Result<(), String> {
-        if s.q.len() != self.state.q.len()
-            || !s.v.is_empty()
+        let n = self.state.q.len();
+        let dynamic = self.dynamics.is_some();
+        let shape_ok = if dynamic {
+            s.v.len() == n
+                && (s.acc.is_empty() || s.acc.len() == 2 * n)
+                && (s.hist.is_empty() || s.hist.len() == 4)
+                && s.path.is_empty()
+        } else {
+            s.v.is_empty() && s.acc.is_empty() && s.hist.is_empty()
+        };
+        if !shape_ok
+            || s.q.len() != n
             || s.inputs.len() != 1
             || !(s.lin.is_empty() || s.lin.len() == s.q.len())
             || !s.path.len().is_multiple_of(s.q.len() + 1)
@@ -980,6 +1066,9 @@ impl Model for FlexibleModel {
             return Err(StepError::BadArgument(format!(
                 "step size must be positive and finite, got {h}"
             )));
+        }
+        if self.dynamics.is_some() {
+            return self.step_dynamic(inputs[0], 0.0, h);
         }
         let (f0, f1) = (self.state.inputs[0], inputs[0]);
         self.ensure_iteration_matrix()?;
@@ -1028,6 +1117,118 @@ impl Model for FlexibleModel {
     fn outputs(&self) -> Outputs {
         self.outputs_at(&self.state.q, self.force)
     }
+
+    fn work_report(&self) -> Option<String> {
+        let (st, c) = self.dynamic_counters()?;
+        Some(format!(
+            "time steps {} (rejected {}, restarts {}), Newton iterations {}, tangents {}, factorizations {}, residuals {}; assembly {:.3} s, factorization {:.3} s, solve {:.3} s, residual {:.3} s",
+            st.steps,
+            st.rejected,
+            st.restarts,
+            st.iterations,
+            c.tangents,
+            c.factorizations,
+            c.residuals,
+            c.assembly,
+            c.factorization,
+            c.solve,
+            c.residual
+        ))
+    }
+
+    fn step_ramp(&mut self, inputs: &[f64], slopes: &[f64], h: f64) -> Result<(), StepError> {
+        if slopes.len() != 1 || !slopes[0].is_finite() {
+            return Err(StepError::BadArgument(format!(
+                "input derivatives must be 1 finite number, got {slopes:?}"
+            )));
+        }
+        if self.dynamics.is_some() && inputs.len() == 1 && inputs[0].is_finite() {
+            if !(h > 0.0 && h.is_finite()) {
+                return Err(StepError::BadArgument(format!(
+                    "step size must be positive and finite, got {h}"
+                )));
+            }
+            return self.step_dynamic(inputs[0], slopes[0], h);
+        }
+        // Quasi-static: the equilibrium of the input at the end of the step.
+        let end: Vec<f64> = inputs.iter().map(|u| u + slopes[0] * h).collect();
+        self.step(&end, h)
+    }
+}
+
+impl FlexibleModel {
+    /// One communication step of mode = dynamic: the equations of motion integrated from the
+    /// state's time over `h` with the actuator load F(t) = f + slope·(t − t_n). On error the
+    /// state is unchanged.
+    fn step_dynamic(&mut self, f: f64, slope: f64, h: f64) -> Result<(), StepError> {
+        let n = self.state.q.len();
+        let d = self.dynamics.as_mut().expect("dynamic model");
+        let st = &self.state;
+        let hist = if st.hist.len() == 4 {
+            [st.hist[0], st.hist[1], st.hist[2], st.hist[3]]
+        } else {
+            [f64::NAN, 0.0, 0.0, 0.0]
+        };
+        // The kept iteration matrix is workspace: rebuilt from the state after a restore.
+        let (at, fh) = d.integ.factor_point();
+        if at != &st.lin[..] || (fh != hist[2] && !st.lin.is_empty()) {
+            d.integ
+                .restore_factor(&mut self.sys, &st.lin, hist[2], 0.0)
+                .map_err(|e| StepError::NotConverged {
+                    detail: format!("the iteration matrix of the state: {e}"),
+                })?;
+        }
+        let (acc, alg) = if st.acc.len() == 2 * n {
+            (st.acc[..n].to_vec(), st.acc[n..].to_vec())
+        } else {
+            (Vec::new(), Vec::new())
+        };
+        let mut ds = DynState {
+            t: st.time,
+            q: st.q.clone(),
+            v: st.v.clone(),
+            acc,
+            alg,
+            lambda: hist[0],
+            h: hist[1],
+            w_ext: st.w_ext,
+            e_damping: hist[3],
+        };
+        let t0 = st.time;
+        let t1 = t0 + h;
+        d.integ
+            .advance(&mut self.sys, &mut ds, t1, &|t| f + slope * (t - t0))
+            .map_err(|e| match e {
+                DynError::BadArgument(m) => StepError::BadArgument(m),
+                e => StepError::NotConverged {
+                    detail: e.to_string(),
+                },
+            })?;
+        let e_int = self.sys.strain_energy(&ds.q) + self.sys.crease_energy(&ds.q);
+        let e_kin = d.integ.kinetic_energy(&self.sys, &ds.v);
+        let (lin, fh) = d.integ.factor_point();
+        let s = &mut self.state;
+        s.lin = lin.to_vec();
+        s.hist = vec![ds.lambda, ds.h, fh, ds.e_damping];
+        s.e_dissipated = ds.w_ext - (e_int - d.e_int0) - e_kin;
+        s.w_ext = ds.w_ext;
+        s.q = ds.q;
+        s.v = ds.v;
+        s.acc = ds.acc;
+        s.acc.extend_from_slice(&ds.alg);
+        s.inputs[0] = f + slope * h;
+        s.time = t1;
+        self.force = s.inputs[0];
+        self.last_increments = 0;
+        Ok(())
+    }
+
+    /// Time-integration counters of a dynamic model.
+    pub fn dynamic_counters(&self) -> Option<(StepCounters, Counters)> {
+        self.dynamics
+            .as_ref()
+            .map(|d| (d.integ.steps, d.integ.counters))
+    }
 }
 
 impl FlexibleModel {
@@ -1054,8 +1255,18 @@ impl FlexibleModel {
             actuator_force: vec![force],
             e_crease: self.sys.crease_energy(x),
             e_strain: self.sys.strain_energy(x),
-            e_kinetic: 0.0,
+            e_kinetic: self
+                .dynamics
+                .as_ref()
+                .map(|d| d.integ.kinetic_energy(&self.sys, &self.state.v))
+                .unwrap_or(0.0),
             e_dissipated: self.state.e_dissipated,
+            e_damping: self.state.hist.get(3).copied().unwrap_or(0.0),
+            e_num: if self.dynamics.is_some() {
+                self.state.e_dissipated - self.state.hist.get(3).copied().unwrap_or(0.0)
+            } else {
+                0.0
+            },
             w_ext: self.state.w_ext,
             sigma_vm_max: self.von_mises_max(x).0,
         }

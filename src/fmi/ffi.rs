@@ -732,18 +732,28 @@ pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
     c: fmi2Component,
-    _vr: *const fmi2ValueReference,
-    _nvr: usize,
-    _order: *const fmi2Integer,
-    _value: *const fmi2Real,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    order: *const fmi2Integer,
+    value: *const fmi2Real,
 ) -> fmi2Status {
     call(
         c,
         Func::SetRealInputDerivatives,
         "fmi2SetRealInputDerivatives",
         |comp| {
-            comp.inst
-                .fail("fmi2SetRealInputDerivatives: not provided (canInterpolateInputs = false)")
+            let fname = "fmi2SetRealInputDerivatives";
+            let (Some(vrs), Some(orders), Some(vals)) =
+                (slice(vr, nvr), slice(order, nvr), slice(value, nvr))
+            else {
+                return comp
+                    .inst
+                    .fail(&format!("{fname}: vr, order or value is NULL"));
+            };
+            match comp.inst.set_input_derivatives(vrs, orders, vals) {
+                Ok(()) => Status::Ok,
+                Err(e) => comp.inst.fail(&format!("{fname}: {e}")),
+            }
         },
     )
 }

@@ -178,6 +178,9 @@ pub struct Instance {
     vars: Vec<Variable>,
     model: Option<Box<dyn Model>>,
     inputs: Vec<f64>,
+    /// First derivatives of the inputs for the next fmi2DoStep (fmi2SetRealInputDerivatives);
+    /// zero after each completed step, so that without them the input is held.
+    slopes: Vec<f64>,
     outputs: Outputs,
     start_time: f64,
     last_successful_time: f64,
@@ -213,6 +216,7 @@ impl Instance {
             vars,
             model: None,
             inputs: vec![0.0; n_in],
+            slopes: vec![0.0; n_in],
             outputs: Outputs::default(),
             start_time: 0.0,
             last_successful_time: 0.0,
@@ -292,6 +296,7 @@ impl Instance {
         self.scene = self.original.clone();
         self.model = None;
         self.inputs = vec![0.0; self.scene.actuators.len()];
+        self.slopes = vec![0.0; self.scene.actuators.len()];
         self.outputs = Outputs::default();
         self.start_time = 0.0;
         self.last_successful_time = 0.0;
@@ -390,6 +395,36 @@ impl Instance {
         Ok(())
     }
 
+    /// Sets first derivatives of inputs (order 1 only); all are checked before any is written.
+    pub fn set_input_derivatives(
+        &mut self,
+        vrs: &[u32],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Result<(), String> {
+        let mut slopes = self.slopes.clone();
+        for ((&vr, &order), &x) in vrs.iter().zip(orders).zip(values) {
+            let v = self
+                .variable(vr)
+                .ok_or_else(|| format!("unknown value reference {vr}"))?;
+            let Binding::Input(i) = v.binding else {
+                return Err(format!("{} (vr {vr}) is not a real input", v.name));
+            };
+            if order != 1 {
+                return Err(format!(
+                    "derivative order {order} of {}: only first derivatives are interpolated",
+                    v.name
+                ));
+            }
+            if !x.is_finite() {
+                return Err(format!("derivative of {} must be finite, got {x}", v.name));
+            }
+            slopes[i] = x;
+        }
+        self.slopes = slopes;
+        Ok(())
+    }
+
     pub fn do_step(&mut self, t: f64, h: f64) -> Status {
         if !(h > 0.0 && h.is_finite()) {
             return self.fail(&format!(
@@ -406,10 +441,29 @@ impl Instance {
             );
             return self.fail(&msg);
         }
-        match model.step(&self.inputs, h) {
+        match model.step_ramp(&self.inputs, &self.slopes, h) {
             Ok(()) => {
+                // The ramp reaches u + du·h at the new communication point.
+                for (u, d) in self.inputs.iter_mut().zip(&mut self.slopes) {
+                    *u += *d * h;
+                    *d = 0.0;
+                }
                 self.outputs = model.outputs();
                 self.last_successful_time = model.state().time;
+                // Numerical energy creation beyond 0.1% of the work flags an unstable
+                // integration (flexible dynamics): say so, the step itself stands.
+                let o = &self.outputs;
+                if o.e_num < -1e-3 * o.w_ext.abs().max(f64::MIN_POSITIVE) {
+                    self.log(
+                        Status::Warning,
+                        "logStatusWarning",
+                        &format!(
+                            "t = {}: the integrator created energy: E_num = {:.3e} J against W_ext = {:.3e} J (tighten integrator_tolerance or lower spectral_radius)",
+                            self.last_successful_time, o.e_num, o.w_ext
+                        ),
+                    );
+                    return Status::Warning;
+                }
                 Status::Ok
             }
             Err(StepError::BadArgument(m)) => self.fail(&format!("fmi2DoStep: {m}")),
@@ -548,6 +602,8 @@ mod tests {
                 e_dissipated: 0.0,
                 lin: Vec::new(),
                 path: Vec::new(),
+                acc: Vec::new(),
+                hist: Vec::new(),
             },
         };
         let b = s.to_bytes();

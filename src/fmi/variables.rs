@@ -54,6 +54,8 @@ pub enum OutputKey {
     EStrain,
     EKinetic,
     EDissipated,
+    EDamping,
+    ENum,
     WExt,
     SigmaVmMax,
 }
@@ -77,6 +79,10 @@ pub enum ParamKey {
     CreaseLawFile,
     Tolerance,
     MaxIterations,
+    IntegratorTolerance,
+    SpectralRadius,
+    RayleighAlpha,
+    RayleighBeta,
 }
 
 /// A value as held by a variable.
@@ -113,6 +119,8 @@ pub const UNITS: &[UnitDef] = &[
     ("J", [1, 2, -2, 0], &[]),
     ("Pa", [1, -1, -2, 0], &[("MPa", 1e-6)]),
     ("kg/m3", [1, -3, 0, 0], &[]),
+    ("s", [0, 0, 1, 0], &[]),
+    ("1/s", [0, 0, -1, 0], &[]),
 ];
 
 /// Enumeration types: name, items (name, description), values 1, 2, …
@@ -302,7 +310,17 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
         (
             "E_dissipated",
             OutputKey::EDissipated,
-            "energy dissipated since initialization (hard stops; quasi-static steps)",
+            "energy dissipated since initialization (hard stops; quasi-static steps; flexible dynamics: E_damping + E_num)",
+        ),
+        (
+            "E_damping",
+            OutputKey::EDamping,
+            "flexible dynamics: energy dissipated by the Rayleigh damping, integrated from v'Cv",
+        ),
+        (
+            "E_num",
+            OutputKey::ENum,
+            "flexible dynamics: numerical dissipation of the integrator, W_ext - dE_strain - dE_crease - E_kinetic - E_damping",
         ),
         (
             "W_ext",
@@ -462,6 +480,34 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
         "maximum Newton iterations per solve",
         Binding::Param(ParamKey::MaxIterations),
     );
+    for (name, unit, desc, key) in [
+        (
+            "integrator_tolerance",
+            None,
+            "flexible dynamics: local position error per time step, relative to the structure's size",
+            ParamKey::IntegratorTolerance,
+        ),
+        (
+            "spectral_radius",
+            None,
+            "flexible dynamics: generalized-alpha spectral radius at infinite frequency (1 = no numerical dissipation)",
+            ParamKey::SpectralRadius,
+        ),
+        (
+            "rayleigh_alpha",
+            Some("1/s"),
+            "flexible dynamics: mass-proportional Rayleigh damping",
+            ParamKey::RayleighAlpha,
+        ),
+        (
+            "rayleigh_beta",
+            Some("s"),
+            "flexible dynamics: stiffness-proportional Rayleigh damping (tangent at the initial state)",
+            ParamKey::RayleighBeta,
+        ),
+    ] {
+        t.push(name, Real, Parameter, unit, desc, Binding::Param(key));
+    }
     t.vars
 }
 
@@ -507,6 +553,10 @@ pub fn get_param(scene: &Scene, key: ParamKey) -> Value {
         ParamKey::Tolerance => Real(scene.solver.tolerance),
         ParamKey::CreaseGrading => Real(scene.mesh.crease_grading),
         ParamKey::MaxIterations => Integer(scene.solver.max_iterations as i32),
+        ParamKey::IntegratorTolerance => Real(scene.solver.integrator_tolerance),
+        ParamKey::SpectralRadius => Real(scene.solver.spectral_radius),
+        ParamKey::RayleighAlpha => Real(scene.solver.rayleigh_alpha),
+        ParamKey::RayleighBeta => Real(scene.solver.rayleigh_beta),
     }
 }
 
@@ -585,6 +635,10 @@ pub fn set_param(scene: &mut Scene, name: &str, key: ParamKey, v: &Value) -> Res
         }
         (ParamKey::Tolerance, Value::Real(x)) => s.solver.tolerance = *x,
         (ParamKey::CreaseGrading, Value::Real(x)) => s.mesh.crease_grading = *x,
+        (ParamKey::IntegratorTolerance, Value::Real(x)) => s.solver.integrator_tolerance = *x,
+        (ParamKey::SpectralRadius, Value::Real(x)) => s.solver.spectral_radius = *x,
+        (ParamKey::RayleighAlpha, Value::Real(x)) => s.solver.rayleigh_alpha = *x,
+        (ParamKey::RayleighBeta, Value::Real(x)) => s.solver.rayleigh_beta = *x,
         _ => return Err(bad()),
     }
     s.validate().map_err(|e| format!("{name}: {}", e.message))?;
@@ -605,6 +659,8 @@ pub fn get_output(o: &Outputs, key: OutputKey) -> f64 {
         OutputKey::EStrain => o.e_strain,
         OutputKey::EKinetic => o.e_kinetic,
         OutputKey::EDissipated => o.e_dissipated,
+        OutputKey::EDamping => o.e_damping,
+        OutputKey::ENum => o.e_num,
         OutputKey::WExt => o.w_ext,
         OutputKey::SigmaVmMax => o.sigma_vm_max,
     }

@@ -136,6 +136,8 @@ impl RigidModel {
             e_dissipated: 0.0,
             lin: Vec::new(),
             path: Vec::new(),
+            acc: Vec::new(),
+            hist: Vec::new(),
         };
         Ok(RigidModel {
             sys,
@@ -374,6 +376,28 @@ impl Model for RigidModel {
         Ok(())
     }
 
+    /// Dynamic mode holds the input at the middle of the step (the one-DOF integrator takes a
+    /// constant load; for a ramp that is second-order accurate); quasi-static mode goes to the
+    /// equilibrium of the end value.
+    fn step_ramp(&mut self, inputs: &[f64], slopes: &[f64], h: f64) -> Result<(), StepError> {
+        if slopes.len() != inputs.len() || slopes.iter().any(|s| !s.is_finite()) {
+            return Err(StepError::BadArgument(format!(
+                "input derivatives must be {} finite numbers, got {slopes:?}",
+                inputs.len()
+            )));
+        }
+        if slopes.iter().all(|s| *s == 0.0) {
+            return self.step(inputs, h);
+        }
+        let at = if self.mode == Mode::Dynamic { 0.5 } else { 1.0 };
+        let u: Vec<f64> = inputs
+            .iter()
+            .zip(slopes)
+            .map(|(u, d)| u + d * at * h)
+            .collect();
+        self.step(&u, h)
+    }
+
     fn outputs(&self) -> Outputs {
         let (q, v) = (self.state.q[0], self.state.v[0]);
         let pose = self.sys.mech.pose(Jet::variable(q));
@@ -393,6 +417,8 @@ impl Model for RigidModel {
             e_strain: 0.0,
             e_kinetic: 0.5 * self.sys.inertia(&pose).0 * v * v,
             e_dissipated: self.state.e_dissipated,
+            e_damping: 0.0,
+            e_num: 0.0,
             w_ext: self.state.w_ext,
             sigma_vm_max: 0.0,
         }

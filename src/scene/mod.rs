@@ -200,6 +200,9 @@ pub struct Simulation {
     pub stop_time: f64,
     /// Default communication step (s). Default 0.01.
     pub step_size: f64,
+    /// Uniform acceleration field (m/s²) acting on the facets' mass in dynamic runs, e.g.
+    /// `[0, 0, -9.81]` for a ground test. Default `[0, 0, 0]`: the scene is in space.
+    pub gravity: [f64; 3],
 }
 
 impl Default for Simulation {
@@ -209,6 +212,7 @@ impl Default for Simulation {
             mode: Mode::Quasistatic,
             stop_time: 10.0,
             step_size: 0.01,
+            gravity: [0.0; 3],
         }
     }
 }
@@ -244,10 +248,24 @@ impl Default for Mesh {
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct SolverSettings {
-    /// Relative tolerance of equilibrium solves and of the time integrator. Default 1e-10.
+    /// Relative tolerance of equilibrium solves (and of the rigid models' time integrator).
+    /// Default 1e-10.
     pub tolerance: f64,
     /// Maximum Newton iterations per solve. Default 50.
     pub max_iterations: u32,
+    /// Flexible dynamics: local error of the positions per time step, × the structure's size.
+    /// Default 1e-4 (see the README's dynamics section for what it buys).
+    pub integrator_tolerance: f64,
+    /// Flexible dynamics: spectral radius ρ∞ of the generalized-α method at infinite frequency
+    /// (1: no numerical dissipation). Default 0.9.
+    pub spectral_radius: f64,
+    /// Flexible dynamics: a fixed time step (s) instead of adaptive steps; 0 adapts the step
+    /// to `integrator_tolerance`. Default 0.
+    pub integrator_fixed_step: f64,
+    /// Flexible dynamics: mass-proportional Rayleigh damping α_M (1/s). Default 0.
+    pub rayleigh_alpha: f64,
+    /// Flexible dynamics: stiffness-proportional Rayleigh damping β_K (s). Default 0.
+    pub rayleigh_beta: f64,
 }
 
 impl Default for SolverSettings {
@@ -255,6 +273,11 @@ impl Default for SolverSettings {
         SolverSettings {
             tolerance: 1e-10,
             max_iterations: 50,
+            integrator_tolerance: 1e-4,
+            spectral_radius: 0.9,
+            integrator_fixed_step: 0.0,
+            rayleigh_alpha: 0.0,
+            rayleigh_beta: 0.0,
         }
     }
 }
@@ -505,6 +528,9 @@ impl Scene {
         let s = &self.simulation;
         check_range("simulation.stop_time", s.stop_time, 0.0, 1e9, false, true)?;
         check_range("simulation.step_size", s.step_size, 0.0, 1e9, false, true)?;
+        for (k, g) in ["x", "y", "z"].iter().zip(s.gravity) {
+            check_range(&format!("simulation.gravity.{k}"), g, -1e3, 1e3, true, true)?;
+        }
         let me = &self.mesh;
         for (k, v) in [("mesh.n", me.n), ("mesh.nx", me.nx), ("mesh.ny", me.ny)] {
             check_range(k, v as f64, 1.0, 200.0, true, true)?;
@@ -522,6 +548,47 @@ impl Scene {
             self.solver.tolerance,
             1e-15,
             1e-2,
+            true,
+            true,
+        )?;
+        let so = &self.solver;
+        check_range(
+            "solver.integrator_tolerance",
+            so.integrator_tolerance,
+            1e-12,
+            1e-1,
+            true,
+            true,
+        )?;
+        check_range(
+            "solver.spectral_radius",
+            so.spectral_radius,
+            0.0,
+            1.0,
+            true,
+            true,
+        )?;
+        check_range(
+            "solver.integrator_fixed_step",
+            so.integrator_fixed_step,
+            0.0,
+            1e3,
+            true,
+            true,
+        )?;
+        check_range(
+            "solver.rayleigh_alpha",
+            so.rayleigh_alpha,
+            0.0,
+            1e6,
+            true,
+            true,
+        )?;
+        check_range(
+            "solver.rayleigh_beta",
+            so.rayleigh_beta,
+            0.0,
+            1e3,
             true,
             true,
         )?;

@@ -33,35 +33,43 @@ pub struct State {
     /// state, flattened as (input, unknowns…) per point, oldest first; the predictor of the next
     /// step extrapolates through them and the state. Empty after a snap.
     pub path: Vec<f64>,
+    /// Flexible dynamics: the physical accelerations q̈ followed by the algorithmic
+    /// accelerations a of the generalized-α recursion (empty otherwise).
+    pub acc: Vec<f64>,
+    /// Flexible dynamics: the integrator's history, `[λ of the accelerations, proposed next
+    /// step (s), step size of the kept iteration matrix (s), E_damping (J)]` (empty otherwise).
+    pub hist: Vec<f64>,
 }
 
 impl State {
-    const MAGIC: u64 = 0x4d454d4252414e32; // "MEMBRAN2"
+    const MAGIC: u64 = 0x4d454d4252414e33; // "MEMBRAN3"
 
-    /// Little-endian byte image: magic, counts, then every f64.
+    fn vectors(&self) -> [&Vec<f64>; 7] {
+        [
+            &self.q,
+            &self.v,
+            &self.inputs,
+            &self.lin,
+            &self.path,
+            &self.acc,
+            &self.hist,
+        ]
+    }
+
+    /// Little-endian byte image: magic, the 7 vector lengths, time, w_ext, e_dissipated, then
+    /// every vector's f64s.
     pub fn to_bytes(&self) -> Vec<u8> {
-        let mut out = Vec::with_capacity(
-            8 * (9
-                + self.q.len()
-                + self.v.len()
-                + self.inputs.len()
-                + self.lin.len()
-                + self.path.len()),
-        );
+        let vs = self.vectors();
+        let total: usize = vs.iter().map(|v| v.len()).sum();
+        let mut out = Vec::with_capacity(8 * (11 + total));
         let mut put = |x: u64| out.extend_from_slice(&x.to_le_bytes());
         put(Self::MAGIC);
-        put(self.q.len() as u64);
-        put(self.v.len() as u64);
-        put(self.inputs.len() as u64);
-        put(self.lin.len() as u64);
-        put(self.path.len() as u64);
+        for v in vs {
+            put(v.len() as u64);
+        }
         for x in [self.time, self.w_ext, self.e_dissipated]
             .iter()
-            .chain(&self.q)
-            .chain(&self.v)
-            .chain(&self.inputs)
-            .chain(&self.lin)
-            .chain(&self.path)
+            .chain(vs.iter().flat_map(|v| v.iter()))
         {
             put(x.to_bits());
         }
@@ -69,7 +77,7 @@ impl State {
     }
 
     pub fn from_bytes(bytes: &[u8]) -> Option<State> {
-        if !bytes.len().is_multiple_of(8) || bytes.len() < 48 {
+        if !bytes.len().is_multiple_of(8) || bytes.len() < 88 {
             return None;
         }
         let words: Vec<u64> = bytes
@@ -79,34 +87,32 @@ impl State {
         if words[0] != Self::MAGIC {
             return None;
         }
-        let (nq, nv, ni, nl, np) = (
-            words[1] as usize,
-            words[2] as usize,
-            words[3] as usize,
-            words[4] as usize,
-            words[5] as usize,
-        );
-        let total = 9usize
-            .checked_add(nq)?
-            .checked_add(nv)?
-            .checked_add(ni)?
-            .checked_add(nl)?
-            .checked_add(np)?;
+        let lens: Vec<usize> = words[1..8].iter().map(|&w| w as usize).collect();
+        let mut total = 11usize;
+        for &l in &lens {
+            total = total.checked_add(l)?;
+        }
         if words.len() != total {
             return None;
         }
-        let f: Vec<f64> = words[6..].iter().map(|w| f64::from_bits(*w)).collect();
-        let (a, b, c) = (3 + nq, 3 + nq + nv, 3 + nq + nv + ni);
-        let d = c + nl;
+        let f: Vec<f64> = words[8..].iter().map(|w| f64::from_bits(*w)).collect();
+        let mut at = 3;
+        let mut take = |n: usize| {
+            let v = f[at..at + n].to_vec();
+            at += n;
+            v
+        };
         Some(State {
             time: f[0],
             w_ext: f[1],
             e_dissipated: f[2],
-            q: f[3..a].to_vec(),
-            v: f[a..b].to_vec(),
-            inputs: f[b..c].to_vec(),
-            lin: f[c..d].to_vec(),
-            path: f[d..].to_vec(),
+            q: take(lens[0]),
+            v: take(lens[1]),
+            inputs: take(lens[2]),
+            lin: take(lens[3]),
+            path: take(lens[4]),
+            acc: take(lens[5]),
+            hist: take(lens[6]),
         })
     }
 }
@@ -131,6 +137,10 @@ pub struct Outputs {
     pub e_strain: f64,
     pub e_kinetic: f64,
     pub e_dissipated: f64,
+    /// Flexible dynamics: energy dissipated by the damping (J).
+    pub e_damping: f64,
+    /// Flexible dynamics: numerical dissipation of the integrator (J).
+    pub e_num: f64,
     pub w_ext: f64,
     /// Largest von Mises stress in the facets (Pa); 0 for rigid panels.
     pub sigma_vm_max: f64,
@@ -203,6 +213,28 @@ pub trait Model: Send {
     fn step(&mut self, inputs: &[f64], h: f64) -> Result<(), StepError>;
     fn outputs(&self) -> Outputs;
     fn n_inputs(&self) -> usize;
+    /// A line on the work done so far (time steps, iterations, factorizations), where the
+    /// model counts it.
+    fn work_report(&self) -> Option<String> {
+        None
+    }
+    /// Advances by h with the inputs ramped over the step, u(t) = inputs + slopes·(t − t_n)
+    /// (first-order input derivatives from the master). Default, for models that cannot ramp
+    /// inside a step: zero slopes are [`Self::step`]; otherwise the input at the end of the
+    /// step is used (the equilibrium it leads to, for quasi-static models).
+    fn step_ramp(&mut self, inputs: &[f64], slopes: &[f64], h: f64) -> Result<(), StepError> {
+        if slopes.len() != inputs.len() || slopes.iter().any(|s| !s.is_finite()) {
+            return Err(StepError::BadArgument(format!(
+                "input derivatives must be {} finite numbers, got {slopes:?}",
+                inputs.len()
+            )));
+        }
+        if slopes.iter().all(|s| *s == 0.0) {
+            return self.step(inputs, h);
+        }
+        let end: Vec<f64> = inputs.iter().zip(slopes).map(|(u, d)| u + d * h).collect();
+        self.step(&end, h)
+    }
 }
 
 /// Builds the model of a scene; `scene_dir` resolves the crease law file.
@@ -237,6 +269,8 @@ mod tests {
             e_dissipated: 2.5,
             lin: vec![0.5, -1.0],
             path: vec![1.0, 2.0, 3.0],
+            acc: vec![4.0, 5.0],
+            hist: vec![0.5, 1e-3, 1e-3, 0.25],
         };
         let b = s.to_bytes();
         assert_eq!(State::from_bytes(&b).unwrap(), s);

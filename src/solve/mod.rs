@@ -5,8 +5,10 @@
 //! * [`newton`]: Newton–Raphson with backtracking line search and typed errors.
 //! * [`path`]: adaptive load stepping `λ ∈ [0, 1]`.
 //! * [`minimize`]: stable equilibria as minima of the potential (force or displacement control).
+//! * [`dynamics`]: generalized-α time integration (adaptive steps, kept factor, energies).
 //! * [`timing`]: per-iteration timing counters.
 
+pub mod dynamics;
 pub mod linear;
 pub mod minimize;
 pub mod newton;

@@ -4,10 +4,12 @@
 //! * [`strip`]: Sze, Liu & Lo (2004) cantilever strip under end shear.
 //! * [`skew`]: parallelogram patch tests, Morley's skew plate, rotated strip.
 //! * [`vibration`]: cantilever square plate frequencies.
+//! * [`falling_plate`]: the Dufva–Shabana falling plate pendulum against Exudyn.
 //! * [`bench`]: timing table.
 
 pub mod bench;
 pub mod crease;
+pub mod falling_plate;
 pub mod kirchhoff;
 pub mod miura;
 pub mod skew;

@@ -36,11 +36,13 @@ FULL_LOAD_Q = 1460.0  # N/m, Z-fold full load (1.46 N/mm)
 
 MIURA_OUTPUTS = [
     "rho", "d_e", "theta[1]", "theta[2]", "theta[3]", "theta[4]", "u1", "u4",
-    "E_crease", "E_strain", "E_kinetic", "E_dissipated", "W_ext", "sigma_vm_max",
+    "E_crease", "E_strain", "E_kinetic", "E_dissipated", "E_damping", "E_num", "W_ext",
+    "sigma_vm_max",
 ]
 ZFOLD_OUTPUTS = [
     "rho", "d_e", "theta[1]", "phi", "u",
-    "E_crease", "E_strain", "E_kinetic", "E_dissipated", "W_ext", "sigma_vm_max",
+    "E_crease", "E_strain", "E_kinetic", "E_dissipated", "E_damping", "E_num", "W_ext",
+    "sigma_vm_max",
 ]
 
 

@@ -162,26 +162,18 @@ def test_parameter_after_initialization_is_an_error(miura, make_slave, reference
     _check_reset_and_reuse(s, reference_theta1)
 
 
-def test_flexible_dynamic_refused_at_exit_initialization(miura, zfold, make_slave, reference_theta1):
-    """Flexible dynamics does not exist yet: the combination is refused, never run as something else."""
-    for ex in (miura, zfold):
-        s = make_slave(ex, f"flex-{ex.md.modelName}").instantiate()
-        s.fmu.setupExperiment(startTime=0.0)
-        s.fmu.enterInitializationMode()
-        s.set("fidelity", FLEXIBLE)
-        s.set("mode", DYNAMIC)
-        _raises_error(s.fmu.exitInitializationMode)
-        assert s.errors(), s.log
-        # stepping an instance in the error state is refused as well
-        _raises_error(s.fmu.doStep, 0.0, 0.1)
-    # fmi2Reset brings back the shipped parameters (rigid), so the instance works again
-    m = make_slave(miura, "flex-reset").instantiate()
-    m.fmu.setupExperiment(startTime=0.0)
-    m.fmu.enterInitializationMode()
-    m.set("fidelity", FLEXIBLE)
-    m.set("mode", DYNAMIC)
-    _raises_error(m.fmu.exitInitializationMode)
-    _check_reset_and_reuse(m, reference_theta1)
+def test_flexible_dynamic_displacement_control_refused_at_exit_initialization(miura_u, make_slave):
+    """Flexible dynamics under displacement control (a prescribed U(t)) is not available: the
+    combination is refused with the reason logged, never run as something else."""
+    s = make_slave(miura_u, "flex-dyn-u").instantiate()
+    s.fmu.setupExperiment(startTime=0.0)
+    s.fmu.enterInitializationMode()
+    s.set("mode", DYNAMIC)
+    s.set("mesh", 2)
+    _raises_error(s.fmu.exitInitializationMode)
+    assert any("control = displacement" in m for m in s.errors()), s.log
+    # stepping an instance in the error state is refused as well
+    _raises_error(s.fmu.doStep, 0.0, 0.1)
 
 
 def test_invalid_enumeration_values(miura, make_slave):

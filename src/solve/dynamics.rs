@@ -1,0 +1,750 @@
+//! Implicit time integration of M q̈ + C q̇ + f_int(q) = λ(t) Q + f_g (Eq. 15 with optional
+//! Rayleigh damping C = α_M M + β_K K₀ and a constant load f_g such as gravity).
+//!
+//! The scheme is the generalized-α method in the form of Arnold & Brüls (2007, Multibody Syst.
+//! Dyn. 18:185–202), the variant of Exudyn's `GeneralizedAlpha` solver: the equations of motion
+//! hold at t_{n+1} with the physical acceleration q̈_{n+1}, and an algorithmic acceleration a
+//! carries the α-weighting,
+//!
+//! ```text
+//! (1 − α_m) a_{n+1} + α_m a_n = (1 − α_f) q̈_{n+1} + α_f q̈_n
+//! q_{n+1} = q_n + h v_n + h² (½ − β) a_n + h² β a_{n+1}
+//! v_{n+1} = v_n + h (1 − γ) a_n + h γ a_{n+1}
+//! ```
+//!
+//! with α_m = (2ρ∞ − 1)/(ρ∞ + 1), α_f = ρ∞/(ρ∞ + 1), γ = ½ − α_m + α_f, β = ¼(1 − α_m + α_f)²
+//! (Chung & Hulbert 1993): second order, unconditionally stable for linear problems, and ρ∞ the
+//! spectral radius at h·ω → ∞ (1: no numerical dissipation, the trapezoidal rule; smaller values
+//! damp the unresolved high frequencies). For linear problems it is the Chung–Hulbert scheme.
+//!
+//! Each step solves the equations of motion for q_{n+1} by Newton's method with the iteration
+//! matrix S = K + c_M M + c_C C, c_M = (1 − α_m)/((1 − α_f) β h²), c_C = γ/(β h). The factor of S
+//! is kept across iterations and steps (modified Newton) and refreshed when the corrections
+//! contract by less than `refresh_ratio` per iteration or the step size has changed by more than
+//! 25% since it was built. The step size adapts to the local error estimate of the positions,
+//! e = |β − γ/2 + 1/12| h² (a_{n+1} − a_n) (the h³ term of the displacement update against
+//! Taylor's series, with a_{n+1} − a_n ≈ h q⃛), held to `tolerance` × the structure's size; a
+//! step that does not converge or is too inaccurate is cut and retried, and steps land exactly on
+//! the end of each call ([`Integrator::advance`]).
+//!
+//! Energies: the actuator and gravity work W_ext and the damping dissipation E_damping are
+//! integrated per step by the trapezoidal rule (quadratures, second order), so that
+//! E_num = W_ext − ΔW_int − ΔE_kinetic − E_damping is the integrator's numerical dissipation.
+
+use std::time::Instant;
+
+use super::linear::{LinearError, SparseSolver};
+use super::minimize::EnergySystem;
+use super::timing::Counters;
+use crate::assembly::{SparseMatrix, SparsePattern};
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
+}
+
+/// The constants of the generalized-α method for a spectral radius ρ∞ ∈ [0, 1].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AlphaCoefficients {
+    pub alpha_m: f64,
+    pub alpha_f: f64,
+    pub gamma: f64,
+    pub beta: f64,
+}
+
+impl AlphaCoefficients {
+    /// Chung–Hulbert's optimal choice for ρ∞ (clamped to [0, 1]).
+    pub fn from_spectral_radius(rho_inf: f64) -> AlphaCoefficients {
+        let r = rho_inf.clamp(0.0, 1.0);
+        let alpha_m = (2.0 * r - 1.0) / (r + 1.0);
+        let alpha_f = r / (r + 1.0);
+        let gamma = 0.5 - alpha_m + alpha_f;
+        let beta = 0.25 * (1.0 - alpha_m + alpha_f).powi(2);
+        AlphaCoefficients {
+            alpha_m,
+            alpha_f,
+            gamma,
+            beta,
+        }
+    }
+
+    /// Coefficient of h²(a_{n+1} − a_n) in the local position error.
+    pub fn error_constant(&self) -> f64 {
+        (self.beta - 0.5 * self.gamma + 1.0 / 12.0).abs()
+    }
+
+    /// ∂q̈_{n+1}/∂q_{n+1}.
+    pub fn mass_shift(&self, h: f64) -> f64 {
+        (1.0 - self.alpha_m) / ((1.0 - self.alpha_f) * self.beta * h * h)
+    }
+
+    /// ∂v_{n+1}/∂q_{n+1}.
+    pub fn damping_shift(&self, h: f64) -> f64 {
+        self.gamma / (self.beta * h)
+    }
+}
+
+/// Options of the integrator; plain data.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct IntegratorOptions {
+    /// Spectral radius ρ∞ at infinite frequency (default 0.9: see the README's dynamics section
+    /// for the measured effect of 1, 0.9 and 0.6).
+    pub spectral_radius: f64,
+    /// Local error of the positions per step, × the structure's size (default 1e-4).
+    pub tolerance: f64,
+    /// Fixed step size (s); 0 adapts the step to `tolerance` (default 0).
+    pub fixed_step: f64,
+    /// First step size (s), also after a restart (default 1e-4).
+    pub initial_step: f64,
+    /// Largest step (s) (default ∞).
+    pub max_step: f64,
+    /// Smallest step (s) below which a failing step is an error (default 1e-9).
+    pub min_step: f64,
+    /// The Newton iterations of a step stop when the estimated remaining position error is below
+    /// this fraction of the local error tolerance (× size; with fixed steps, of `tolerance` ×
+    /// size) (default 0.01).
+    pub newton_fraction: f64,
+    /// Newton iterations per step attempt (default 25).
+    pub max_iterations: usize,
+    /// A correction that is not smaller than this fraction of the previous one triggers a new
+    /// iteration matrix (default 0.5).
+    pub refresh_ratio: f64,
+    /// Rayleigh damping C = α_M M + β_K K₀ (K₀ the tangent where the integrator was built):
+    /// α_M (1/s), default 0.
+    pub rayleigh_mass: f64,
+    /// β_K (s), default 0.
+    pub rayleigh_stiffness: f64,
+}
+
+impl Default for IntegratorOptions {
+    fn default() -> Self {
+        IntegratorOptions {
+            spectral_radius: 0.9,
+            tolerance: 1e-4,
+            fixed_step: 0.0,
+            initial_step: 1e-4,
+            max_step: f64::INFINITY,
+            min_step: 1e-9,
+            newton_fraction: 0.01,
+            max_iterations: 25,
+            refresh_ratio: 0.5,
+            rayleigh_mass: 0.0,
+            rayleigh_stiffness: 0.0,
+        }
+    }
+}
+
+/// The dynamic state the integrator advances (plain data; a model keeps it in its FMU state).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct DynState {
+    /// Time (s).
+    pub t: f64,
+    /// Unknowns.
+    pub q: Vec<f64>,
+    /// Velocities.
+    pub v: Vec<f64>,
+    /// Physical accelerations q̈ (the equations of motion hold with them).
+    pub acc: Vec<f64>,
+    /// Algorithmic accelerations a of the α-recursion.
+    pub alg: Vec<f64>,
+    /// Load factor λ the accelerations are consistent with.
+    pub lambda: f64,
+    /// Proposed size of the next step (s); 0: start with `initial_step`.
+    pub h: f64,
+    /// Work of the load λQ + f_g since the start (J).
+    pub w_ext: f64,
+    /// Energy dissipated by the damping C since the start (J).
+    pub e_damping: f64,
+}
+
+/// Work counters of time integration.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StepCounters {
+    /// Accepted steps.
+    pub steps: usize,
+    /// Step attempts rejected (error too large or Newton failed).
+    pub rejected: usize,
+    /// Newton iterations (all attempts).
+    pub iterations: usize,
+    /// Restarts of the α-recursion at a jump of the load.
+    pub restarts: usize,
+    /// Largest local error ratio of an accepted step (≤ 1 with adaptive steps).
+    pub max_error_ratio: f64,
+}
+
+/// Why a call could not reach its end time (the state is then unchanged).
+#[derive(Clone, Debug, PartialEq)]
+pub enum DynError {
+    /// A step failed at the smallest step size.
+    StepTooSmall { t: f64, h: f64 },
+    /// The linear solver failed.
+    Linear(String),
+    /// Bad arguments (non-finite end time or load).
+    BadArgument(String),
+}
+
+impl std::fmt::Display for DynError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            DynError::StepTooSmall { t, h } => write!(
+                f,
+                "time integration failed at t = {t} s: no convergence down to a step of {h:e} s"
+            ),
+            DynError::Linear(m) => write!(f, "linear solver: {m}"),
+            DynError::BadArgument(m) => write!(f, "{m}"),
+        }
+    }
+}
+
+impl std::error::Error for DynError {}
+
+impl From<LinearError> for DynError {
+    fn from(e: LinearError) -> Self {
+        DynError::Linear(e.to_string())
+    }
+}
+
+/// Generalized-α integrator of an [`EnergySystem`] with a constant mass matrix (workspace: the
+/// factorizations and buffers; the state is [`DynState`]).
+pub struct Integrator {
+    pub opts: IntegratorOptions,
+    coef: AlphaCoefficients,
+    /// Length scale of the tolerance (m).
+    size: f64,
+    solver: SparseSolver,
+    mass_solver: Option<SparseSolver>,
+    mass: SparseMatrix,
+    /// C (None when there is no damping).
+    damping: Option<SparseMatrix>,
+    /// Constant load (reduced), e.g. gravity.
+    gravity: Vec<f64>,
+    values: Vec<f64>,
+    /// Unknowns and step size of the kept iteration matrix (empty: none).
+    factor_at: Vec<f64>,
+    factor_h: f64,
+    /// Work done.
+    pub counters: Counters,
+    pub steps: StepCounters,
+    r: Vec<f64>,
+    tmp: Vec<f64>,
+}
+
+impl Integrator {
+    /// An integrator for `sys` with mass matrix `mass` (on the system's pattern), constant load
+    /// `gravity` (reduced; empty for none), a length scale `size` (m) of the tolerance, and the
+    /// tangent at `q0` for stiffness-proportional damping.
+    pub fn new<S: EnergySystem>(
+        sys: &mut S,
+        mass: SparseMatrix,
+        gravity: Vec<f64>,
+        size: f64,
+        q0: &[f64],
+        opts: IntegratorOptions,
+    ) -> Result<Integrator, DynError> {
+        let n = sys.num_unknowns();
+        let solver = SparseSolver::new(sys.pattern())?;
+        let mut damping = None;
+        if opts.rayleigh_mass != 0.0 || opts.rayleigh_stiffness != 0.0 {
+            let mut r = vec![0.0; n];
+            sys.residual_and_tangent(q0, 0.0, &mut r);
+            damping = Some(SparseMatrix {
+                values: sys
+                    .tangent_values()
+                    .iter()
+                    .zip(&mass.values)
+                    .map(|(k, m)| opts.rayleigh_mass * m + opts.rayleigh_stiffness * k)
+                    .collect(),
+            });
+        }
+        let gravity = if gravity.is_empty() {
+            vec![0.0; n]
+        } else {
+            gravity
+        };
+        Ok(Integrator {
+            coef: AlphaCoefficients::from_spectral_radius(opts.spectral_radius),
+            opts,
+            size,
+            values: vec![0.0; mass.values.len()],
+            solver,
+            mass_solver: None,
+            mass,
+            damping,
+            gravity,
+            factor_at: Vec::new(),
+            factor_h: 0.0,
+            counters: Counters::default(),
+            steps: StepCounters::default(),
+            r: vec![0.0; n],
+            tmp: vec![0.0; n],
+        })
+    }
+
+    /// The mass matrix.
+    pub fn mass(&self) -> &SparseMatrix {
+        &self.mass
+    }
+
+    /// The constant load f_g.
+    pub fn gravity(&self) -> &[f64] {
+        &self.gravity
+    }
+
+    /// Kinetic energy ½ vᵀMv.
+    pub fn kinetic_energy<S: EnergySystem>(&self, sys: &S, v: &[f64]) -> f64 {
+        let mut mv = vec![0.0; v.len()];
+        self.mass.mul_vec(sys.pattern(), v, &mut mv);
+        0.5 * dot(v, &mv)
+    }
+
+    /// Point and step size of the kept iteration matrix (empty: none).
+    pub fn factor_point(&self) -> (&[f64], f64) {
+        (&self.factor_at, self.factor_h)
+    }
+
+    /// Rebuilds the iteration matrix at `at` for step `h` (after a restore); empty `at` drops it.
+    pub fn restore_factor<S: EnergySystem>(
+        &mut self,
+        sys: &mut S,
+        at: &[f64],
+        h: f64,
+        lambda: f64,
+    ) -> Result<(), DynError> {
+        self.factor_at.clear();
+        if !at.is_empty() {
+            self.refresh(sys, at, h, lambda)?;
+        }
+        Ok(())
+    }
+
+    /// Drops the iteration matrix.
+    pub fn invalidate(&mut self) {
+        self.factor_at.clear();
+    }
+
+    fn cv(&self, pattern: &SparsePattern, v: &[f64], out: &mut [f64]) {
+        match &self.damping {
+            Some(c) => c.mul_vec(pattern, v, out),
+            None => out.iter_mut().for_each(|x| *x = 0.0),
+        }
+    }
+
+    /// Damping power vᵀCv (W).
+    fn damping_power(&self, sys: &impl EnergySystem, v: &[f64]) -> f64 {
+        if self.damping.is_none() {
+            return 0.0;
+        }
+        let mut cv = vec![0.0; v.len()];
+        self.cv(sys.pattern(), v, &mut cv);
+        dot(v, &cv)
+    }
+
+    /// Makes `st.acc` consistent with the equations of motion at (q, v, λ) and restarts the
+    /// α-recursion there (a = q̈): at the start, and where the load jumps.
+    pub fn consistent_acceleration<S: EnergySystem>(
+        &mut self,
+        sys: &mut S,
+        st: &mut DynState,
+        lambda: f64,
+    ) -> Result<(), DynError> {
+        let n = st.q.len();
+        if self.mass_solver.is_none() {
+            let mut s = SparseSolver::new(sys.pattern())?;
+            let t = Instant::now();
+            s.factorize(&self.mass.values)?;
+            self.counters.factorizations += 1;
+            self.counters.factorization += t.elapsed().as_secs_f64();
+            self.mass_solver = Some(s);
+        }
+        let mut r = vec![0.0; n];
+        let t = Instant::now();
+        sys.residual(&st.q, lambda, &mut r);
+        self.counters.residuals += 1;
+        self.counters.residual += t.elapsed().as_secs_f64();
+        let mut cv = vec![0.0; n];
+        if st.v.len() != n {
+            st.v = vec![0.0; n];
+        }
+        self.cv(sys.pattern(), &st.v, &mut cv);
+        let mut rhs: Vec<f64> = (0..n).map(|i| self.gravity[i] - r[i] - cv[i]).collect();
+        self.mass_solver
+            .as_mut()
+            .expect("factorized above")
+            .solve_in_place(&mut rhs)?;
+        st.alg = rhs.clone();
+        st.acc = rhs;
+        st.lambda = lambda;
+        self.steps.restarts += 1;
+        Ok(())
+    }
+
+    fn refresh<S: EnergySystem>(
+        &mut self,
+        sys: &mut S,
+        x: &[f64],
+        h: f64,
+        lambda: f64,
+    ) -> Result<(), DynError> {
+        let t0 = Instant::now();
+        let mut scratch = vec![0.0; x.len()];
+        sys.residual_and_tangent(x, lambda, &mut scratch);
+        self.counters.tangents += 1;
+        self.counters.assembly += t0.elapsed().as_secs_f64();
+        let (cm, cc) = (self.coef.mass_shift(h), self.coef.damping_shift(h));
+        let k = sys.tangent_values();
+        match &self.damping {
+            None => {
+                for ((v, k), m) in self.values.iter_mut().zip(k).zip(&self.mass.values) {
+                    *v = k + cm * m;
+                }
+            }
+            Some(d) => {
+                for (((v, k), m), c) in self
+                    .values
+                    .iter_mut()
+                    .zip(k)
+                    .zip(&self.mass.values)
+                    .zip(&d.values)
+                {
+                    *v = k + cm * m + cc * c;
+                }
+            }
+        }
+        let t1 = Instant::now();
+        let res = self.solver.factorize(&self.values);
+        self.counters.factorizations += 1;
+        self.counters.factorization += t1.elapsed().as_secs_f64();
+        self.factor_at.clear();
+        res?;
+        self.factor_at.extend_from_slice(x);
+        self.factor_h = h;
+        Ok(())
+    }
+
+    /// Advances `st` to `t_end` under the load factor `load(t)`; on error `st` is unchanged.
+    /// A load that differs at the start from the one the accelerations belong to (a jump)
+    /// restarts the α-recursion with consistent accelerations.
+    pub fn advance<S: EnergySystem>(
+        &mut self,
+        sys: &mut S,
+        st: &mut DynState,
+        t_end: f64,
+        load: &dyn Fn(f64) -> f64,
+    ) -> Result<(), DynError> {
+        if !t_end.is_finite() || t_end < st.t {
+            return Err(DynError::BadArgument(format!(
+                "end time {t_end} before the state's time {}",
+                st.t
+            )));
+        }
+        let mut s = st.clone();
+        let lam0 = load(s.t);
+        if !lam0.is_finite() {
+            return Err(DynError::BadArgument(format!("load factor {lam0}")));
+        }
+        if s.acc.len() != s.q.len() || lam0 != s.lambda {
+            self.consistent_acceleration(sys, &mut s, lam0)?;
+        }
+        let span = (t_end - s.t).max(f64::MIN_POSITIVE);
+        let adaptive = self.opts.fixed_step <= 0.0;
+        let mut h_prop = if adaptive {
+            if s.h > 0.0 {
+                s.h
+            } else {
+                self.opts.initial_step
+            }
+        } else {
+            self.opts.fixed_step
+        }
+        .min(self.opts.max_step);
+        while s.t < t_end {
+            let remaining = t_end - s.t;
+            // Land on t_end: take the rest when it is within 1e-9 of a step past it, and
+            // split the last two steps evenly rather than leave a sliver.
+            let h = if h_prop >= remaining * (1.0 - 1e-9) {
+                remaining
+            } else if adaptive && 2.0 * h_prop > remaining {
+                0.5 * remaining
+            } else {
+                h_prop
+            };
+            let last = h == remaining;
+            match self.try_step(sys, &s, h, load)? {
+                Some((next, ratio)) => {
+                    let mut next = next;
+                    next.t = if last { t_end } else { s.t + h };
+                    s = next;
+                    self.steps.steps += 1;
+                    if !adaptive {
+                        h_prop = self.opts.fixed_step.min(self.opts.max_step);
+                    } else {
+                        self.steps.max_error_ratio = self.steps.max_error_ratio.max(ratio);
+                        let grow = (0.9 * ratio.max(1e-12).powf(-1.0 / 3.0)).clamp(0.2, 2.0);
+                        // Keep the step (and its factor) unless it should grow by 1.5 or more.
+                        if !(1.0..1.5).contains(&grow) {
+                            h_prop = (h * grow).min(self.opts.max_step);
+                        } else if !last {
+                            h_prop = h;
+                        }
+                    }
+                }
+                None => {
+                    self.steps.rejected += 1;
+                    let cut = if adaptive { 0.25 } else { 0.5 };
+                    h_prop = h * cut;
+                    if h_prop < self.opts.min_step || h_prop < 1e-14 * span {
+                        return Err(DynError::StepTooSmall { t: s.t, h });
+                    }
+                }
+            }
+        }
+        s.h = if adaptive { h_prop } else { 0.0 };
+        *st = s;
+        Ok(())
+    }
+
+    /// One step of size h from `s`: `Some((state, error ratio))`, or `None` when Newton failed
+    /// or the error is above tolerance (adaptive steps).
+    fn try_step<S: EnergySystem>(
+        &mut self,
+        sys: &mut S,
+        s: &DynState,
+        h: f64,
+        load: &dyn Fn(f64) -> f64,
+    ) -> Result<Option<(DynState, f64)>, DynError> {
+        let c = self.coef;
+        let n = s.q.len();
+        let lam1 = load(s.t + h);
+        let newton_tol = self.opts.newton_fraction * self.opts.tolerance * self.size;
+        // Predictor: q̈_{n+1} = q̈_n.
+        let mut alg: Vec<f64> = (0..n)
+            .map(|i| (s.acc[i] - c.alpha_m * s.alg[i]) / (1.0 - c.alpha_m))
+            .collect();
+        let base: Vec<f64> = (0..n)
+            .map(|i| s.q[i] + h * s.v[i] + h * h * (0.5 - c.beta) * s.alg[i])
+            .collect();
+        let mut q: Vec<f64> = (0..n).map(|i| base[i] + h * h * c.beta * alg[i]).collect();
+        let mut v = vec![0.0; n];
+        let mut acc = vec![0.0; n];
+        let kin = |q: &[f64], alg: &mut [f64], v: &mut [f64], acc: &mut [f64]| {
+            for i in 0..n {
+                alg[i] = (q[i] - base[i]) / (c.beta * h * h);
+                v[i] = s.v[i] + h * ((1.0 - c.gamma) * s.alg[i] + c.gamma * alg[i]);
+                acc[i] = ((1.0 - c.alpha_m) * alg[i] + c.alpha_m * s.alg[i] - c.alpha_f * s.acc[i])
+                    / (1.0 - c.alpha_f);
+            }
+        };
+        let stale_h = |fh: f64| (h / fh - 1.0).abs() > 0.25;
+        let mut need_refresh = self.factor_at.is_empty() || stale_h(self.factor_h);
+        let mut refreshed_at: Option<usize> = None;
+        // The step's equations R(q) = 0 are the gradient of the incremental potential
+        // Φ(q) = ½ (q − b)ᵀ(c_M M + c_C C)(q − b) + (q − b)ᵀ(M d + C e) + W(q) − (λQ + f_g)ᵀq,
+        // b the displacement predictor, d and e the parts of q̈ and v that do not depend on q:
+        // a backtracking line search on Φ makes Newton's method safe where one linearization
+        // overshoots (the soft, strongly nonlinear folding modes of a crease pattern).
+        let (cm, cc) = (c.mass_shift(h), c.damping_shift(h));
+        let d: Vec<f64> = (0..n)
+            .map(|i| (c.alpha_m * s.alg[i] - c.alpha_f * s.acc[i]) / (1.0 - c.alpha_f))
+            .collect();
+        let e: Vec<f64> = (0..n)
+            .map(|i| s.v[i] + h * (1.0 - c.gamma) * s.alg[i])
+            .collect();
+        let mut md = vec![0.0; n];
+        self.mass.mul_vec(sys.pattern(), &d, &mut md);
+        let mut ce = vec![0.0; n];
+        self.cv(sys.pattern(), &e, &mut ce);
+        let lin_term: Vec<f64> = (0..n).map(|i| md[i] + ce[i]).collect();
+        let f_ext: Vec<f64> = {
+            let ql = sys.load_vector();
+            (0..n).map(|i| lam1 * ql[i] + self.gravity[i]).collect()
+        };
+        let mut dq = vec![0.0; n];
+        let mut mdq = vec![0.0; n];
+        let mut cdq = vec![0.0; n];
+        // Φ of q given W(q); also writes dq = q − b.
+        let mut phi = |this: &Self, pat: &SparsePattern, q: &[f64], w: f64| -> f64 {
+            for i in 0..n {
+                dq[i] = q[i] - base[i];
+            }
+            this.mass.mul_vec(pat, &dq, &mut mdq);
+            this.cv(pat, &dq, &mut cdq);
+            let mut p = w;
+            for i in 0..n {
+                p += dq[i] * (0.5 * (cm * mdq[i] + cc * cdq[i]) + lin_term[i]) - f_ext[i] * q[i];
+            }
+            p
+        };
+        let mut r = std::mem::take(&mut self.r);
+        let mut mrow = std::mem::take(&mut self.tmp);
+        let mut cvv = vec![0.0; n];
+        let t = Instant::now();
+        let (mut w, _) = sys.energy_and_residual(&q, lam1, &mut r);
+        self.counters.residuals += 1;
+        self.counters.residual += t.elapsed().as_secs_f64();
+        let mut r_static = r.clone();
+        let mut phi_q = phi(self, sys.pattern(), &q, w);
+        if std::env::var_os("MEMBRANE_DEBUG").is_some() {
+            let dq: Vec<f64> = (0..n).map(|i| q[i] - s.q[i]).collect();
+            let acc_max = s.acc.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+            eprintln!(
+                "step t {:.6} h {h:.3e}: predictor moves {:.3e} m, |acc|max {acc_max:.3e}, lambda {lam1:.4e}",
+                s.t,
+                sys.motion(&dq)
+            );
+        }
+        let mut prev = f64::INFINITY;
+        let mut converged = false;
+        let mut p = vec![0.0; n];
+        let mut trial = vec![0.0; n];
+        let mut r_trial = vec![0.0; n];
+        for it in 0..self.opts.max_iterations {
+            if !phi_q.is_finite() {
+                break;
+            }
+            if need_refresh {
+                if self.refresh(sys, &q, h, lam1).is_err() {
+                    break;
+                }
+                refreshed_at = Some(it);
+                need_refresh = false;
+            }
+            self.steps.iterations += 1;
+            kin(&q, &mut alg, &mut v, &mut acc);
+            self.mass.mul_vec(sys.pattern(), &acc, &mut mrow);
+            self.cv(sys.pattern(), &v, &mut cvv);
+            for i in 0..n {
+                p[i] = -(r_static[i] + mrow[i] + cvv[i] - self.gravity[i]);
+            }
+            let grad: Vec<f64> = p.iter().map(|x| -x).collect();
+            if !p.iter().all(|x| x.is_finite()) {
+                break;
+            }
+            let t = Instant::now();
+            let ok = self.solver.solve_in_place(&mut p);
+            self.counters.solves += 1;
+            self.counters.solve += t.elapsed().as_secs_f64();
+            if ok.is_err() {
+                break;
+            }
+            let slope = dot(&grad, &p);
+            if slope.is_nan() || slope >= 0.0 {
+                // Not a descent direction: the kept matrix is not positive definite here.
+                if refreshed_at == Some(it) {
+                    break;
+                }
+                need_refresh = true;
+                continue;
+            }
+            // Backtracking on Φ (Armijo), with a rounding allowance.
+            let slack = 1e-13 * (phi_q.abs() + w.abs());
+            let mut alpha = 1.0;
+            let mut accepted = false;
+            for _ in 0..12 {
+                for i in 0..n {
+                    trial[i] = q[i] + alpha * p[i];
+                }
+                let t = Instant::now();
+                let (w_t, _) = sys.energy_and_residual(&trial, lam1, &mut r_trial);
+                self.counters.residuals += 1;
+                self.counters.residual += t.elapsed().as_secs_f64();
+                let phi_t = phi(self, sys.pattern(), &trial, w_t);
+                if phi_t.is_finite() && phi_t <= phi_q + 1e-4 * alpha * slope + slack {
+                    std::mem::swap(&mut q, &mut trial);
+                    std::mem::swap(&mut r_static, &mut r_trial);
+                    w = w_t;
+                    phi_q = phi_t;
+                    accepted = true;
+                    break;
+                }
+                alpha *= 0.5;
+            }
+            if !accepted {
+                if refreshed_at == Some(it) {
+                    break;
+                }
+                need_refresh = true;
+                continue;
+            }
+            let m = alpha * sys.motion(&p);
+            let theta = m / prev;
+            if std::env::var_os("MEMBRANE_DEBUG").is_some() {
+                eprintln!(
+                    "t {:.6} h {:.3e} it {it} m {m:.3e} alpha {alpha} theta {theta:.3} refreshed {:?}",
+                    s.t, h, refreshed_at
+                );
+            }
+            // The remaining error of a contracting iteration is about θ/(1 − θ) of the last
+            // correction; without a rate yet (first iteration) the correction itself must be
+            // well below the bound.
+            let done = alpha == 1.0
+                && if it == 0 || refreshed_at == Some(it) && prev.is_infinite() {
+                    m <= 0.1 * newton_tol
+                } else if theta < 1.0 {
+                    theta / (1.0 - theta) * m <= newton_tol
+                } else {
+                    m <= 1e-3 * newton_tol
+                };
+            if done || m == 0.0 {
+                converged = true;
+                break;
+            }
+            if alpha < 1.0 || (theta > self.opts.refresh_ratio && refreshed_at != Some(it)) {
+                need_refresh = true;
+            }
+            prev = m;
+        }
+        self.r = r;
+        self.tmp = mrow;
+        if !converged {
+            // A failure leaves the matrix of a bad iterate: rebuild at the next attempt.
+            self.factor_at.clear();
+            return Ok(None);
+        }
+        kin(&q, &mut alg, &mut v, &mut acc);
+        let mut ratio = 0.0;
+        if self.opts.fixed_step <= 0.0 {
+            let e: Vec<f64> = (0..n)
+                .map(|i| c.error_constant() * h * h * (alg[i] - s.alg[i]))
+                .collect();
+            ratio = sys.motion(&e) / (self.opts.tolerance * self.size);
+            if ratio > 1.0 {
+                return Ok(None);
+            }
+        }
+        let q_load = sys.load_vector();
+        let mut w = 0.0;
+        for i in 0..n {
+            let dq = q[i] - s.q[i];
+            w += (0.5 * (s.lambda + lam1) * q_load[i] + self.gravity[i]) * dq;
+        }
+        let e_d = 0.5 * h * (self.damping_power(sys, &s.v) + self.damping_power(sys, &v));
+        Ok(Some((
+            DynState {
+                t: s.t + h,
+                q,
+                v,
+                acc,
+                alg,
+                lambda: lam1,
+                h: s.h,
+                w_ext: s.w_ext + w,
+                e_damping: s.e_damping + e_d,
+            },
+            ratio,
+        )))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn coefficients_of_the_limits() {
+        let c = AlphaCoefficients::from_spectral_radius(1.0);
+        assert!((c.alpha_m - 0.5).abs() < 1e-15 && (c.alpha_f - 0.5).abs() < 1e-15);
+        assert!((c.gamma - 0.5).abs() < 1e-15 && (c.beta - 0.25).abs() < 1e-15);
+        let c = AlphaCoefficients::from_spectral_radius(0.0);
+        assert!((c.alpha_m + 1.0).abs() < 1e-15 && c.alpha_f.abs() < 1e-15);
+        assert!((c.gamma - 1.5).abs() < 1e-15 && (c.beta - 1.0).abs() < 1e-15);
+    }
+}

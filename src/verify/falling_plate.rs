@@ -1,0 +1,210 @@
+//! The Dufva–Shabana falling plate pendulum: a peer benchmark of the dynamics with the same
+//! element and integrator family.
+//!
+//! Square plate 0.3 × 0.3 m, h = 0.01 m, E = 1e5 Pa, ν = 0.3, ρ = 7810 kg/m³, corner node 0 at
+//! the origin with its position held (gradients free), gravity 9.81 m/s² along −z, 8×8
+//! elements. Reference (`/work/shared/reference/README.md`, copied into `data/`): the position
+//! of the corner opposite the pin every 10 ms to 0.5 s from Exudyn 1.13.6
+//! (`ObjectANCFThinPlate`, 5×5 Gauss points, generalized-α ρ∞ = 0.9, fixed steps of 1 ms and of
+//! 0.5 ms). The two reference runs differ by up to 2.7 mm between 0.25 and 0.5 s (the 1 ms run's
+//! time-step error); the first 0.2 s are nearly free fall.
+
+use std::time::Instant;
+
+use nalgebra::Vector3;
+
+use super::CaseResult;
+use crate::element::PlateMaterial;
+use crate::mesh::facet::Refine;
+use crate::mesh::Facet;
+use crate::problem::{NodeCoord, PlateProblem, StaticModel};
+use crate::solve::dynamics::{DynState, Integrator, IntegratorOptions, StepCounters};
+use crate::solve::minimize::EnergySystem;
+use crate::solve::Counters;
+
+const REF_1MS: &str = include_str!("data/falling_plate_exudyn_8x8.csv");
+const REF_05MS: &str = include_str!("data/falling_plate_exudyn_8x8_dt0.5ms.csv");
+
+/// Side length (m).
+pub const SIDE: f64 = 0.3;
+
+/// The reference history (t, corner position) of the 1 ms (`false`) or 0.5 ms (`true`) run.
+pub fn reference(half_ms: bool) -> Vec<(f64, Vector3<f64>)> {
+    let text = if half_ms { REF_05MS } else { REF_1MS };
+    text.lines()
+        .skip(1)
+        .filter(|l| !l.trim().is_empty())
+        .map(|l| {
+            let v: Vec<f64> = l.split(',').map(|x| x.trim().parse().unwrap()).collect();
+            (v[0], Vector3::new(v[1], v[2], v[3]))
+        })
+        .collect()
+}
+
+/// The plate problem on an `n × n` mesh (gravity is applied by the integrator).
+pub fn problem(n: usize) -> PlateProblem {
+    let facet = Facet {
+        origin: Vector3::zeros(),
+        a: Vector3::new(SIDE, 0.0, 0.0),
+        b: Vector3::new(0.0, SIDE, 0.0),
+        nx: n,
+        ny: n,
+        grading: 1.0,
+        refine: [Refine::Both; 2],
+    };
+    let material = PlateMaterial {
+        young: 1e5,
+        poisson: 0.3,
+        thickness: 0.01,
+        density: 7810.0,
+    };
+    let mut p = PlateProblem::single(facet, material);
+    for coord in 0..3 {
+        p.fixes.push(NodeCoord {
+            facet: 0,
+            node: 0,
+            coord,
+        });
+    }
+    p
+}
+
+/// One run: the corner history every 10 ms and what it cost.
+#[derive(Clone, Debug)]
+pub struct Run {
+    /// (t, position of the corner opposite the pin).
+    pub history: Vec<(f64, Vector3<f64>)>,
+    /// Gravity work, strain energy, kinetic energy at the end (J).
+    pub w_ext: f64,
+    pub e_strain: f64,
+    pub e_kinetic: f64,
+    pub steps: StepCounters,
+    pub counters: Counters,
+    pub seconds: f64,
+}
+
+impl Run {
+    /// Numerical dissipation E_num = W_ext − E_strain − E_kinetic at the end (J).
+    pub fn e_num(&self) -> f64 {
+        self.w_ext - self.e_strain - self.e_kinetic
+    }
+
+    /// Largest distance (m) from a reference history over `t0 ≤ t ≤ t1`.
+    pub fn max_deviation(&self, reference: &[(f64, Vector3<f64>)], t0: f64, t1: f64) -> f64 {
+        self.history
+            .iter()
+            .zip(reference)
+            .filter(|((t, _), _)| *t >= t0 - 1e-9 && *t <= t1 + 1e-9)
+            .map(|((ta, a), (tb, b))| {
+                assert!((ta - tb).abs() < 1e-9, "sample times {ta} vs {tb}");
+                (a - b).norm()
+            })
+            .fold(0.0, f64::max)
+    }
+}
+
+/// Integrates the falling plate on an `n × n` mesh to `t_end` (s), sampling every 10 ms.
+pub fn run(n: usize, opts: IntegratorOptions, t_end: f64) -> Run {
+    let clock = Instant::now();
+    let mut sys = StaticModel::new(&problem(n));
+    let q0 = sys.initial_state();
+    let gravity = sys.gravity_load(Vector3::new(0.0, 0.0, -9.81));
+    let mass = sys.mass_matrix();
+    let mut integ = Integrator::new(&mut sys, mass, gravity, SIDE, &q0, opts)
+        .expect("falling plate integrator");
+    let corner = sys.mesh.facets[0].corner_node(2);
+    let corner = sys.mesh.global_node(0, corner);
+    let n_q = q0.len();
+    let mut st = DynState {
+        q: q0,
+        v: vec![0.0; n_q],
+        ..DynState::default()
+    };
+    let mut history = vec![(0.0, sys.node_position(&st.q, corner))];
+    let samples = (t_end / 0.01).round() as usize;
+    for k in 1..=samples {
+        let t = k as f64 * 0.01;
+        integ
+            .advance(&mut sys, &mut st, t, &|_| 0.0)
+            .unwrap_or_else(|e| panic!("falling plate: {e}"));
+        history.push((t, sys.node_position(&st.q, corner)));
+    }
+    let e_kinetic = integ.kinetic_energy(&sys, &st.v);
+    let e_strain = sys.internal_energy(&st.q);
+    Run {
+        history,
+        w_ext: st.w_ext,
+        e_strain,
+        e_kinetic,
+        steps: integ.steps,
+        counters: integ.counters,
+        seconds: clock.elapsed().as_secs_f64(),
+    }
+}
+
+/// Rows: fixed 1 ms steps against the 1 ms reference, the default adaptive steps against the
+/// 0.5 ms reference, over the swing 0.25–0.30 s (1 mm and 3 mm, the bounds) and over
+/// the whole test window 0.25–0.5 s, where the histories part after the plate whips over at
+/// about 0.38 s (a difference of the models that time-step refinement does not remove: our
+/// 0.25 ms run is as far from the 0.5 ms reference; bound 2 cm, see the README), and the
+/// energy balance of the 1 ms run (a small numerical dissipation, E_num ≥ −0.1% of W_ext).
+pub fn cases() -> Vec<CaseResult> {
+    // Fixed steps: the Newton iterations converged to 3e-9 m (tolerance × size × 0.01).
+    let fixed = run(
+        8,
+        IntegratorOptions {
+            fixed_step: 1e-3,
+            tolerance: 1e-6,
+            ..IntegratorOptions::default()
+        },
+        0.5,
+    );
+    let adaptive = run(8, IntegratorOptions::default(), 0.5);
+    let r1 = reference(false);
+    let r05 = reference(true);
+    let mesh = "8x8".to_string();
+    let amesh = format!("8x8 {} steps", adaptive.steps.steps);
+    let row = |case: &str, d: f64, tol: f64, mesh: &str, sec: f64| {
+        CaseResult::with_error(case, 0.0, d, d, tol, mesh, sec)
+    };
+    let e_rel = fixed.e_num() / fixed.w_ext;
+    vec![
+        row(
+            "falling_plate 1ms, 0.25-0.30s [m]",
+            fixed.max_deviation(&r1, 0.25, 0.30),
+            1e-3,
+            &mesh,
+            fixed.seconds,
+        ),
+        row(
+            "falling_plate adapt, 0.25-0.30s [m]",
+            adaptive.max_deviation(&r05, 0.25, 0.30),
+            3e-3,
+            &amesh,
+            adaptive.seconds,
+        ),
+        row(
+            "falling_plate 1ms, 0.25-0.5s [m]",
+            fixed.max_deviation(&r1, 0.25, 0.5),
+            2e-2,
+            &mesh,
+            0.0,
+        ),
+        row(
+            "falling_plate adapt, 0.25-0.5s [m]",
+            adaptive.max_deviation(&r05, 0.25, 0.5),
+            2e-2,
+            &amesh,
+            0.0,
+        ),
+        CaseResult::with_error(
+            "falling_plate E_num/W_ext (1ms)",
+            0.0,
+            e_rel,
+            if e_rel >= -1e-3 { e_rel } else { 1.0 },
+            1e-2,
+            &mesh,
+            0.0,
+        ),
+    ]
+}

@@ -1,0 +1,233 @@
+//! Flexible dynamics: the generalized-α integrator's energy behaviour, the falling plate against
+//! another implementation of the element, and the dynamic flexible models (replay, communication
+//! steps).
+
+use membrane::crease::CreaseLaw;
+use membrane::flexible::FlexibleModel;
+use membrane::problem::{EdgeSupport, NodeCoord, PlateProblem, StaticModel};
+use membrane::scene::{Fidelity, Mode};
+use membrane::simulation::Model;
+use membrane::solve::dynamics::{DynState, Integrator, IntegratorOptions};
+use membrane::solve::minimize::EnergySystem;
+use membrane::verify::{self, falling_plate};
+use nalgebra::Vector3;
+
+#[test]
+fn gravity_load_is_the_weight_on_the_positions() {
+    let p = falling_plate::problem(4);
+    let sys = StaticModel::new(&p);
+    let f = sys.gravity_load(Vector3::new(0.0, 0.0, -9.81));
+    // Free plate: the position unknowns' z components carry the whole weight, the gradients'
+    // loads cancel pairwise only for a full plate; the total over the unknowns and the pinned
+    // corner's share is m g.
+    let mut free = PlateProblem::single(p.facets[0].clone(), p.material);
+    free.fixes.clear();
+    let sys_free = StaticModel::new(&free);
+    let ff = sys_free.gravity_load(Vector3::new(0.0, 0.0, -9.81));
+    let q0 = sys_free.initial_state();
+    // Work of gravity on a rigid lift by 1 m in z: ΔU = −m g.
+    let lift: Vec<f64> = {
+        let mut x = q0.clone();
+        for n in 0..sys_free.mesh.num_nodes {
+            for (k, d) in sys_free.dofs.slot_dof.iter().enumerate() {
+                if k == 9 * n + 2 {
+                    if let Some(i) = d {
+                        x[*i] += 1.0;
+                    }
+                }
+            }
+        }
+        x.iter().zip(&q0).map(|(a, b)| a - b).collect()
+    };
+    let work: f64 = ff.iter().zip(&lift).map(|(a, b)| a * b).sum();
+    let mass = 7810.0 * 0.3 * 0.3 * 0.01;
+    assert!(
+        (work + mass * 9.81).abs() < 1e-10 * mass * 9.81,
+        "{work} vs {}",
+        -mass * 9.81
+    );
+    assert!(f.iter().all(|v| v.is_finite()));
+}
+
+/// Cantilever (CFFF) plate released from a small bending velocity field.
+fn cantilever() -> (StaticModel, Vec<f64>, Vec<f64>) {
+    let mut p = PlateProblem::single(
+        verify::kirchhoff::unit_square(4),
+        verify::kirchhoff::material(),
+    );
+    p.supports = vec![[
+        EdgeSupport::Free,
+        EdgeSupport::Free,
+        EdgeSupport::Free,
+        EdgeSupport::FullyFixed,
+    ]];
+    p.fixes.push(NodeCoord {
+        facet: 0,
+        node: 0,
+        coord: 0,
+    });
+    let sys = StaticModel::new(&p);
+    let q0 = sys.initial_state();
+    let mut v0 = vec![0.0; q0.len()];
+    for n in 0..sys.mesh.num_nodes {
+        let x = sys.mesh.reference_position(n).x;
+        if let Some(i) = sys.dofs.slot_dof[9 * n + 2] {
+            v0[i] = 1e-6 * x * x;
+        }
+        if let Some(i) = sys.dofs.slot_dof[9 * n + 5] {
+            v0[i] = 2e-6 * x;
+        }
+    }
+    (sys, q0, v0)
+}
+
+fn free_vibration(rho_inf: f64, dt: f64, t_end: f64) -> (f64, f64) {
+    let (mut sys, q0, v0) = cantilever();
+    let mass = sys.mass_matrix();
+    let opts = IntegratorOptions {
+        spectral_radius: rho_inf,
+        fixed_step: dt,
+        tolerance: 1e-8,
+        newton_fraction: 1e-4,
+        ..IntegratorOptions::default()
+    };
+    let mut integ = Integrator::new(&mut sys, mass, Vec::new(), 1.0, &q0, opts).unwrap();
+    let e0 = integ.kinetic_energy(&sys, &v0);
+    let mut st = DynState {
+        q: q0,
+        v: v0,
+        ..DynState::default()
+    };
+    integ.advance(&mut sys, &mut st, t_end, &|_| 0.0).unwrap();
+    let e1 = integ.kinetic_energy(&sys, &st.v) + sys.internal_energy(&st.q);
+    (e0, e0 - e1)
+}
+
+#[test]
+fn trapezoidal_rule_conserves_the_energy_of_a_small_free_vibration() {
+    // ρ∞ = 1 is the trapezoidal rule: exact energy conservation for a linear system, so only
+    // the (tiny) nonlinearity of a 1e-6 m vibration and the Newton tolerance remain.
+    let (e0, e_num) = free_vibration(1.0, 0.01, 1.0);
+    println!(
+        "E0 = {e0:.6e} J, E_num = {e_num:.3e} J ({:.2e} of E0)",
+        e_num / e0
+    );
+    assert!(e0 > 0.0);
+    assert!(e_num.abs() <= 1e-8 * e0, "E_num {e_num} of E0 {e0}");
+    // ρ∞ < 1 dissipates: a positive E_num.
+    let (_, e_diss) = free_vibration(0.6, 0.01, 1.0);
+    assert!(e_diss > 1e-6 * e0, "rho_inf 0.6 dissipates {e_diss}");
+}
+
+#[test]
+fn numerical_dissipation_is_small_positive_and_shrinks_like_dt_squared() {
+    let run = |dt: f64| {
+        falling_plate::run(
+            4,
+            IntegratorOptions {
+                fixed_step: dt,
+                tolerance: 1e-7,
+                ..IntegratorOptions::default()
+            },
+            0.3,
+        )
+    };
+    let (a, b) = (run(2e-3), run(1e-3));
+    let (ea, eb) = (a.e_num(), b.e_num());
+    println!(
+        "E_num = {ea:.4e} J (2 ms), {eb:.4e} J (1 ms), ratio {:.2}; W_ext = {:.4} J",
+        ea / eb,
+        b.w_ext
+    );
+    assert!(eb > 0.0 && ea > eb, "dissipative: {ea}, {eb}");
+    assert!(eb < 1e-2 * b.w_ext);
+    let ratio = ea / eb;
+    assert!((3.0..5.5).contains(&ratio), "ratio {ratio}");
+}
+
+#[test]
+fn falling_plate_against_exudyn() {
+    let rows = falling_plate::cases();
+    verify::print_table(&rows);
+    for r in &rows {
+        assert!(r.pass, "case failed: {}", r.row());
+    }
+}
+
+fn miura(n: u32, tol: f64) -> FlexibleModel {
+    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
+    sc.simulation.fidelity = Fidelity::Flexible;
+    sc.simulation.mode = Mode::Dynamic;
+    sc.mesh.n = n;
+    sc.solver.integrator_tolerance = tol;
+    FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap()
+}
+
+#[test]
+fn dynamic_miura_replays_bit_identically_from_a_saved_state() {
+    let mut m = miura(2, 1e-4);
+    for _ in 0..5 {
+        m.step(&[3.0], 2e-3).unwrap();
+    }
+    let saved = m.state().clone();
+    let bytes = saved.to_bytes();
+    let mut first = Vec::new();
+    for _ in 0..5 {
+        m.step(&[3.0], 2e-3).unwrap();
+        first.push(m.state().clone());
+    }
+    // A fresh model (no kept factor) restored from the bytes continues bit for bit.
+    let mut other = miura(2, 1e-4);
+    other
+        .set_state(membrane::simulation::State::from_bytes(&bytes).unwrap())
+        .unwrap();
+    for s in &first {
+        other.step(&[3.0], 2e-3).unwrap();
+        assert_eq!(other.state(), s);
+    }
+    let o = other.outputs();
+    assert!(o.e_kinetic > 0.0 && o.w_ext > 0.0);
+    println!(
+        "W_ext {:.4e} J, E_kinetic {:.4e} J, E_num {:.3e} J",
+        o.w_ext, o.e_kinetic, o.e_num
+    );
+}
+
+#[test]
+fn dynamic_miura_ramps_the_input_inside_a_communication_step() {
+    // The slope of the paper's drive (12.69 N in 10 s) from rest on the 2x2 unit over 20 ms,
+    // sent as input derivatives: 1 ms and 10 ms communication steps see the same F(t), so ρ at
+    // the common points agrees to the integrator's accuracy; held inputs (a staircase at the
+    // 10 ms points) are a different load history and differ by more.
+    let slope = 1.269;
+    let run = |comm: f64, ramp: bool| {
+        let mut m = miura(2, 1e-5);
+        let mut rho = Vec::new();
+        let steps = (0.02 / comm).round() as usize;
+        let every = (0.01 / comm).round() as usize;
+        for k in 0..steps {
+            let f = slope * k as f64 * comm;
+            if ramp {
+                m.step_ramp(&[f], &[slope], comm).unwrap();
+            } else {
+                m.step(&[f], comm).unwrap();
+            }
+            if (k + 1) % every == 0 {
+                rho.push(m.outputs().rho);
+            }
+        }
+        rho
+    };
+    let diff = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max)
+    };
+    let fine = run(1e-3, true);
+    let coarse = run(1e-2, true);
+    let held = run(1e-2, false);
+    let (d_ramp, d_held) = (diff(&fine, &coarse), diff(&fine, &held));
+    println!("rho 1 ms {fine:?}, 10 ms {coarse:?}, held {held:?}: differences {d_ramp:.3e}, {d_held:.3e}");
+    assert!(d_ramp < 0.2 * d_held, "{d_ramp} vs {d_held}");
+}

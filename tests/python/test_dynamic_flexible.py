@@ -1,0 +1,62 @@
+"""10. Flexible dynamics through fmpy, and first-order input derivatives (canInterpolateInputs)."""
+
+import math
+
+from fmpy.fmi1 import FMICallException
+
+from conftest import DYNAMIC, FLEXIBLE, QUASISTATIC
+
+PARAMS = {"fidelity": FLEXIBLE, "mode": DYNAMIC, "mesh": 2}
+
+
+def test_flexible_dynamic_miura_runs_and_replays_bit_identically(miura, make_slave):
+    s = make_slave(miura).init(PARAMS)
+    for _ in range(5):
+        s.step(2e-3, F1=3.0)
+    state = s.fmu.serializeFMUstate(s.fmu.getFMUstate())
+    t_saved = s.t
+    first = []
+    for _ in range(5):
+        s.step(2e-3, F1=3.0)
+        first.append(tuple(s.get(miura.outputs)))
+    o = s.outputs()
+    assert all(math.isfinite(v) for v in o.values())
+    assert o["E_kinetic"] > 0.0 and o["W_ext"] > 0.0
+    # the energy outputs add up: W_ext = ΔE_strain + ΔE_crease + E_kinetic + E_dissipated
+    assert abs(o["E_dissipated"] - (o["E_damping"] + o["E_num"])) <= 1e-12 * o["W_ext"]
+    # a fresh instance restored from the bytes continues bit for bit
+    r = make_slave(miura, "restored").init(PARAMS)
+    r.fmu.setFMUstate(r.fmu.deSerializeFMUstate(state))
+    r.t = t_saved
+    for row in first:
+        r.step(2e-3, F1=3.0)
+        assert tuple(r.get(miura.outputs)) == row
+
+
+def test_input_derivatives_ramp_the_input_over_a_step(miura, make_slave):
+    """Quasi-static (rigid): a step with dF1/dt = 2 N/s from F1 = 1 N over 0.5 s ends in the
+    equilibrium of F1 = 2 N, as a held step to 2 N does; F1 reads 2 N afterwards."""
+    a = make_slave(miura, "ramp").init({"mode": QUASISTATIC})
+    a.set("F1", 1.0)
+    a.fmu.setRealInputDerivatives([miura.vr["F1"]], [1], [2.0])
+    a.step(0.5)
+    b = make_slave(miura, "held").init({"mode": QUASISTATIC})
+    b.step(0.5, F1=2.0)
+    assert a.get("theta[1]") == b.get("theta[1]")
+    assert a.get("F1") == 2.0
+    # without new derivatives the next step holds the input
+    a.step(0.5)
+    b.step(0.5)
+    assert a.get("theta[1]") == b.get("theta[1]")
+
+
+def test_input_derivatives_are_validated(miura, make_slave):
+    s = make_slave(miura).init()
+    for vr, order in ((miura.vr["F1"], 2), (miura.vr["rho"], 1)):
+        try:
+            s.fmu.setRealInputDerivatives([vr], [order], [1.0])
+        except FMICallException as e:
+            assert e.status == 3
+        else:
+            raise AssertionError("accepted a bad derivative")
+        assert s.errors()
