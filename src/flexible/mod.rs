@@ -1151,8 +1151,10 @@ impl Model for FlexibleModel {
             return self.step_dynamic(inputs[0], slopes[0], h);
         }
         // Quasi-static: the equilibrium of the input at the end of the step.
-        let end: Vec<f64> = inputs.iter().map(|u| u + slopes[0] * h).collect();
-        self.step(&end, h)
+        match crate::simulation::ramped_inputs(inputs, slopes, h)? {
+            None => self.step(inputs, h),
+            Some(end) => self.step(&end, h),
+        }
     }
 }
 

@@ -380,22 +380,11 @@ impl Model for RigidModel {
     /// constant load; for a ramp that is second-order accurate); quasi-static mode goes to the
     /// equilibrium of the end value.
     fn step_ramp(&mut self, inputs: &[f64], slopes: &[f64], h: f64) -> Result<(), StepError> {
-        if slopes.len() != inputs.len() || slopes.iter().any(|s| !s.is_finite()) {
-            return Err(StepError::BadArgument(format!(
-                "input derivatives must be {} finite numbers, got {slopes:?}",
-                inputs.len()
-            )));
-        }
-        if slopes.iter().all(|s| *s == 0.0) {
-            return self.step(inputs, h);
-        }
         let at = if self.mode == Mode::Dynamic { 0.5 } else { 1.0 };
-        let u: Vec<f64> = inputs
-            .iter()
-            .zip(slopes)
-            .map(|(u, d)| u + d * at * h)
-            .collect();
-        self.step(&u, h)
+        match crate::simulation::ramped_inputs(inputs, slopes, at * h)? {
+            None => self.step(inputs, h),
+            Some(u) => self.step(&u, h),
+        }
     }
 
     fn outputs(&self) -> Outputs {

@@ -264,7 +264,11 @@ pub struct SolverSettings {
     pub integrator_fixed_step: f64,
     /// Flexible dynamics: mass-proportional Rayleigh damping α_M (1/s). Default 0.
     pub rayleigh_alpha: f64,
-    /// Flexible dynamics: stiffness-proportional Rayleigh damping β_K (s). Default 0.
+    /// Flexible dynamics: stiffness-proportional Rayleigh damping β_K (s), with the tangent of
+    /// the initial state. Default 1e-6 s: damping ratio βω/2, 5e-4 at 1 kHz, critical above
+    /// 2e6 rad/s. Without it the unresolved in-plane modes of the facets ring undamped and the
+    /// adaptive steps collapse to about 50 µs (the 4×4 Miura-ori slope: 0.2 s simulated per
+    /// minute); ρ(t) at 1e-6, 3e-6 and 1e-5 s converges to β → 0 (README).
     pub rayleigh_beta: f64,
 }
 
@@ -277,7 +281,7 @@ impl Default for SolverSettings {
             spectral_radius: 0.9,
             integrator_fixed_step: 0.0,
             rayleigh_alpha: 0.0,
-            rayleigh_beta: 0.0,
+            rayleigh_beta: 1e-6,
         }
     }
 }

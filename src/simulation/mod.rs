@@ -223,18 +223,32 @@ pub trait Model: Send {
     /// inside a step: zero slopes are [`Self::step`]; otherwise the input at the end of the
     /// step is used (the equilibrium it leads to, for quasi-static models).
     fn step_ramp(&mut self, inputs: &[f64], slopes: &[f64], h: f64) -> Result<(), StepError> {
-        if slopes.len() != inputs.len() || slopes.iter().any(|s| !s.is_finite()) {
-            return Err(StepError::BadArgument(format!(
-                "input derivatives must be {} finite numbers, got {slopes:?}",
-                inputs.len()
-            )));
+        match ramped_inputs(inputs, slopes, h)? {
+            None => self.step(inputs, h),
+            Some(end) => self.step(&end, h),
         }
-        if slopes.iter().all(|s| *s == 0.0) {
-            return self.step(inputs, h);
-        }
-        let end: Vec<f64> = inputs.iter().zip(slopes).map(|(u, d)| u + d * h).collect();
-        self.step(&end, h)
     }
+}
+
+/// Checks input derivatives against the inputs and returns the inputs advanced by `dt` along
+/// them, or `None` when every slope is zero (the inputs are held).
+pub fn ramped_inputs(
+    inputs: &[f64],
+    slopes: &[f64],
+    dt: f64,
+) -> Result<Option<Vec<f64>>, StepError> {
+    if slopes.len() != inputs.len() || slopes.iter().any(|s| !s.is_finite()) {
+        return Err(StepError::BadArgument(format!(
+            "input derivatives must be {} finite numbers, got {slopes:?}",
+            inputs.len()
+        )));
+    }
+    if slopes.iter().all(|s| *s == 0.0) {
+        return Ok(None);
+    }
+    Ok(Some(
+        inputs.iter().zip(slopes).map(|(u, d)| u + d * dt).collect(),
+    ))
 }
 
 /// Builds the model of a scene; `scene_dir` resolves the crease law file.

@@ -101,7 +101,9 @@ pub struct IntegratorOptions {
     pub min_step: f64,
     /// The Newton iterations of a step stop when the estimated remaining position error is below
     /// this fraction of the local error tolerance (× size; with fixed steps, of `tolerance` ×
-    /// size) (default 0.01).
+    /// size) (default 1e-4: on the Z-fold under a sudden load, 1e-2 left enough residual to
+    /// create energy (E_num < 0) and to put noise into the accelerations that the step control
+    /// then resolved with 1.6 times more steps).
     pub newton_fraction: f64,
     /// Newton iterations per step attempt (default 25).
     pub max_iterations: usize,
@@ -124,7 +126,7 @@ impl Default for IntegratorOptions {
             initial_step: 1e-4,
             max_step: f64::INFINITY,
             min_step: 1e-9,
-            newton_fraction: 0.01,
+            newton_fraction: 1e-4,
             max_iterations: 25,
             refresh_ratio: 0.5,
             rayleigh_mass: 0.0,
@@ -441,7 +443,9 @@ impl Integrator {
         if !lam0.is_finite() {
             return Err(DynError::BadArgument(format!("load factor {lam0}")));
         }
-        if s.acc.len() != s.q.len() || lam0 != s.lambda {
+        // A jump of the load (beyond rounding of the input's arithmetic) restarts the recursion.
+        let jump = (lam0 - s.lambda).abs() > 1e-12 * lam0.abs().max(s.lambda.abs());
+        if s.acc.len() != s.q.len() || !(lam0 - s.lambda).abs().is_finite() || jump {
             self.consistent_acceleration(sys, &mut s, lam0)?;
         }
         let span = (t_end - s.t).max(f64::MIN_POSITIVE);
@@ -515,14 +519,15 @@ impl Integrator {
         let n = s.q.len();
         let lam1 = load(s.t + h);
         let newton_tol = self.opts.newton_fraction * self.opts.tolerance * self.size;
-        // Predictor: q̈_{n+1} = q̈_n.
-        let mut alg: Vec<f64> = (0..n)
-            .map(|i| (s.acc[i] - c.alpha_m * s.alg[i]) / (1.0 - c.alpha_m))
-            .collect();
+        // Predictor: constant velocity, q = q_n + h v_n. Measured on the 4×4 Miura-ori slope
+        // (10 s): 875 tangents and 13.7 s against 1547 and 22.9 s with constant acceleration
+        // (q̈_{n+1} = q̈_n), whose accelerations carry the facets' vibration; the falling plate
+        // is indifferent (2088 against 1811 iterations, the same time).
         let base: Vec<f64> = (0..n)
             .map(|i| s.q[i] + h * s.v[i] + h * h * (0.5 - c.beta) * s.alg[i])
             .collect();
-        let mut q: Vec<f64> = (0..n).map(|i| base[i] + h * h * c.beta * alg[i]).collect();
+        let mut q: Vec<f64> = (0..n).map(|i| s.q[i] + h * s.v[i]).collect();
+        let mut alg = vec![0.0; n];
         let mut v = vec![0.0; n];
         let mut acc = vec![0.0; n];
         let kin = |q: &[f64], alg: &mut [f64], v: &mut [f64], acc: &mut [f64]| {
