@@ -79,6 +79,11 @@ enum Cmd {
         /// (solver.integrator_fixed_step).
         #[arg(long)]
         fixed_step: Option<f64>,
+        /// Input history instead of the linear ramp: a CSV whose first two columns are t (s)
+        /// and the input (e.g. the output of `membrane plan`), interpolated linearly (dynamic
+        /// runs ramp it inside each step).
+        #[arg(long)]
+        input: Option<PathBuf>,
     },
     /// Run the verification benchmarks (plates and shells); non-zero exit status when a case fails.
     Verify {
@@ -390,6 +395,7 @@ fn run(cli: Cli) -> Result<(), String> {
             integrator_tolerance,
             spectral_radius,
             fixed_step,
+            input,
         } => {
             if is_static {
                 return run_static(&scene);
@@ -496,11 +502,19 @@ fn run(cli: Cli) -> Result<(), String> {
             // Quasi-static: the equilibrium at each step's end load. Dynamic: the slope
             // F = full·t/time ramped inside each step (input derivatives).
             let dynamic = sc.simulation.mode == Mode::Dynamic;
+            let history = match &input {
+                Some(p) => Some(read_history(p)?),
+                None => None,
+            };
+            let at = |k: usize| match &history {
+                Some(h) => interpolate(h, k as f64 * step),
+                None => full * (k as f64 / n as f64),
+            };
             let wall = std::time::Instant::now();
             for k in 1..=n {
-                let f = full * (k as f64 / n as f64);
+                let f = at(k);
                 let res = if dynamic {
-                    let f0 = full * ((k - 1) as f64 / n as f64);
+                    let f0 = at(k - 1);
                     model.step_ramp(&[f0], &[(f - f0) / step], step)
                 } else {
                     model.step(&[f], step)
@@ -728,4 +742,47 @@ fn main() -> ExitCode {
             ExitCode::FAILURE
         }
     }
+}
+
+/// (t, value) rows of the first two columns of a CSV with a header line.
+fn read_history(path: &Path) -> Result<Vec<(f64, f64)>, String> {
+    let text = std::fs::read_to_string(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let mut rows = Vec::new();
+    for (i, line) in text.lines().enumerate().skip(1) {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let mut cols = line.split(',').map(|c| c.trim().parse::<f64>());
+        match (cols.next(), cols.next()) {
+            (Some(Ok(t)), Some(Ok(v))) if t.is_finite() && v.is_finite() => rows.push((t, v)),
+            _ => {
+                return Err(format!(
+                    "{}: line {}: expected t,value",
+                    path.display(),
+                    i + 1
+                ))
+            }
+        }
+    }
+    if rows.len() < 2 || rows.windows(2).any(|w| w[1].0 <= w[0].0) {
+        return Err(format!(
+            "{}: need at least two rows with increasing t",
+            path.display()
+        ));
+    }
+    Ok(rows)
+}
+
+/// Linear interpolation in a history, held constant beyond its ends.
+fn interpolate(h: &[(f64, f64)], t: f64) -> f64 {
+    if t <= h[0].0 {
+        return h[0].1;
+    }
+    for w in h.windows(2) {
+        if t <= w[1].0 {
+            let (a, b) = (w[0], w[1]);
+            return a.1 + (b.1 - a.1) * (t - a.0) / (b.0 - a.0);
+        }
+    }
+    h[h.len() - 1].1
 }
