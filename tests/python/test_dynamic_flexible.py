@@ -60,3 +60,30 @@ def test_input_derivatives_are_validated(miura, make_slave):
         else:
             raise AssertionError("accepted a bad derivative")
         assert s.errors()
+
+
+def test_input_derivatives_drive_the_flexible_dynamics(miura, make_slave):
+    """A master that sends dF1/dt gets a ramp inside the step: the slope of the paper's drive
+    stepped at 10 ms agrees with the same slope stepped at 1 ms much better than the held input
+    (a staircase at the 10 ms points) does."""
+    slope = 1.269
+
+    def run(comm, ramp):
+        s = make_slave(miura, f"d{comm}{ramp}").init(PARAMS)
+        rho = []
+        steps = round(0.02 / comm)
+        every = round(0.01 / comm)
+        for k in range(steps):
+            s.set("F1", slope * k * comm)
+            if ramp:
+                s.fmu.setRealInputDerivatives([miura.vr["F1"]], [1], [slope])
+            s.step(comm)
+            if (k + 1) % every == 0:
+                rho.append(s.get("rho"))
+        return rho
+
+    fine, coarse, held = run(1e-3, True), run(1e-2, True), run(1e-2, False)
+    d_ramp = max(abs(a - b) for a, b in zip(fine, coarse))
+    d_held = max(abs(a - b) for a, b in zip(fine, held))
+    print(f"rho {fine} / {coarse} / {held}: {d_ramp:.2e} vs {d_held:.2e}")
+    assert d_ramp < 0.2 * d_held
