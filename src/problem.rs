@@ -714,11 +714,7 @@ impl StaticModel {
             }
         }
         let mut r = vec![0.0; self.dofs.num_free];
-        for (s, d) in self.dofs.slot_dof.iter().enumerate() {
-            if let Some(k) = d {
-                r[*k] += f_full[s];
-            }
-        }
+        self.dofs.reduce_add(&f_full, &mut r);
         r
     }
 

@@ -26,19 +26,12 @@ fn gravity_load_is_the_weight_on_the_positions() {
     let ff = sys_free.gravity_load(Vector3::new(0.0, 0.0, -9.81));
     let q0 = sys_free.initial_state();
     // Work of gravity on a rigid lift by 1 m in z: ΔU = −m g.
-    let lift: Vec<f64> = {
-        let mut x = q0.clone();
-        for n in 0..sys_free.mesh.num_nodes {
-            for (k, d) in sys_free.dofs.slot_dof.iter().enumerate() {
-                if k == 9 * n + 2 {
-                    if let Some(i) = d {
-                        x[*i] += 1.0;
-                    }
-                }
-            }
+    let mut lift = vec![0.0; q0.len()];
+    for n in 0..sys_free.mesh.num_nodes {
+        if let Some(i) = sys_free.dofs.slot_dof[9 * n + 2] {
+            lift[i] = 1.0;
         }
-        x.iter().zip(&q0).map(|(a, b)| a - b).collect()
-    };
+    }
     let work: f64 = ff.iter().zip(&lift).map(|(a, b)| a * b).sum();
     let mass = 7810.0 * 0.3 * 0.3 * 0.01;
     assert!(

@@ -226,8 +226,8 @@ pub struct Integrator {
     /// Work done.
     pub counters: Counters,
     pub steps: StepCounters,
-    r: Vec<f64>,
-    tmp: Vec<f64>,
+    /// Residual buffer of the tangent assembly in [`Self::refresh`].
+    scratch: Vec<f64>,
 }
 
 impl Integrator {
@@ -276,8 +276,7 @@ impl Integrator {
             factor_h: 0.0,
             counters: Counters::default(),
             steps: StepCounters::default(),
-            r: vec![0.0; n],
-            tmp: vec![0.0; n],
+            scratch: vec![0.0; n],
         })
     }
 
@@ -387,8 +386,7 @@ impl Integrator {
         lambda: f64,
     ) -> Result<(), DynError> {
         let t0 = Instant::now();
-        let mut scratch = vec![0.0; x.len()];
-        sys.residual_and_tangent(x, lambda, &mut scratch);
+        sys.residual_and_tangent(x, lambda, &mut self.scratch);
         self.counters.tangents += 1;
         self.counters.assembly += t0.elapsed().as_secs_f64();
         let (cm, cc) = (self.coef.mass_shift(h), self.coef.damping_shift(h));
@@ -518,6 +516,7 @@ impl Integrator {
         let c = self.coef;
         let n = s.q.len();
         let lam1 = load(s.t + h);
+        let debug = std::env::var_os("MEMBRANE_DEBUG").is_some();
         let newton_tol = self.opts.newton_fraction * self.opts.tolerance * self.size;
         // Predictor: constant velocity, q = q_n + h v_n. Measured on the 4×4 Miura-ori slope
         // (10 s): 875 tangents and 13.7 s against 1547 and 22.9 s with constant acceleration
@@ -578,16 +577,15 @@ impl Integrator {
             }
             p
         };
-        let mut r = std::mem::take(&mut self.r);
-        let mut mrow = std::mem::take(&mut self.tmp);
+        let mut r_static = vec![0.0; n];
+        let mut mrow = vec![0.0; n];
         let mut cvv = vec![0.0; n];
         let t = Instant::now();
-        let (mut w, _) = sys.energy_and_residual(&q, lam1, &mut r);
+        let (mut w, _) = sys.energy_and_residual(&q, lam1, &mut r_static);
         self.counters.residuals += 1;
         self.counters.residual += t.elapsed().as_secs_f64();
-        let mut r_static = r.clone();
         let mut phi_q = phi(self, sys.pattern(), &q, w);
-        if std::env::var_os("MEMBRANE_DEBUG").is_some() {
+        if debug {
             let dq: Vec<f64> = (0..n).map(|i| q[i] - s.q[i]).collect();
             let acc_max = s.acc.iter().fold(0.0f64, |m, x| m.max(x.abs()));
             eprintln!(
@@ -599,6 +597,7 @@ impl Integrator {
         let mut prev = f64::INFINITY;
         let mut converged = false;
         let mut p = vec![0.0; n];
+        let mut grad = vec![0.0; n];
         let mut trial = vec![0.0; n];
         let mut r_trial = vec![0.0; n];
         for it in 0..self.opts.max_iterations {
@@ -616,10 +615,11 @@ impl Integrator {
             kin(&q, &mut alg, &mut v, &mut acc);
             self.mass.mul_vec(sys.pattern(), &acc, &mut mrow);
             self.cv(sys.pattern(), &v, &mut cvv);
+            // grad = R(q) = ∇Φ(q); the direction solves S p = −R.
             for i in 0..n {
-                p[i] = -(r_static[i] + mrow[i] + cvv[i] - self.gravity[i]);
+                grad[i] = r_static[i] + mrow[i] + cvv[i] - self.gravity[i];
+                p[i] = -grad[i];
             }
-            let grad: Vec<f64> = p.iter().map(|x| -x).collect();
             if !p.iter().all(|x| x.is_finite()) {
                 break;
             }
@@ -671,7 +671,7 @@ impl Integrator {
             }
             let m = alpha * sys.motion(&p);
             let theta = m / prev;
-            if std::env::var_os("MEMBRANE_DEBUG").is_some() {
+            if debug {
                 eprintln!(
                     "t {:.6} h {:.3e} it {it} m {m:.3e} alpha {alpha} theta {theta:.3} refreshed {:?}",
                     s.t, h, refreshed_at
@@ -697,8 +697,6 @@ impl Integrator {
             }
             prev = m;
         }
-        self.r = r;
-        self.tmp = mrow;
         if !converged {
             // A failure leaves the matrix of a bad iterate: rebuild at the next attempt.
             self.factor_at.clear();
