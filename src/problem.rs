@@ -56,7 +56,7 @@ use crate::assembly::{SparseMatrix, SparsePattern, StencilId};
 use crate::crease::spring::{fold_angle_value, spring_force, spring_force_tangent};
 use crate::crease::CreaseLaw;
 use crate::element::{
-    flat_reference, Mat36, PlateMaterial, PlateScratch, Quadrature, ThinPlate, Vec36,
+    flat_reference, Curvature, Mat36, PlateMaterial, PlateScratch, Quadrature, ThinPlate, Vec36,
 };
 use crate::mesh::{slot, DofMap, DofMapBuilder, Facet, Mesh};
 use crate::solve::newton::{NonlinearSystem, ResidualNorms};
@@ -157,6 +157,8 @@ pub struct PlateProblem {
     pub material: PlateMaterial,
     /// Element quadrature.
     pub quadrature: Quadrature,
+    /// Bending strain measure of the elements (default: the paper's Eq. 18).
+    pub curvature: Curvature,
     /// Per facet, the support of edges 0..4.
     pub supports: Vec<[EdgeSupport; 4]>,
     /// Extra fixed coordinates (held at their reference values).
@@ -180,6 +182,7 @@ impl PlateProblem {
             facets: vec![facet],
             material,
             quadrature: Quadrature::default(),
+            curvature: Curvature::default(),
             supports: vec![[EdgeSupport::Free; 4]],
             fixes: Vec::new(),
             shares: Vec::new(),
@@ -378,7 +381,10 @@ impl StaticModel {
         for el in &mels {
             let (o, ea, eb) = mesh.element_geometry(el);
             let (a, bb, alpha, e0) = flat_reference(o, ea, eb);
-            elements.push(ThinPlate::new(a, bb, alpha, &e0, p.material, p.quadrature));
+            elements.push(
+                ThinPlate::new(a, bb, alpha, &e0, p.material, p.quadrature)
+                    .with_curvature(p.curvature),
+            );
             let s = mesh.element_slots(el);
             element_dofs.push(dofs.element_dofs(&s));
             element_slots.push(s);
@@ -880,6 +886,75 @@ pub fn solve_plate_scene(
     let report = solve_path(&mut model, &mut solver, &mut x, &opts, on_step)
         .map_err(|e| format!("the load path could not be followed: {e}"))?;
     Ok((model, x, report))
+}
+
+/// What [`integrate_plate`] hands to its caller at each sample time.
+pub struct PlateSample<'a> {
+    /// Time (s).
+    pub t: f64,
+    pub model: &'a StaticModel,
+    pub integrator: &'a crate::solve::dynamics::Integrator,
+    pub state: &'a crate::solve::dynamics::DynState,
+}
+
+/// Integrates a plate problem in time from rest in its reference configuration, its loads held
+/// at full value (λ = 1) from t = 0 together with the body force `gravity` (m/s²), and calls
+/// `on_sample` at t = 0 and every `sample` seconds to `t_end` (the integrator lands on each).
+/// `size` (m) scales the integrator tolerance. Returns the model, the integrator (counters)
+/// and the final state.
+pub fn integrate_plate(
+    problem: &PlateProblem,
+    gravity: Vector3<f64>,
+    size: f64,
+    opts: crate::solve::dynamics::IntegratorOptions,
+    t_end: f64,
+    sample: f64,
+    mut on_sample: impl FnMut(&PlateSample),
+) -> Result<
+    (
+        StaticModel,
+        crate::solve::dynamics::Integrator,
+        crate::solve::dynamics::DynState,
+    ),
+    String,
+> {
+    use crate::solve::dynamics::{DynState, Integrator};
+    if !(sample > 0.0 && t_end >= 0.0 && t_end.is_finite()) {
+        return Err(format!(
+            "need a positive sample step and a finite end time (got {sample}, {t_end})"
+        ));
+    }
+    let mut sys = StaticModel::try_new(problem).map_err(|e| e.to_string())?;
+    let q0 = sys.initial_state();
+    let g = sys.gravity_load(gravity);
+    let mass = sys.mass_matrix();
+    let mut integ =
+        Integrator::new(&mut sys, mass, g, size, &q0, opts).map_err(|e| e.to_string())?;
+    let n = q0.len();
+    let mut st = DynState {
+        q: q0,
+        v: vec![0.0; n],
+        ..DynState::default()
+    };
+    let emit =
+        |sys: &StaticModel, integ: &Integrator, st: &DynState, f: &mut dyn FnMut(&PlateSample)| {
+            f(&PlateSample {
+                t: st.t,
+                model: sys,
+                integrator: integ,
+                state: st,
+            })
+        };
+    emit(&sys, &integ, &st, &mut on_sample);
+    let samples = (t_end / sample).round() as usize;
+    for k in 1..=samples {
+        let t = (k as f64 * sample).min(t_end);
+        integ
+            .advance(&mut sys, &mut st, t, &|_| 1.0)
+            .map_err(|e| e.to_string())?;
+        emit(&sys, &integ, &st, &mut on_sample);
+    }
+    Ok((sys, integ, st))
 }
 
 impl crate::solve::minimize::EnergySystem for StaticModel {

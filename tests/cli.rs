@@ -60,3 +60,32 @@ fn an_input_history_reproduces_the_linear_ramp() {
     assert!(!out.status.success());
     assert!(String::from_utf8_lossy(&out.stderr).contains("increasing t"));
 }
+
+/// `membrane run PLATE_SCENE --mode dynamic`: the falling plate's free corner falls freely at
+/// first (z = −g t²/2 at 20 ms, the reference's −1.962 mm), the pinned corner stays, and the
+/// energies balance (E_num ≥ 0, small).
+#[test]
+fn a_plate_scene_runs_in_time() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let scene = format!("{root}/fmu/scenes/benchmarks/falling_plate.toml");
+    let out = run(&[
+        "run", &scene, "--mode", "dynamic", "--time", "0.02", "--step", "0.01",
+    ]);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 4, "{out}");
+    let head: Vec<&str> = lines[0].split(',').collect();
+    let last: Vec<f64> = lines[3].split(',').map(|v| v.parse().unwrap()).collect();
+    let col = |name: &str| last[head.iter().position(|h| *h == name).unwrap()];
+    assert!((col("t") - 0.02).abs() < 1e-12);
+    let z = col("f0c2_z");
+    assert!((z + 0.5 * 9.81 * 0.02 * 0.02).abs() < 2e-5, "corner z {z}");
+    assert_eq!(
+        (col("f0c0_x"), col("f0c0_y"), col("f0c0_z")),
+        (0.0, 0.0, 0.0)
+    );
+    let e_num = col("W_ext") - col("E_strain") - col("E_kinetic");
+    assert!(
+        e_num >= -1e-3 * col("W_ext") && e_num < 1e-2 * col("W_ext"),
+        "{e_num}"
+    );
+}

@@ -1,8 +1,9 @@
-//! Flexible dynamics: the generalized-α integrator's energy behaviour, the falling plate against
-//! another implementation of the element, and the dynamic flexible models (replay, communication
-//! steps).
+//! Flexible dynamics: the generalized-α integrator's energy behaviour and the dynamic flexible
+//! models (replay, communication steps). The falling plate against another implementation of
+//! the element is a `membrane verify` case (run by the test command).
 
 use membrane::crease::CreaseLaw;
+use membrane::element::Curvature;
 use membrane::flexible::FlexibleModel;
 use membrane::problem::{EdgeSupport, NodeCoord, PlateProblem, StaticModel};
 use membrane::scene::{Fidelity, Mode};
@@ -14,7 +15,7 @@ use nalgebra::Vector3;
 
 #[test]
 fn gravity_load_is_the_weight_on_the_positions() {
-    let p = falling_plate::problem(4);
+    let p = falling_plate::problem(4, Curvature::default());
     let sys = StaticModel::new(&p);
     let f = sys.gravity_load(Vector3::new(0.0, 0.0, -9.81));
     // Free plate: the position unknowns' z components carry the whole weight, the gradients'
@@ -117,6 +118,7 @@ fn numerical_dissipation_is_small_positive_and_shrinks_like_dt_squared() {
     let run = |dt: f64| {
         falling_plate::run(
             4,
+            Curvature::default(),
             IntegratorOptions {
                 fixed_step: dt,
                 tolerance: 1e-7,
@@ -136,15 +138,6 @@ fn numerical_dissipation_is_small_positive_and_shrinks_like_dt_squared() {
     assert!(eb < 1e-2 * b.w_ext);
     let ratio = ea / eb;
     assert!((3.0..5.5).contains(&ratio), "ratio {ratio}");
-}
-
-#[test]
-fn falling_plate_against_exudyn() {
-    let rows = falling_plate::cases();
-    verify::print_table(&rows);
-    for r in &rows {
-        assert!(r.pass, "case failed: {}", r.row());
-    }
 }
 
 fn miura(n: u32, tol: f64) -> FlexibleModel {

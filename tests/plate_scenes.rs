@@ -89,3 +89,19 @@ fn plate_scene_errors_name_the_key() {
     .unwrap_err();
     assert_eq!(e.key, "colour", "{e}");
 }
+
+/// The falling plate scene file is the verified benchmark (`membrane verify`): the same problem
+/// (Exudyn's bending measure, the pinned corner), gravity and adaptive integrator options.
+#[test]
+fn falling_plate_scene_is_the_verified_benchmark() {
+    use membrane::element::Curvature;
+    use membrane::verify::falling_plate;
+    let sc =
+        PlateScene::from_file(&root().join("fmu/scenes/benchmarks/falling_plate.toml")).unwrap();
+    let p = sc.to_problem().unwrap();
+    let want = falling_plate::problem(8, Curvature::StretchNormalized);
+    assert_eq!(format!("{p:?}"), format!("{want:?}"));
+    assert_eq!(sc.dynamics.gravity, [0.0, 0.0, -9.81]);
+    assert_eq!(sc.dynamics.options(), falling_plate::adaptive_options());
+    assert_eq!(sc.size(), falling_plate::SIDE);
+}

@@ -106,6 +106,11 @@ enum Cmd {
         /// With --paths: leave out the Z-fold.
         #[arg(long)]
         no_zfold: bool,
+        /// Instead: the dynamics (falling plate 8x8 for 1 s, the Miura-ori 10 s slope on these
+        /// meshes, comma-separated): time steps, rejected steps, Newton iterations,
+        /// factorizations, the time split and the real-time factor.
+        #[arg(long)]
+        dynamics: Option<String>,
     },
     /// Plan the driving force: F(t) for a linear rise of rho from its initial value to --rho-end
     /// in --time seconds, from the quasi-static path (CSV in fmpy's input format to stdout).
@@ -362,6 +367,18 @@ fn run(cli: Cli) -> Result<(), String> {
         }
         Cmd::Bench {
             repeats,
+            dynamics: Some(meshes),
+            ..
+        } => {
+            let meshes: Vec<u32> = meshes
+                .split(',')
+                .filter(|m| !m.trim().is_empty())
+                .map(|m| m.trim().parse().map_err(|_| format!("bad mesh {m:?}")))
+                .collect::<Result<_, String>>()?;
+            membrane::verify::bench::print_dynamics_bench(&meshes, repeats)?
+        }
+        Cmd::Bench {
+            repeats,
             paths: None,
             ..
         } => membrane::verify::bench::print_bench(repeats),
@@ -369,6 +386,7 @@ fn run(cli: Cli) -> Result<(), String> {
             repeats,
             paths: Some(meshes),
             no_zfold,
+            ..
         } => {
             let meshes: Vec<u32> = meshes
                 .split(',')
@@ -397,8 +415,21 @@ fn run(cli: Cli) -> Result<(), String> {
             fixed_step,
             input,
         } => {
-            if is_static {
-                return run_static(&scene);
+            if is_static || is_plate_scene(&scene) {
+                return match mode.as_deref() {
+                    Some("dynamic") if is_static => {
+                        Err("--static and --mode dynamic exclude each other".into())
+                    }
+                    Some("dynamic") => run_plate_dynamic(
+                        &scene,
+                        time,
+                        step,
+                        integrator_tolerance,
+                        spectral_radius,
+                        fixed_step,
+                    ),
+                    _ => run_static(&scene),
+                };
             }
             let mut sc = load_scene(&scene)?;
             if let Some(m) = mesh {
@@ -731,6 +762,94 @@ fn run_static(path: &Path) -> Result<(), String> {
         model.strain_energy(&x)
     );
     print!("{}", model.positions_csv(&x));
+    Ok(())
+}
+
+/// A plate scene (facets, supports, loads) rather than a deployment scene: it has `facets`.
+fn is_plate_scene(path: &Path) -> bool {
+    std::fs::read_to_string(path)
+        .ok()
+        .and_then(|t| t.parse::<toml::Table>().ok())
+        .is_some_and(|t| t.contains_key("facets"))
+}
+
+/// `membrane run PLATE_SCENE --mode dynamic`: the plate from rest under its loads (held) and
+/// gravity; CSV of the facet corners and the energies every `step` seconds to stdout, the
+/// integrator's work to stderr.
+fn run_plate_dynamic(
+    path: &Path,
+    time: f64,
+    step: f64,
+    tolerance: Option<f64>,
+    spectral_radius: Option<f64>,
+    fixed_step: Option<f64>,
+) -> Result<(), String> {
+    use membrane::scene::plate::PlateScene;
+    let mut sc = PlateScene::from_file(path).map_err(|e| e.to_string())?;
+    if let Some(t) = tolerance {
+        sc.dynamics.integrator_tolerance = t;
+    }
+    if let Some(r) = spectral_radius {
+        sc.dynamics.spectral_radius = r;
+    }
+    if let Some(h) = fixed_step {
+        sc.dynamics.fixed_step = h;
+    }
+    let problem = sc.to_problem().map_err(|e| e.to_string())?;
+    let mut head = vec!["t".to_string()];
+    for f in 0..problem.facets.len() {
+        for c in 0..4 {
+            for x in ["x", "y", "z"] {
+                head.push(format!("f{f}c{c}_{x}"));
+            }
+        }
+    }
+    head.extend(["W_ext", "E_strain", "E_kinetic"].map(String::from));
+    println!("{}", head.join(","));
+    let clock = std::time::Instant::now();
+    let (model, integ, st) = membrane::problem::integrate_plate(
+        &problem,
+        sc.dynamics.gravity(),
+        sc.size(),
+        sc.dynamics.options(),
+        time,
+        step,
+        |s| {
+            let m = &s.model.mesh;
+            let mut row = vec![format!("{:.6}", s.t)];
+            for (f, facet) in m.facets.iter().enumerate() {
+                for c in 0..4 {
+                    let r = s
+                        .model
+                        .node_position(&s.state.q, m.global_node(f, facet.corner_node(c)));
+                    row.extend(r.iter().map(|x| format!("{x:.9e}")));
+                }
+            }
+            row.push(format!("{:.9e}", s.state.w_ext));
+            row.push(format!("{:.9e}", s.model.strain_energy(&s.state.q)));
+            row.push(format!(
+                "{:.9e}",
+                s.integrator.kinetic_energy(s.model, &s.state.v)
+            ));
+            println!("{}", row.join(","));
+        },
+    )?;
+    let (c, k) = (integ.counters, integ.steps);
+    let e_num =
+        st.w_ext - model.strain_energy(&st.q) - integ.kinetic_energy(&model, &st.v) - st.e_damping;
+    eprintln!(
+        "{} steps ({} rejected), {} Newton iterations, {} tangents, {} factorizations; \
+         W_ext {:.6e} J, E_damping {:.3e} J, E_num {:.3e} J; {:.2} s wall",
+        k.steps,
+        k.rejected,
+        k.iterations,
+        c.tangents,
+        c.factorizations,
+        st.w_ext,
+        st.e_damping,
+        e_num,
+        clock.elapsed().as_secs_f64()
+    );
     Ok(())
 }
 

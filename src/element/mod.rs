@@ -34,6 +34,8 @@ pub mod plate;
 pub mod quadrature;
 pub mod shape;
 
-pub use plate::{flat_reference, Mat36, PlateMaterial, PlateScratch, Quadrature, ThinPlate, Vec36};
+pub use plate::{
+    flat_reference, Curvature, Mat36, PlateMaterial, PlateScratch, Quadrature, ThinPlate, Vec36,
+};
 pub use quadrature::gauss_legendre_01;
 pub use shape::{ShapeDerivatives, ShapeFunctions};

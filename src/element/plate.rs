@@ -132,6 +132,21 @@ impl Default for Quadrature {
     }
 }
 
+/// The bending strain measure.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, serde::Deserialize, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Curvature {
+    /// `b_ab = r_ab·n̂ − r0_ab·n̂0`, the change of the second fundamental form: Eq. 18 of the
+    /// paper (and of Dufva & Shabana 2005), the Koiter/Kirchhoff–Love bending strain. Default.
+    #[default]
+    SecondFundamentalForm,
+    /// `b_xx/|r_x|`, `b_yy/|r_y|`, `b_xy/√(|r_x||r_y|)` (each minus its reference value): the
+    /// measure of Exudyn 1.13.6's `ObjectANCFThinPlate` (identified by probing its curvature
+    /// output and forces on stretched fields). The two agree where the mid-surface is not
+    /// stretched and part where it is (the falling plate pendulum, membrane strains ~20%).
+    StretchNormalized,
+}
+
 /// Precomputed data of one stiffness Gauss point.
 #[derive(Clone, Copy, Debug)]
 struct GaussPoint {
@@ -167,6 +182,7 @@ pub struct ThinPlate {
     e0: Vec36,
     material: PlateMaterial,
     quad: Quadrature,
+    curvature: Curvature,
     shape: ShapeFunctions,
     /// Covariant `[T_xx, T_yy, T_xy]` → orthonormal Voigt `[T11, T22, 2T12]`.
     to_voigt: Matrix3<f64>,
@@ -183,6 +199,12 @@ pub struct ThinPlate {
     load_points: Vec<(f64, Shape12)>,
     /// 1D rule for edge loads (same order as the mass rule, at least 2).
     edge_rule: (Vec<f64>, Vec<f64>),
+}
+
+/// `[1/l_x, 1/l_y, (l_x l_y)^(−1/2)]` of [`Curvature::StretchNormalized`].
+#[inline(always)]
+fn stretch_factors(lx: f64, ly: f64) -> [f64; 3] {
+    [1.0 / lx, 1.0 / ly, 1.0 / (lx * ly).sqrt()]
 }
 
 /// `[u]×`, so that `[u]× v = u × v`.
@@ -290,7 +312,13 @@ impl ThinPlate {
             for (j, &eta) in xs.iter().enumerate() {
                 let sd = shape.eval(xi, eta);
                 let d = [sd.x, sd.y, sd.xx, sd.yy, sd.xy];
-                let (t0, k0) = Self::covariant_raw(e0, &d, &Vector3::zeros(), &Vector3::zeros());
+                let (t0, k0) = Self::covariant_raw(
+                    Curvature::default(),
+                    e0,
+                    &d,
+                    &Vector3::zeros(),
+                    &Vector3::zeros(),
+                );
                 gauss.push(GaussPoint {
                     xi,
                     eta,
@@ -331,6 +359,7 @@ impl ThinPlate {
             e0: *e0,
             material,
             quad,
+            curvature: Curvature::default(),
             shape,
             to_voigt,
             d_plane,
@@ -343,6 +372,20 @@ impl ThinPlate {
         }
     }
 
+    /// The same element with the bending strain measure `curvature` (the reference
+    /// curvatures are recomputed with it).
+    pub fn with_curvature(mut self, curvature: Curvature) -> ThinPlate {
+        self.curvature = curvature;
+        let z = Vector3::zeros();
+        for gp in &mut self.gauss {
+            gp.k0 = Self::covariant_raw(curvature, &self.e0, &gp.d, &z, &z).1;
+        }
+        self
+    }
+    /// The bending strain measure.
+    pub fn curvature(&self) -> Curvature {
+        self.curvature
+    }
     /// Edge length `a = |A|` (m).
     pub fn a(&self) -> f64 {
         self.a
@@ -377,8 +420,10 @@ impl ThinPlate {
     }
 
     /// Covariant membrane triple `½[r_x·r_x, r_y·r_y, r_x·r_y] − t0` and
-    /// curvature triple `[r_xx·n̂, r_yy·n̂, r_xy·n̂] − k0` from derivative rows `d`.
+    /// curvature triple `[r_xx·n̂, r_yy·n̂, r_xy·n̂] − k0` (each term divided by the stretches
+    /// for [`Curvature::StretchNormalized`]) from derivative rows `d`.
     fn covariant_raw(
+        curvature: Curvature,
         e: &Vec36,
         d: &[Shape12; 5],
         t0: &Vector3<f64>,
@@ -400,7 +445,15 @@ impl ThinPlate {
             0.5 * g[1].dot(&g[1]),
             0.5 * g[0].dot(&g[1]),
         ) - t0;
-        let k = Vector3::new(g[2].dot(&n), g[3].dot(&n), g[4].dot(&n)) - k0;
+        let f = match curvature {
+            Curvature::SecondFundamentalForm => [1.0; 3],
+            Curvature::StretchNormalized => stretch_factors(g[0].norm(), g[1].norm()),
+        };
+        let k = Vector3::new(
+            f[0] * g[2].dot(&n),
+            f[1] * g[3].dot(&n),
+            f[2] * g[4].dot(&n),
+        ) - k0;
         (t, k)
     }
 
@@ -414,6 +467,9 @@ impl ThinPlate {
         k0: &Vector3<f64>,
         hess: Option<&mut Hess15>,
     ) -> (f64, [Vector3<f64>; 5]) {
+        if self.curvature == Curvature::StretchNormalized {
+            return self.density_stretch_normalized(g, t0, k0, hess);
+        }
         let (rx, ry) = (g[0], g[1]);
         let c = rx.cross(&ry);
         let cn = c.norm();
@@ -444,27 +500,8 @@ impl ThinPlate {
                     *blk = Matrix3::zeros();
                 }
             }
-            let z = Vector3::zeros();
             let id = Matrix3::identity();
-            // Membrane: Gtᵀ D_m Gt + Σ σm_i ∂²t_i.
-            let gt = [[rx, z], [z, ry], [ry * 0.5, rx * 0.5]];
-            for p in 0..2 {
-                for q in 0..2 {
-                    let mut blk = Matrix3::zeros();
-                    for i in 0..3 {
-                        let mut u = Vector3::zeros();
-                        for j in 0..3 {
-                            u += gt[j][q] * self.d_mem[(i, j)];
-                        }
-                        blk += gt[i][p] * u.transpose();
-                    }
-                    hm[p][q] += blk;
-                }
-            }
-            hm[0][0] += id * sm[0];
-            hm[1][1] += id * sm[1];
-            hm[0][1] += id * (0.5 * sm[2]);
-            hm[1][0] += id * (0.5 * sm[2]);
+            self.membrane_hessian(hm, &rx, &ry, &sm);
 
             // Bending: Gkᵀ D_b Gk + Σ σb_i ∂²k_i, with Gk's rows gk[i] = (∂n̂ᵀ/∂r_x r_{2+i},
             // ∂n̂ᵀ/∂r_y r_{2+i}, n̂ in slot 2+i, zeros): with dg[j][p] = Σ_i D_ij gk[i][p]
@@ -523,6 +560,176 @@ impl ThinPlate {
             hm[0][1] += jcx.transpose() * hc * jcy - sw;
             hm[1][0] += jcy.transpose() * hc * jcx + sw;
             hm[1][1] += jcy.transpose() * hc * jcy;
+        }
+        (w, grad)
+    }
+
+    /// Membrane part of the density's Hessian, `Gtᵀ D_m Gt + Σ σm_i ∂²t_i`, added to the
+    /// (zeroed) `hm`.
+    #[inline(always)]
+    fn membrane_hessian(
+        &self,
+        hm: &mut Hess15,
+        rx: &Vector3<f64>,
+        ry: &Vector3<f64>,
+        sm: &Vector3<f64>,
+    ) {
+        let z = Vector3::zeros();
+        let id = Matrix3::identity();
+        let gt = [[*rx, z], [z, *ry], [ry * 0.5, rx * 0.5]];
+        for p in 0..2 {
+            for q in 0..2 {
+                let mut blk = Matrix3::zeros();
+                for i in 0..3 {
+                    let mut u = Vector3::zeros();
+                    for j in 0..3 {
+                        u += gt[j][q] * self.d_mem[(i, j)];
+                    }
+                    blk += gt[i][p] * u.transpose();
+                }
+                hm[p][q] += blk;
+            }
+        }
+        hm[0][0] += id * sm[0];
+        hm[1][1] += id * sm[1];
+        hm[0][1] += id * (0.5 * sm[2]);
+        hm[1][0] += id * (0.5 * sm[2]);
+    }
+
+    /// [`Self::density`] for [`Curvature::StretchNormalized`]: `k_i = f_i u_i − k0_i` with
+    /// `u = [r_xx·n̂, r_yy·n̂, r_xy·n̂]` and `f = [1/l_x, 1/l_y, (l_x l_y)^(−1/2)]`,
+    /// `l_x = |r_x|`, `l_y = |r_y|`. With `σ = D_b k` and `s_i = σ_i f_i`, the terms through
+    /// `u` are those of the paper's measure with `σ → s`; the terms through `f` come on top:
+    /// `∂f_i/∂r_x = a_i ê_x`, `∂f_i/∂r_y = b_i ê_y`.
+    #[inline(always)]
+    fn density_stretch_normalized(
+        &self,
+        g: &[Vector3<f64>; 5],
+        t0: &Vector3<f64>,
+        k0: &Vector3<f64>,
+        hess: Option<&mut Hess15>,
+    ) -> (f64, [Vector3<f64>; 5]) {
+        let (rx, ry) = (g[0], g[1]);
+        let c = rx.cross(&ry);
+        let cn = c.norm();
+        let n = c / cn;
+        let (lx, ly) = (rx.norm(), ry.norm());
+        let (ex, ey) = (rx / lx, ry / ly);
+        let f = stretch_factors(lx, ly);
+        let u = [g[2].dot(&n), g[3].dot(&n), g[4].dot(&n)];
+        let t = Vector3::new(0.5 * rx.dot(&rx), 0.5 * ry.dot(&ry), 0.5 * rx.dot(&ry)) - t0;
+        let k = Vector3::new(f[0] * u[0], f[1] * u[1], f[2] * u[2]) - k0;
+        let sm = self.d_mem * t;
+        let sb = self.d_bend * k;
+        let w = 0.5 * (t.dot(&sm) + k.dot(&sb));
+        let s = [sb[0] * f[0], sb[1] * f[1], sb[2] * f[2]];
+        let a = [-1.0 / (lx * lx), 0.0, -0.5 * f[2] / lx];
+        let b = [0.0, -1.0 / (ly * ly), -0.5 * f[2] / ly];
+        let su = [sb[0] * u[0], sb[1] * u[1], sb[2] * u[2]];
+        let cx = su[0] * a[0] + su[2] * a[2];
+        let cy = su[1] * b[1] + su[2] * b[2];
+
+        let v = g[2] * s[0] + g[3] * s[1] + g[4] * s[2];
+        let proj = Matrix3::identity() - n * n.transpose();
+        let wc = proj * v / cn;
+        let grad = [
+            rx * sm[0] + ry * (0.5 * sm[2]) + ry.cross(&wc) + ex * cx,
+            ry * sm[1] + rx * (0.5 * sm[2]) + wc.cross(&rx) + ey * cy,
+            n * s[0],
+            n * s[1],
+            n * s[2],
+        ];
+
+        if let Some(hm) = hess {
+            for row in hm.iter_mut() {
+                for blk in row.iter_mut() {
+                    *blk = Matrix3::zeros();
+                }
+            }
+            let id = Matrix3::identity();
+            self.membrane_hessian(hm, &rx, &ry, &sm);
+            let jcx = -skew(&ry);
+            let jcy = skew(&rx);
+            let nx = proj * jcx / cn; // ∂n̂/∂r_x
+            let ny = proj * jcy / cn; // ∂n̂/∂r_y
+            let (nxt, nyt) = (nx.transpose(), ny.transpose());
+            // ∂u_i/∂r_p and ∂f_i/∂r_p (p = x, y); ∂k_i/∂r_p = f_i ∂u_i + u_i ∂f_i,
+            // ∂k_i/∂r_{2+i} = f_i n̂.
+            let mut du = [[Vector3::zeros(); 2]; 3];
+            let mut df = [[Vector3::zeros(); 2]; 3];
+            let mut gk = [[Vector3::zeros(); 2]; 3];
+            for i in 0..3 {
+                du[i] = [nxt * g[2 + i], nyt * g[2 + i]];
+                df[i] = [ex * a[i], ey * b[i]];
+                for p in 0..2 {
+                    gk[i][p] = du[i][p] * f[i] + df[i][p] * u[i];
+                }
+            }
+            let db = &self.d_bend;
+            let mut dg = [[Vector3::zeros(); 2]; 3];
+            for j in 0..3 {
+                for p in 0..2 {
+                    dg[j][p] =
+                        gk[0][p] * db[(j, 0)] + gk[1][p] * db[(j, 1)] + gk[2][p] * db[(j, 2)];
+                }
+            }
+            // Σ_ij D_ij ∂k_i ∂k_jᵀ.
+            for p in 0..2 {
+                for q in 0..2 {
+                    hm[p][q] += gk[0][p] * dg[0][q].transpose()
+                        + gk[1][p] * dg[1][q].transpose()
+                        + gk[2][p] * dg[2][q].transpose();
+                }
+                for j in 0..3 {
+                    let blk = dg[j][p] * (n * f[j]).transpose();
+                    hm[p][2 + j] += blk;
+                    hm[2 + j][p] += blk.transpose();
+                }
+            }
+            let nn = n * n.transpose();
+            for i in 0..3 {
+                for j in 0..3 {
+                    hm[2 + i][2 + j] += nn * (db[(i, j)] * f[i] * f[j]);
+                }
+            }
+            // Σ_i s_i ∂²u_i (the paper's terms with σ → s).
+            for i in 0..3 {
+                hm[2 + i][0] += nx * s[i];
+                hm[0][2 + i] += nxt * s[i];
+                hm[2 + i][1] += ny * s[i];
+                hm[1][2 + i] += nyt * s[i];
+            }
+            let vn = v.dot(&n);
+            let hc =
+                (n * n.transpose() * (3.0 * vn) - id * vn - v * n.transpose() - n * v.transpose())
+                    / (cn * cn);
+            let sw = skew(&wc);
+            hm[0][0] += jcx.transpose() * hc * jcx;
+            hm[0][1] += jcx.transpose() * hc * jcy - sw;
+            hm[1][0] += jcy.transpose() * hc * jcx + sw;
+            hm[1][1] += jcy.transpose() * hc * jcy;
+            // Σ_i σ_i (∂f_i ∂u_iᵀ + ∂u_i ∂f_iᵀ).
+            for i in 0..3 {
+                for p in 0..2 {
+                    for q in 0..2 {
+                        hm[p][q] += (df[i][p] * du[i][q].transpose()
+                            + du[i][p] * df[i][q].transpose())
+                            * sb[i];
+                    }
+                    let blk = df[i][p] * n.transpose() * sb[i];
+                    hm[p][2 + i] += blk;
+                    hm[2 + i][p] += blk.transpose();
+                }
+            }
+            // Σ_i σ_i u_i ∂²f_i.
+            let (exx, eyy) = (ex * ex.transpose(), ey * ey.transpose());
+            let dax = su[0] * (2.0 / (lx * lx * lx)) + su[2] * (0.75 * f[2] / (lx * lx));
+            let day = su[1] * (2.0 / (ly * ly * ly)) + su[2] * (0.75 * f[2] / (ly * ly));
+            hm[0][0] += exx * dax + (id - exx) * (cx / lx);
+            hm[1][1] += eyy * day + (id - eyy) * (cy / ly);
+            let cross = ex * ey.transpose() * (su[2] * f[2] / (4.0 * lx * ly));
+            hm[0][1] += cross;
+            hm[1][0] += cross.transpose();
         }
         (w, grad)
     }
@@ -804,8 +1011,9 @@ impl ThinPlate {
     ) -> (Vector3<f64>, Vector3<f64>) {
         let sd = self.shape.eval(xi, eta);
         let d = [sd.x, sd.y, sd.xx, sd.yy, sd.xy];
-        let (t0, k0) = Self::covariant_raw(&self.e0, &d, &Vector3::zeros(), &Vector3::zeros());
-        let (t, k) = Self::covariant_raw(e, &d, &t0, &k0);
+        let z = Vector3::zeros();
+        let (t0, k0) = Self::covariant_raw(self.curvature, &self.e0, &d, &z, &z);
+        let (t, k) = Self::covariant_raw(self.curvature, e, &d, &t0, &k0);
         (self.to_voigt * t, self.to_voigt * k)
     }
 
@@ -830,7 +1038,7 @@ impl ThinPlate {
     pub fn von_mises_gauss_max(&self, e: &Vec36) -> (f64, (f64, f64)) {
         let mut best = (f64::NEG_INFINITY, (0.0, 0.0));
         for gp in &self.gauss {
-            let (t, k) = Self::covariant_raw(e, &gp.d, &gp.t0, &gp.k0);
+            let (t, k) = Self::covariant_raw(self.curvature, e, &gp.d, &gp.t0, &gp.k0);
             let vm = self.von_mises_from(&(self.to_voigt * t), &(self.to_voigt * k));
             if vm > best.0 {
                 best = (vm, (gp.xi, gp.eta));
@@ -918,13 +1126,22 @@ mod tests {
         ]
     }
 
+    const CURVATURES: [Curvature; 2] = [
+        Curvature::SecondFundamentalForm,
+        Curvature::StretchNormalized,
+    ];
+
     #[test]
     fn force_is_gradient_of_energy() {
         let mut rng = XorShift(0xDEADBEEF);
-        for mat in materials() {
+        for (mat, curv) in materials()
+            .into_iter()
+            .flat_map(|m| CURVATURES.map(|c| (m, c)))
+        {
             for &al in &ANGLES {
                 let rot = rng.rotation();
-                let p = make_plate(1.2, 0.8, al, &rot, Vector3::new(0.3, -0.2, 0.5), mat);
+                let p = make_plate(1.2, 0.8, al, &rot, Vector3::new(0.3, -0.2, 0.5), mat)
+                    .with_curvature(curv);
                 for _ in 0..2 {
                     let e = perturbed(&mut rng, p.reference(), 1.0);
                     let mut q = Vec36::zeros();
@@ -944,7 +1161,7 @@ mod tests {
                     assert!((u - p.strain_energy(&e)).abs() <= 1e-13 * u.abs());
                     assert!((q2 - q).norm() <= 1e-13 * q.norm());
                     println!(
-                        "FD force  alpha={al:>5} h={:<6} rel err {rel:.2e}",
+                        "FD force  {curv:?} alpha={al:>5} h={:<6} rel err {rel:.2e}",
                         mat.thickness
                     );
                     assert!(rel < 1e-6, "alpha={al} h={} rel={rel:e}", mat.thickness);
@@ -957,10 +1174,14 @@ mod tests {
     fn product_form_of_the_tangent_equals_the_block_form() {
         let mut rng = XorShift(0xC0FFEE);
         let mut scratch = PlateScratch::default();
-        for mat in materials() {
+        for (mat, curv) in materials()
+            .into_iter()
+            .flat_map(|m| CURVATURES.map(|c| (m, c)))
+        {
             for &al in &ANGLES {
                 let rot = rng.rotation();
-                let p = make_plate(1.2, 0.8, al, &rot, Vector3::new(0.3, -0.2, 0.5), mat);
+                let p = make_plate(1.2, 0.8, al, &rot, Vector3::new(0.3, -0.2, 0.5), mat)
+                    .with_curvature(curv);
                 for _ in 0..3 {
                     let e = perturbed(&mut rng, p.reference(), 1.0);
                     let (mut f1, mut k1) = (Vec36::zeros(), Mat36::zeros());
@@ -1007,10 +1228,14 @@ mod tests {
     #[test]
     fn tangent_is_jacobian_of_force() {
         let mut rng = XorShift(0x1234_5678_9ABC);
-        for mat in materials() {
+        for (mat, curv) in materials()
+            .into_iter()
+            .flat_map(|m| CURVATURES.map(|c| (m, c)))
+        {
             for &al in &ANGLES {
                 let rot = rng.rotation();
-                let p = make_plate(0.9, 1.4, al, &rot, Vector3::new(-1.0, 2.0, 0.1), mat);
+                let p = make_plate(0.9, 1.4, al, &rot, Vector3::new(-1.0, 2.0, 0.1), mat)
+                    .with_curvature(curv);
                 for _ in 0..2 {
                     let e = perturbed(&mut rng, p.reference(), 1.0);
                     let (mut q, mut k) = (Vec36::zeros(), Mat36::zeros());
@@ -1031,7 +1256,7 @@ mod tests {
                     }
                     let rel = (kfd - k).norm() / k.norm();
                     println!(
-                        "FD tangent alpha={al:>5} h={:<6} rel err {rel:.2e}",
+                        "FD tangent {curv:?} alpha={al:>5} h={:<6} rel err {rel:.2e}",
                         mat.thickness
                     );
                     assert!(rel < 1e-6, "alpha={al} h={} rel={rel:e}", mat.thickness);
@@ -1060,11 +1285,11 @@ mod tests {
             ..PlateMaterial::default()
         };
         let den = h2 * h2 * h2 - h2 * h1 * h1;
-        for &al in &ANGLES {
+        for (&al, curv) in ANGLES.iter().flat_map(|a| CURVATURES.map(|c| (a, c))) {
             let rot = rng.rotation();
             let origin = Vector3::new(0.2, 0.1, -0.3);
-            let p1 = make_plate(1.0, 0.9, al, &rot, origin, m1);
-            let p2 = make_plate(1.0, 0.9, al, &rot, origin, m2);
+            let p1 = make_plate(1.0, 0.9, al, &rot, origin, m1).with_curvature(curv);
+            let p2 = make_plate(1.0, 0.9, al, &rot, origin, m2).with_curvature(curv);
             let e = perturbed(&mut rng, p1.reference(), 1.0);
             let ub = |x: &Vec36| (p2.strain_energy(x) - h2 / h1 * p1.strain_energy(x)) / den;
             let qb = |x: &Vec36| {
@@ -1097,12 +1322,53 @@ mod tests {
             let rel_q = (qfd - q).norm() / q.norm();
             let rel_k = (kfd - kb).norm() / kb.norm();
             println!(
-                "FD bending part alone alpha={al:>5}: force rel err {rel_q:.2e}, tangent rel err {rel_k:.2e}"
+                "FD bending part alone {curv:?} alpha={al:>5}: force rel err {rel_q:.2e}, tangent rel err {rel_k:.2e}"
             );
             assert!(
                 rel_q < 1e-6 && rel_k < 1e-6,
                 "alpha={al}: {rel_q:e} {rel_k:e}"
             );
+        }
+    }
+
+    /// The field `r = (λx, y, κ0 x²/2)` is in the element's span: at `x = 0` the stretch is
+    /// `|r_x| = λ` and `r_xx·n̂ = κ0`, so the paper's measure gives `κ11 = κ0` and the
+    /// stretch-normalized one `κ0/λ`; both give `ε11 = (λ² − 1)/2`.
+    #[test]
+    fn curvature_measures_on_a_stretched_parabola() {
+        let (a, b, lam, k0) = (0.6, 0.4, 1.2, 0.8);
+        let (_, _, _, e0) = flat_reference(
+            Vector3::zeros(),
+            Vector3::new(a, 0.0, 0.0),
+            Vector3::new(0.0, b, 0.0),
+        );
+        let mut e = Vec36::zeros();
+        for (node, &(xi, eta)) in NODE_XI_ETA.iter().enumerate() {
+            let (x, y) = (a * xi, b * eta);
+            let r = Vector3::new(lam * x, y, 0.5 * k0 * x * x);
+            let rx = Vector3::new(lam, 0.0, k0 * x);
+            let ry = Vector3::new(0.0, 1.0, 0.0);
+            e.fixed_rows_mut::<3>(9 * node).copy_from(&r);
+            e.fixed_rows_mut::<3>(9 * node + 3).copy_from(&rx);
+            e.fixed_rows_mut::<3>(9 * node + 6).copy_from(&ry);
+        }
+        let mat = PlateMaterial::default();
+        for (curv, want) in [
+            (Curvature::SecondFundamentalForm, k0),
+            (Curvature::StretchNormalized, k0 / lam),
+        ] {
+            let p = ThinPlate::new(a, b, PI / 2.0, &e0, mat, Quadrature::default())
+                .with_curvature(curv);
+            for eta in [0.0, 0.3, 1.0] {
+                let (eps, kap) = p.membrane_strain_and_curvature(&e, 0.0, eta);
+                assert!((eps[0] - 0.5 * (lam * lam - 1.0)).abs() < 1e-12, "{eps}");
+                assert!(
+                    (kap[0] - want).abs() < 1e-12,
+                    "{curv:?}: {} vs {want}",
+                    kap[0]
+                );
+                assert!(kap[1].abs() < 1e-12 && kap[2].abs() < 1e-12, "{kap}");
+            }
         }
     }
 

@@ -388,6 +388,7 @@ pub fn plate_problem(
         facets,
         material,
         quadrature: Quadrature::default(),
+        curvature: Default::default(),
         fixes,
         shares,
         remove_inplane_rigid: false,

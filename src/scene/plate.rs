@@ -22,12 +22,29 @@
 //! ```
 //! Edges are numbered 0: corner 0→1, 1: corner 1→2, 2: corner 3→2, 3: corner 0→3; corners 0: origin,
 //! 1: origin + A, 2: origin + A + B, 3: origin + B. Loads have fixed directions and are scaled by the
-//! load factor λ from 0 to 1.
+//! load factor λ from 0 to 1 (`--static`); in time (`--mode dynamic`) they are held at full value
+//! from t = 0, with gravity, from rest in the reference configuration:
+//!
+//! ```toml
+//! curvature = "stretch_normalized"   # second_fundamental_form (default: the paper's Eq. 18)
+//! [[fixes]]                          # point supports: position components of facet corners
+//! facet = 0
+//! corner = 0
+//! fix = ["x", "y", "z"]
+//! [dynamics]
+//! gravity = [0.0, 0.0, -9.81]        # m/s², default none
+//! integrator_tolerance = 1e-4        # local position error per step × the largest facet edge
+//! spectral_radius = 0.9              # generalized-α ρ∞
+//! fixed_step = 0.0                   # s; 0 = adaptive
+//! rayleigh_alpha = 0.0               # 1/s
+//! rayleigh_beta = 0.0                # s
+//! ```
 
 use super::{Material, SceneError};
-use crate::element::{PlateMaterial, Quadrature};
+use crate::element::{Curvature, PlateMaterial, Quadrature};
 use crate::mesh::Facet;
 use crate::problem::{EdgeSupport, Load, NodeCoord, PlateProblem};
+use crate::solve::dynamics::IntegratorOptions;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 
@@ -124,6 +141,57 @@ impl Default for StaticSolver {
     }
 }
 
+/// Time integration of a plate scene (`membrane run SCENE --mode dynamic`).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PlateDynamics {
+    /// Gravitational acceleration (m/s²). Default none.
+    pub gravity: [f64; 3],
+    /// Local position error per step × the largest facet edge. Default 1e-4.
+    pub integrator_tolerance: f64,
+    /// Generalized-α spectral radius ρ∞ in [0, 1]. Default 0.9.
+    pub spectral_radius: f64,
+    /// Fixed step (s); 0 adapts the steps. Default 0.
+    pub fixed_step: f64,
+    /// Rayleigh damping α_M (1/s). Default 0.
+    pub rayleigh_alpha: f64,
+    /// Rayleigh damping β_K (s). Default 0.
+    pub rayleigh_beta: f64,
+}
+
+impl Default for PlateDynamics {
+    fn default() -> Self {
+        let o = IntegratorOptions::default();
+        PlateDynamics {
+            gravity: [0.0; 3],
+            integrator_tolerance: o.tolerance,
+            spectral_radius: o.spectral_radius,
+            fixed_step: o.fixed_step,
+            rayleigh_alpha: 0.0,
+            rayleigh_beta: 0.0,
+        }
+    }
+}
+
+impl PlateDynamics {
+    /// The integrator options (values checked by [`PlateScene::to_problem`]).
+    pub fn options(&self) -> IntegratorOptions {
+        IntegratorOptions {
+            tolerance: self.integrator_tolerance,
+            spectral_radius: self.spectral_radius,
+            fixed_step: self.fixed_step,
+            rayleigh_mass: self.rayleigh_alpha,
+            rayleigh_stiffness: self.rayleigh_beta,
+            ..IntegratorOptions::default()
+        }
+    }
+
+    /// Gravity (m/s²).
+    pub fn gravity(&self) -> Vector3<f64> {
+        vec3(self.gravity)
+    }
+}
+
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct PlateScene {
@@ -142,6 +210,11 @@ pub struct PlateScene {
     pub remove_inplane_rigid: bool,
     #[serde(default)]
     pub solver: StaticSolver,
+    /// Bending strain measure of the elements.
+    #[serde(default)]
+    pub curvature: Curvature,
+    #[serde(default)]
+    pub dynamics: PlateDynamics,
 }
 
 fn err(key: String, message: String) -> SceneError {
@@ -153,6 +226,14 @@ fn vec3(v: [f64; 3]) -> Vector3<f64> {
 }
 
 impl PlateScene {
+    /// The largest facet edge (m): the length scale of the integrator tolerance.
+    pub fn size(&self) -> f64 {
+        self.facets
+            .iter()
+            .flat_map(|f| [vec3(f.a).norm(), vec3(f.b).norm()])
+            .fold(0.0, f64::max)
+    }
+
     pub fn from_toml_str(text: &str) -> Result<PlateScene, SceneError> {
         let s: PlateScene = toml::from_str(text).map_err(|e| {
             let msg = e.message().to_string();
@@ -346,6 +427,43 @@ impl PlateScene {
             s.tolerance >= 1e-14 && s.tolerance <= 1e-2,
             "[1e-14, 1e-2]",
         )?;
+        let d = &self.dynamics;
+        range(
+            "dynamics.gravity",
+            d.gravity.iter().map(|g| g.abs()).fold(0.0, f64::max),
+            d.gravity.iter().all(|g| g.abs() <= 1e4),
+            "[-1e4, 1e4] m/s² per component",
+        )?;
+        range(
+            "dynamics.integrator_tolerance",
+            d.integrator_tolerance,
+            (1e-12..=1e-1).contains(&d.integrator_tolerance),
+            "[1e-12, 0.1]",
+        )?;
+        range(
+            "dynamics.spectral_radius",
+            d.spectral_radius,
+            (0.0..=1.0).contains(&d.spectral_radius),
+            "[0, 1]",
+        )?;
+        range(
+            "dynamics.fixed_step",
+            d.fixed_step,
+            d.fixed_step == 0.0 || (1e-9..=10.0).contains(&d.fixed_step),
+            "0 or [1e-9, 10] s",
+        )?;
+        range(
+            "dynamics.rayleigh_alpha",
+            d.rayleigh_alpha,
+            (0.0..=1e6).contains(&d.rayleigh_alpha),
+            "[0, 1e6] 1/s",
+        )?;
+        range(
+            "dynamics.rayleigh_beta",
+            d.rayleigh_beta,
+            (0.0..=1.0).contains(&d.rayleigh_beta),
+            "[0, 1] s",
+        )?;
         Ok(PlateProblem {
             facets,
             material: PlateMaterial {
@@ -355,6 +473,7 @@ impl PlateScene {
                 density: m.density,
             },
             quadrature: Quadrature::default(),
+            curvature: self.curvature,
             supports,
             fixes,
             shares: Vec::new(),

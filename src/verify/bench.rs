@@ -286,3 +286,143 @@ fn print_path_rows(rows: &[PathBenchRow], header: bool) {
         );
     }
 }
+
+/// One row of the dynamics benchmark: a simulated interval with the integrator's work.
+#[derive(Clone, Debug)]
+pub struct DynBenchRow {
+    pub name: String,
+    pub unknowns: usize,
+    /// Simulated time (s).
+    pub simulated: f64,
+    pub steps: crate::solve::dynamics::StepCounters,
+    pub counters: crate::solve::Counters,
+    /// Median wall time (s).
+    pub total: f64,
+    /// The accuracy measure of the row and its value.
+    pub accuracy: (String, f64),
+}
+
+fn median_row(mut runs: Vec<DynBenchRow>) -> DynBenchRow {
+    runs.sort_by(|a, b| a.total.partial_cmp(&b.total).unwrap());
+    runs.swap_remove(runs.len() / 2)
+}
+
+/// The falling plate 8×8 for `t_end` s with the benchmark scene's adaptive steps (Exudyn's
+/// bending measure, integrator tolerance 5e-5); accuracy: the largest distance of the corner
+/// from the 0.5 ms reference over 0.25–0.5 s.
+pub fn falling_plate_bench(t_end: f64, repeats: usize) -> DynBenchRow {
+    use super::falling_plate as fp;
+    let runs = (0..repeats.max(1))
+        .map(|_| {
+            let r = fp::run(
+                8,
+                crate::element::Curvature::StretchNormalized,
+                fp::adaptive_options(),
+                t_end,
+            );
+            DynBenchRow {
+                name: "falling plate 8x8".into(),
+                unknowns: 726,
+                simulated: t_end,
+                steps: r.steps,
+                counters: r.counters,
+                total: r.seconds,
+                accuracy: (
+                    "corner vs 0.5 ms ref, 0.25-0.5 s [mm]".into(),
+                    1e3 * r.max_deviation(&fp::reference(true), 0.25, 0.5),
+                ),
+            }
+        })
+        .collect();
+    median_row(runs)
+}
+
+/// The Miura-ori slope F1 = 0 → 12.69 N in 10 s (density 1420 kg/m³, the scene's defaults),
+/// stepped at 0.05 s with the slope sent as input derivative (a ramp inside each step), on an
+/// `n × n` mesh; accuracy: ρ at 10 s (the quasi-static ρ at full load is 0.9775 on 4×4).
+pub fn miura_slope_bench(n: u32, repeats: usize) -> Result<DynBenchRow, String> {
+    use crate::flexible::FlexibleModel;
+    use crate::simulation::Model;
+    let mut sc = crate::Scene::from_toml_str(include_str!("../../fmu/scenes/miura.toml"))
+        .map_err(|e| e.to_string())?;
+    sc.simulation.fidelity = crate::scene::Fidelity::Flexible;
+    sc.simulation.mode = crate::scene::Mode::Dynamic;
+    sc.mesh.n = n;
+    let law = crate::crease::CreaseLaw::default_law();
+    let (full, t_end, step): (f64, f64, f64) = (sc.actuators[0].full_load, 10.0, 0.05);
+    let mut runs = Vec::new();
+    for _ in 0..repeats.max(1) {
+        let mut m = FlexibleModel::new(&sc, law.clone()).map_err(|e| e.to_string())?;
+        let (s0, c0) = m.dynamic_counters().ok_or("not a dynamic model")?;
+        let t = Instant::now();
+        let k_end = (t_end / step).round() as usize;
+        for k in 0..k_end {
+            let f0 = full * (k as f64 * step) / t_end;
+            m.step_ramp(&[f0], &[full / t_end], step)
+                .map_err(|e| format!("miura {n}x{n}, step {k}: {e}"))?;
+        }
+        let total = t.elapsed().as_secs_f64();
+        let (mut s, mut c) = m.dynamic_counters().ok_or("not a dynamic model")?;
+        s.steps -= s0.steps;
+        s.rejected -= s0.rejected;
+        s.iterations -= s0.iterations;
+        c.tangents -= c0.tangents;
+        c.factorizations -= c0.factorizations;
+        c.residuals -= c0.residuals;
+        c.solves -= c0.solves;
+        c.assembly -= c0.assembly;
+        c.factorization -= c0.factorization;
+        c.solve -= c0.solve;
+        c.residual -= c0.residual;
+        runs.push(DynBenchRow {
+            name: format!("miura {n}x{n} slope"),
+            unknowns: m.state().q.len(),
+            simulated: t_end,
+            steps: s,
+            counters: c,
+            total,
+            accuracy: ("rho(10 s)".into(), m.outputs().rho),
+        });
+    }
+    Ok(median_row(runs))
+}
+
+/// The dynamics benchmark table (`membrane bench --dynamics 4,8`): the falling plate 8×8 for
+/// 1 s and the Miura-ori 10 s slope on the given meshes, median of `repeats`.
+pub fn print_dynamics_bench(meshes: &[u32], repeats: usize) -> Result<(), String> {
+    println!("| problem | unknowns | simulated [s] | time steps | rejected | Newton its | tangents | factorizations | residuals | assembly [s] | factorization [s] | solve [s] | residuals [s] | rest [s] | wall [s] | real-time factor | accuracy |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    let print = |r: &DynBenchRow| {
+        let c = &r.counters;
+        let rest = r.total - c.assembly - c.factorization - c.solve - c.residual;
+        println!(
+            "| {} | {} | {} | {} | {} | {} | {} | {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {} = {:.4} |",
+            r.name,
+            r.unknowns,
+            r.simulated,
+            r.steps.steps,
+            r.steps.rejected,
+            r.steps.iterations,
+            c.tangents,
+            c.factorizations,
+            c.residuals,
+            c.assembly,
+            c.factorization,
+            c.solve,
+            c.residual,
+            rest,
+            r.total,
+            r.total / r.simulated,
+            r.accuracy.0,
+            r.accuracy.1
+        );
+    };
+    print(&falling_plate_bench(1.0, repeats));
+    for &n in meshes {
+        print(&miura_slope_bench(n, repeats)?);
+    }
+    println!(
+        "\nreal-time factor = wall / simulated (< 1: faster than real time); one core, release."
+    );
+    Ok(())
+}

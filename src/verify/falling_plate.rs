@@ -8,18 +8,22 @@
 //! (`ObjectANCFThinPlate`, 5×5 Gauss points, generalized-α ρ∞ = 0.9, fixed steps of 1 ms and of
 //! 0.5 ms). The two reference runs differ by up to 2.7 mm between 0.25 and 0.5 s (the 1 ms run's
 //! time-step error); the first 0.2 s are nearly free fall.
+//!
+//! Exudyn's element measures bending by `b_ab` divided by the stretches of `r_x`, `r_y`
+//! ([`Curvature::StretchNormalized`]) where the paper (Eq. 18) takes `b_ab` itself; the two agree
+//! until the plate stretches (the whip-over at ~0.38 s), so the comparison of the integrators is
+//! made with Exudyn's measure, and the paper's measure is reported beside it.
 
 use std::time::Instant;
 
 use nalgebra::Vector3;
 
 use super::CaseResult;
-use crate::element::PlateMaterial;
+use crate::element::{Curvature, PlateMaterial};
 use crate::mesh::facet::Refine;
 use crate::mesh::Facet;
-use crate::problem::{NodeCoord, PlateProblem, StaticModel};
-use crate::solve::dynamics::{DynState, Integrator, IntegratorOptions, StepCounters};
-use crate::solve::minimize::EnergySystem;
+use crate::problem::{integrate_plate, NodeCoord, PlateProblem};
+use crate::solve::dynamics::{IntegratorOptions, StepCounters};
 use crate::solve::Counters;
 
 const REF_1MS: &str = include_str!("data/falling_plate_exudyn_8x8.csv");
@@ -41,8 +45,9 @@ pub fn reference(half_ms: bool) -> Vec<(f64, Vector3<f64>)> {
         .collect()
 }
 
-/// The plate problem on an `n × n` mesh (gravity is applied by the integrator).
-pub fn problem(n: usize) -> PlateProblem {
+/// The plate problem on an `n × n` mesh with the bending measure `curvature` (gravity is
+/// applied by the integrator).
+pub fn problem(n: usize, curvature: Curvature) -> PlateProblem {
     let facet = Facet {
         origin: Vector3::zeros(),
         a: Vector3::new(SIDE, 0.0, 0.0),
@@ -59,6 +64,7 @@ pub fn problem(n: usize) -> PlateProblem {
         density: 7810.0,
     };
     let mut p = PlateProblem::single(facet, material);
+    p.curvature = curvature;
     for coord in 0..3 {
         p.fixes.push(NodeCoord {
             facet: 0,
@@ -104,62 +110,66 @@ impl Run {
 }
 
 /// Integrates the falling plate on an `n × n` mesh to `t_end` (s), sampling every 10 ms.
-pub fn run(n: usize, opts: IntegratorOptions, t_end: f64) -> Run {
+pub fn run(n: usize, curvature: Curvature, opts: IntegratorOptions, t_end: f64) -> Run {
     let clock = Instant::now();
-    let mut sys = StaticModel::new(&problem(n));
-    let q0 = sys.initial_state();
-    let gravity = sys.gravity_load(Vector3::new(0.0, 0.0, -9.81));
-    let mass = sys.mass_matrix();
-    let mut integ = Integrator::new(&mut sys, mass, gravity, SIDE, &q0, opts)
-        .expect("falling plate integrator");
-    let corner = sys.mesh.facets[0].corner_node(2);
-    let corner = sys.mesh.global_node(0, corner);
-    let n_q = q0.len();
-    let mut st = DynState {
-        q: q0,
-        v: vec![0.0; n_q],
-        ..DynState::default()
-    };
-    let mut history = vec![(0.0, sys.node_position(&st.q, corner))];
-    let samples = (t_end / 0.01).round() as usize;
-    for k in 1..=samples {
-        let t = k as f64 * 0.01;
-        integ
-            .advance(&mut sys, &mut st, t, &|_| 0.0)
-            .unwrap_or_else(|e| panic!("falling plate: {e}"));
-        history.push((t, sys.node_position(&st.q, corner)));
-    }
-    let e_kinetic = integ.kinetic_energy(&sys, &st.v);
-    let e_strain = sys.internal_energy(&st.q);
+    let mut history = Vec::new();
+    let mut corner = None;
+    let (sys, integ, st) = integrate_plate(
+        &problem(n, curvature),
+        Vector3::new(0.0, 0.0, -9.81),
+        SIDE,
+        opts,
+        t_end,
+        0.01,
+        |s| {
+            let c = *corner.get_or_insert_with(|| {
+                let m = &s.model.mesh;
+                m.global_node(0, m.facets[0].corner_node(2))
+            });
+            history.push((s.t, s.model.node_position(&s.state.q, c)));
+        },
+    )
+    .unwrap_or_else(|e| panic!("falling plate: {e}"));
     Run {
         history,
         w_ext: st.w_ext,
-        e_strain,
-        e_kinetic,
+        e_strain: sys.strain_energy(&st.q),
+        e_kinetic: integ.kinetic_energy(&sys, &st.v),
         steps: integ.steps,
         counters: integ.counters,
         seconds: clock.elapsed().as_secs_f64(),
     }
 }
 
-/// Rows: fixed 1 ms steps against the 1 ms reference, the default adaptive steps against the
-/// 0.5 ms reference, over the swing 0.25–0.30 s (1 mm and 3 mm, the bounds) and over
-/// the whole test window 0.25–0.5 s, where the histories part after the plate whips over at
-/// about 0.38 s (a difference of the models that time-step refinement does not remove: our
-/// 0.25 ms run is as far from the 0.5 ms reference; bound 2 cm, see the README), and the
-/// energy balance of the 1 ms run (a small numerical dissipation, E_num ≥ −0.1% of W_ext).
+/// The adaptive steps of the comparison (and of the benchmark scene): integrator tolerance 5e-5.
+pub fn adaptive_options() -> IntegratorOptions {
+    IntegratorOptions {
+        tolerance: 5e-5,
+        ..IntegratorOptions::default()
+    }
+}
+
+/// Rows: with Exudyn's bending measure ([`Curvature::StretchNormalized`]), fixed 1 ms steps
+/// against the 1 ms reference (1 mm, the bound for the same integrator variant) and
+/// adaptive steps ([`adaptive_options`]) against the 0.5 ms reference (3 mm), over the test window
+/// 0.25–0.5 s, with the energy balance of the 1 ms run (a small numerical dissipation,
+/// E_num ≥ −0.1% of W_ext); and the paper's measure (Eq. 18) at 1 ms against the same
+/// reference: the same within 1 mm over 0.25–0.30 s, then the plate whips over at about
+/// 0.38 s with membrane strains of ~20%, where the two measures differ (bound 2 cm, see the
+/// README).
 pub fn cases() -> Vec<CaseResult> {
-    // Fixed steps: the Newton iterations converged to 3e-9 m (tolerance × size × 0.01).
-    let fixed = run(
-        8,
-        IntegratorOptions {
-            fixed_step: 1e-3,
-            tolerance: 1e-6,
-            ..IntegratorOptions::default()
-        },
-        0.5,
-    );
-    let adaptive = run(8, IntegratorOptions::default(), 0.5);
+    // Fixed steps: the Newton iterations converged to 3e-11 m (tolerance × size × 1e-4).
+    let fixed_opts = IntegratorOptions {
+        fixed_step: 1e-3,
+        tolerance: 1e-6,
+        ..IntegratorOptions::default()
+    };
+    let exu = Curvature::StretchNormalized;
+    let fixed = run(8, exu, fixed_opts, 0.5);
+    // Adaptive steps at the tolerance of `fmu/scenes/benchmarks/falling_plate.toml`: 5e-5
+    // (1.9 mm from the 0.5 ms history; the default 1e-4 gives 3.1 mm, 2e-5 0.7 mm).
+    let adaptive = run(8, exu, adaptive_options(), 0.5);
+    let paper = run(8, Curvature::SecondFundamentalForm, fixed_opts, 0.5);
     let r1 = reference(false);
     let r05 = reference(true);
     let mesh = "8x8".to_string();
@@ -170,32 +180,18 @@ pub fn cases() -> Vec<CaseResult> {
     let e_rel = fixed.e_num() / fixed.w_ext;
     vec![
         row(
-            "falling_plate 1ms, 0.25-0.30s [m]",
-            fixed.max_deviation(&r1, 0.25, 0.30),
+            "falling_plate 1ms, 0.25-0.5s [m]",
+            fixed.max_deviation(&r1, 0.25, 0.5),
             1e-3,
             &mesh,
             fixed.seconds,
         ),
         row(
-            "falling_plate adapt, 0.25-0.30s [m]",
-            adaptive.max_deviation(&r05, 0.25, 0.30),
+            "falling_plate adapt, 0.25-0.5s [m]",
+            adaptive.max_deviation(&r05, 0.25, 0.5),
             3e-3,
             &amesh,
             adaptive.seconds,
-        ),
-        row(
-            "falling_plate 1ms, 0.25-0.5s [m]",
-            fixed.max_deviation(&r1, 0.25, 0.5),
-            2e-2,
-            &mesh,
-            0.0,
-        ),
-        row(
-            "falling_plate adapt, 0.25-0.5s [m]",
-            adaptive.max_deviation(&r05, 0.25, 0.5),
-            2e-2,
-            &amesh,
-            0.0,
         ),
         CaseResult::with_error(
             "falling_plate E_num/W_ext (1ms)",
@@ -203,6 +199,20 @@ pub fn cases() -> Vec<CaseResult> {
             e_rel,
             if e_rel >= -1e-3 { e_rel } else { 1.0 },
             1e-2,
+            &mesh,
+            0.0,
+        ),
+        row(
+            "falling_plate Eq.18 1ms, 0.25-0.30s [m]",
+            paper.max_deviation(&r1, 0.25, 0.30),
+            1e-3,
+            &mesh,
+            paper.seconds,
+        ),
+        row(
+            "falling_plate Eq.18 1ms, 0.25-0.5s [m]",
+            paper.max_deviation(&r1, 0.25, 0.5),
+            2e-2,
             &mesh,
             0.0,
         ),
