@@ -500,7 +500,6 @@ impl ThinPlate {
                     *blk = Matrix3::zeros();
                 }
             }
-            let id = Matrix3::identity();
             self.membrane_hessian(hm, &rx, &ry, &sm);
 
             // Bending: Gkᵀ D_b Gk + Σ σb_i ∂²k_i, with Gk's rows gk[i] = (∂n̂ᵀ/∂r_x r_{2+i},
@@ -543,23 +542,7 @@ impl ThinPlate {
                     hm[2 + i][2 + j] += nn * db[(i, j)];
                 }
             }
-            for i in 0..3 {
-                hm[2 + i][0] += nx * sb[i];
-                hm[0][2 + i] += nxt * sb[i];
-                hm[2 + i][1] += ny * sb[i];
-                hm[1][2 + i] += nyt * sb[i];
-            }
-            // Second derivatives of v·n̂(r_x × r_y) with v fixed: chain rule
-            // through c plus the bilinear term of the cross product.
-            let vn = v.dot(&n);
-            let hc =
-                (n * n.transpose() * (3.0 * vn) - id * vn - v * n.transpose() - n * v.transpose())
-                    / (cn * cn);
-            let sw = skew(&wc);
-            hm[0][0] += jcx.transpose() * hc * jcx;
-            hm[0][1] += jcx.transpose() * hc * jcy - sw;
-            hm[1][0] += jcy.transpose() * hc * jcx + sw;
-            hm[1][1] += jcy.transpose() * hc * jcy;
+            Self::normal_hessian(hm, &n, &v, &wc, cn, &rx, &ry, &sb);
         }
         (w, grad)
     }
@@ -594,6 +577,44 @@ impl ThinPlate {
         hm[1][1] += id * sm[1];
         hm[0][1] += id * (0.5 * sm[2]);
         hm[1][0] += id * (0.5 * sm[2]);
+    }
+
+    /// `Σ_i s_i ∂²(r_{2+i}·n̂)` added to `hm`, with `v = Σ s_i r_{2+i}`, `wc = (I − n̂n̂ᵀ) v/|c|`:
+    /// the cross blocks `∂n̂/∂r_p s_i` and the second derivatives of `v·n̂(r_x × r_y)` with `v`
+    /// fixed (chain rule through `c` plus the bilinear term of the cross product).
+    #[allow(clippy::too_many_arguments)]
+    #[inline(always)]
+    fn normal_hessian(
+        hm: &mut Hess15,
+        n: &Vector3<f64>,
+        v: &Vector3<f64>,
+        wc: &Vector3<f64>,
+        cn: f64,
+        rx: &Vector3<f64>,
+        ry: &Vector3<f64>,
+        s: &Vector3<f64>,
+    ) {
+        let id = Matrix3::identity();
+        let proj = id - n * n.transpose();
+        let jcx = -skew(ry);
+        let jcy = skew(rx);
+        let nx = proj * jcx / cn; // ∂n̂/∂r_x
+        let ny = proj * jcy / cn; // ∂n̂/∂r_y
+        let (nxt, nyt) = (nx.transpose(), ny.transpose());
+        for i in 0..3 {
+            hm[2 + i][0] += nx * s[i];
+            hm[0][2 + i] += nxt * s[i];
+            hm[2 + i][1] += ny * s[i];
+            hm[1][2 + i] += nyt * s[i];
+        }
+        let vn = v.dot(n);
+        let hc = (n * n.transpose() * (3.0 * vn) - id * vn - v * n.transpose() - n * v.transpose())
+            / (cn * cn);
+        let sw = skew(wc);
+        hm[0][0] += jcx.transpose() * hc * jcx;
+        hm[0][1] += jcx.transpose() * hc * jcy - sw;
+        hm[1][0] += jcy.transpose() * hc * jcx + sw;
+        hm[1][1] += jcy.transpose() * hc * jcy;
     }
 
     /// [`Self::density`] for [`Curvature::StretchNormalized`]: `k_i = f_i u_i − k0_i` with
@@ -646,7 +667,6 @@ impl ThinPlate {
                     *blk = Matrix3::zeros();
                 }
             }
-            let id = Matrix3::identity();
             self.membrane_hessian(hm, &rx, &ry, &sm);
             let jcx = -skew(&ry);
             let jcy = skew(&rx);
@@ -693,21 +713,7 @@ impl ThinPlate {
                 }
             }
             // Σ_i s_i ∂²u_i (the paper's terms with σ → s).
-            for i in 0..3 {
-                hm[2 + i][0] += nx * s[i];
-                hm[0][2 + i] += nxt * s[i];
-                hm[2 + i][1] += ny * s[i];
-                hm[1][2 + i] += nyt * s[i];
-            }
-            let vn = v.dot(&n);
-            let hc =
-                (n * n.transpose() * (3.0 * vn) - id * vn - v * n.transpose() - n * v.transpose())
-                    / (cn * cn);
-            let sw = skew(&wc);
-            hm[0][0] += jcx.transpose() * hc * jcx;
-            hm[0][1] += jcx.transpose() * hc * jcy - sw;
-            hm[1][0] += jcy.transpose() * hc * jcx + sw;
-            hm[1][1] += jcy.transpose() * hc * jcy;
+            Self::normal_hessian(hm, &n, &v, &wc, cn, &rx, &ry, &Vector3::from(s));
             // Σ_i σ_i (∂f_i ∂u_iᵀ + ∂u_i ∂f_iᵀ).
             for i in 0..3 {
                 for p in 0..2 {
@@ -722,6 +728,7 @@ impl ThinPlate {
                 }
             }
             // Σ_i σ_i u_i ∂²f_i.
+            let id = Matrix3::identity();
             let (exx, eyy) = (ex * ex.transpose(), ey * ey.transpose());
             let dax = su[0] * (2.0 / (lx * lx * lx)) + su[2] * (0.75 * f[2] / (lx * lx));
             let day = su[1] * (2.0 / (ly * ly * ly)) + su[2] * (0.75 * f[2] / (ly * ly));

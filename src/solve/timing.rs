@@ -74,6 +74,22 @@ pub struct Counters {
     pub residual: f64,
 }
 
+impl Counters {
+    /// The work done since `earlier` (counters of the same solver, taken before).
+    pub fn since(&self, earlier: &Counters) -> Counters {
+        Counters {
+            tangents: self.tangents - earlier.tangents,
+            factorizations: self.factorizations - earlier.factorizations,
+            residuals: self.residuals - earlier.residuals,
+            solves: self.solves - earlier.solves,
+            assembly: self.assembly - earlier.assembly,
+            factorization: self.factorization - earlier.factorization,
+            solve: self.solve - earlier.solve,
+            residual: self.residual - earlier.residual,
+        }
+    }
+}
+
 impl std::ops::AddAssign for Counters {
     fn add_assign(&mut self, o: Counters) {
         self.tangents += o.tangents;

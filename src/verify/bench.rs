@@ -190,15 +190,7 @@ pub fn path_bench(
             iterations += m.last_iterations;
         }
         let total = t.elapsed().as_secs_f64();
-        let mut c = m.counters();
-        c.tangents -= c0.tangents;
-        c.factorizations -= c0.factorizations;
-        c.residuals -= c0.residuals;
-        c.solves -= c0.solves;
-        c.assembly -= c0.assembly;
-        c.factorization -= c0.factorization;
-        c.solve -= c0.solve;
-        c.residual -= c0.residual;
+        let c = m.counters().since(&c0);
         runs.push(PathBenchRow {
             name: name.into(),
             unknowns: m.state().q.len(),
@@ -362,18 +354,11 @@ pub fn miura_slope_bench(n: u32, repeats: usize) -> Result<DynBenchRow, String> 
                 .map_err(|e| format!("miura {n}x{n}, step {k}: {e}"))?;
         }
         let total = t.elapsed().as_secs_f64();
-        let (mut s, mut c) = m.dynamic_counters().ok_or("not a dynamic model")?;
+        let (mut s, c) = m.dynamic_counters().ok_or("not a dynamic model")?;
+        let c = c.since(&c0);
         s.steps -= s0.steps;
         s.rejected -= s0.rejected;
         s.iterations -= s0.iterations;
-        c.tangents -= c0.tangents;
-        c.factorizations -= c0.factorizations;
-        c.residuals -= c0.residuals;
-        c.solves -= c0.solves;
-        c.assembly -= c0.assembly;
-        c.factorization -= c0.factorization;
-        c.solve -= c0.solve;
-        c.residual -= c0.residual;
         runs.push(DynBenchRow {
             name: format!("miura {n}x{n} slope"),
             unknowns: m.state().q.len(),
