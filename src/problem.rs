@@ -972,6 +972,24 @@ impl crate::solve::minimize::EnergySystem for StaticModel {
     fn load_vector(&self) -> &[f64] {
         &self.load
     }
+    /// A crease whose fold angle jumps by more than π in one step has passed θ = 0 ≡ 2π: its
+    /// facets have folded through each other (there is no self-contact), and the crease
+    /// potential jumps there.
+    fn admissible(&self, from: &[f64], to: &[f64]) -> Result<(), String> {
+        let (a, b) = (self.crease_angles(from), self.crease_angles(to));
+        for (i, ((crease, ta, _), (_, tb, _))) in a.iter().zip(&b).enumerate() {
+            if (tb - ta).abs() > std::f64::consts::PI {
+                return Err(format!(
+                    "crease {} folds through itself at couple {i} (fold angle {:.1} deg to {:.1} deg across 0 = 360 deg): the model has no self-contact",
+                    crease + 1,
+                    ta.to_degrees(),
+                    tb.to_degrees()
+                ));
+            }
+        }
+        Ok(())
+    }
+
     fn motion(&self, dx: &[f64]) -> f64 {
         self.position_unknowns
             .iter()

@@ -151,15 +151,20 @@ fn miura(n: u32, tol: f64) -> FlexibleModel {
 
 #[test]
 fn dynamic_miura_replays_bit_identically_from_a_saved_state() {
+    // F1 = 150 N/s · t: 3 N in 20 ms (a sudden 3 N folds a crease through itself, below).
+    let ramp = |m: &mut FlexibleModel| {
+        let t = m.state().time;
+        m.step_ramp(&[150.0 * t], &[150.0], 2e-3)
+    };
     let mut m = miura(2, 1e-4);
     for _ in 0..5 {
-        m.step(&[3.0], 2e-3).unwrap();
+        ramp(&mut m).unwrap();
     }
     let saved = m.state().clone();
     let bytes = saved.to_bytes();
     let mut first = Vec::new();
     for _ in 0..5 {
-        m.step(&[3.0], 2e-3).unwrap();
+        ramp(&mut m).unwrap();
         first.push(m.state().clone());
     }
     // A fresh model (no kept factor) restored from the bytes continues bit for bit.
@@ -168,7 +173,7 @@ fn dynamic_miura_replays_bit_identically_from_a_saved_state() {
         .set_state(membrane::simulation::State::from_bytes(&bytes).unwrap())
         .unwrap();
     for s in &first {
-        other.step(&[3.0], 2e-3).unwrap();
+        ramp(&mut other).unwrap();
         assert_eq!(other.state(), s);
     }
     let o = other.outputs();
@@ -216,4 +221,35 @@ fn dynamic_miura_ramps_the_input_inside_a_communication_step() {
     let (d_ramp, d_held) = (diff(&fine, &coarse), diff(&fine, &held));
     println!("rho 1 ms {fine:?}, 10 ms {coarse:?}, held {held:?}: differences {d_ramp:.3e}, {d_held:.3e}");
     assert!(d_ramp < 0.2 * d_held, "{d_ramp} vs {d_held}");
+}
+
+/// A sudden F1 = 3 N closes crease 1 of the 2×2 unit through fully folded (θ → 0 ≡ 360°) within
+/// 0.4 ms: without self-contact the facets pass through each other and the crease potential
+/// jumps (this run created 0.33 J against 0.48 J of work on 4×4 before the check). The step
+/// fails with the reason, the state unchanged; a ramp to 3 N in 20 ms deploys without it.
+#[test]
+fn a_crease_folding_through_itself_fails_the_step() {
+    let mut m = miura(2, 1e-4);
+    let before = m.state().clone();
+    let err = m.step(&[3.0], 2e-3).unwrap_err().to_string();
+    assert!(err.contains("folds through itself"), "{err}");
+    assert_eq!(m.state(), &before);
+    for k in 0..10 {
+        m.step_ramp(&[150.0 * k as f64 * 2e-3], &[150.0], 2e-3)
+            .unwrap();
+    }
+    let o = m.outputs();
+    assert!(
+        o.theta
+            .iter()
+            .all(|t| *t > 0.0 && *t < std::f64::consts::PI),
+        "{:?}",
+        o.theta
+    );
+    assert!(
+        o.e_num.abs() < 1e-3 * o.w_ext,
+        "E_num {} of W_ext {}",
+        o.e_num,
+        o.w_ext
+    );
 }

@@ -182,6 +182,9 @@ pub enum DynError {
     Linear(String),
     /// Bad arguments (non-finite end time or load).
     BadArgument(String),
+    /// The motion leaves what the model represents ([`EnergySystem::admissible`]) at every
+    /// step size down to the smallest.
+    Inadmissible { t: f64, reason: String },
 }
 
 impl std::fmt::Display for DynError {
@@ -193,6 +196,7 @@ impl std::fmt::Display for DynError {
             ),
             DynError::Linear(m) => write!(f, "linear solver: {m}"),
             DynError::BadArgument(m) => write!(f, "{m}"),
+            DynError::Inadmissible { t, reason } => write!(f, "at t = {t} s: {reason}"),
         }
     }
 }
@@ -470,7 +474,11 @@ impl Integrator {
                 h_prop
             };
             let last = h == remaining;
-            match self.try_step(sys, &s, h, load)? {
+            let attempt = self.try_step(sys, &s, h, load)?;
+            let inadmissible = attempt
+                .as_ref()
+                .and_then(|(next, _)| sys.admissible(&s.q, &next.q).err());
+            match attempt.filter(|_| inadmissible.is_none()) {
                 Some((next, ratio)) => {
                     let mut next = next;
                     next.t = if last { t_end } else { s.t + h };
@@ -494,7 +502,10 @@ impl Integrator {
                     let cut = if adaptive { 0.25 } else { 0.5 };
                     h_prop = h * cut;
                     if h_prop < self.opts.min_step || h_prop < 1e-14 * span {
-                        return Err(DynError::StepTooSmall { t: s.t, h });
+                        return Err(match inadmissible {
+                            Some(reason) => DynError::Inadmissible { t: s.t, reason },
+                            None => DynError::StepTooSmall { t: s.t, h },
+                        });
                     }
                 }
             }

@@ -58,6 +58,12 @@ pub trait EnergySystem: NonlinearSystem {
     fn load_vector(&self) -> &[f64];
     /// Largest node motion (m) of a change `dx` of the unknowns.
     fn motion(&self, dx: &[f64]) -> f64;
+    /// Whether the model represents the change from `from` to `to` (a converged time step):
+    /// `Err(reason)` where it does not, e.g. a crease folding through itself, which a model
+    /// without self-contact can only express as an unphysical jump of its potential.
+    fn admissible(&self, _from: &[f64], _to: &[f64]) -> Result<(), String> {
+        Ok(())
+    }
 }
 
 /// What is prescribed.

@@ -2,22 +2,34 @@
 
 import math
 
+import pytest
 from fmpy.fmi1 import FMICallException
+from fmpy.fmi2 import fmi2LastSuccessfulTime
 
 from conftest import DYNAMIC, FLEXIBLE, QUASISTATIC
 
 PARAMS = {"fidelity": FLEXIBLE, "mode": DYNAMIC, "mesh": 2}
 
 
+RATE = 150.0  # N/s: F1 rises to 3 N in 20 ms
+
+
+def ramp_step(s, miura, h):
+    """One step of F1 = RATE·t, the slope sent as input derivative."""
+    s.set("F1", RATE * s.t)
+    s.fmu.setRealInputDerivatives([miura.vr["F1"]], [1], [RATE])
+    s.step(h)
+
+
 def test_flexible_dynamic_miura_runs_and_replays_bit_identically(miura, make_slave):
     s = make_slave(miura).init(PARAMS)
     for _ in range(5):
-        s.step(2e-3, F1=3.0)
+        ramp_step(s, miura, 2e-3)
     state = s.fmu.serializeFMUstate(s.fmu.getFMUstate())
     t_saved = s.t
     first = []
     for _ in range(5):
-        s.step(2e-3, F1=3.0)
+        ramp_step(s, miura, 2e-3)
         first.append(tuple(s.get(miura.outputs)))
     o = s.outputs()
     assert all(math.isfinite(v) for v in o.values())
@@ -29,8 +41,24 @@ def test_flexible_dynamic_miura_runs_and_replays_bit_identically(miura, make_sla
     r.fmu.setFMUstate(r.fmu.deSerializeFMUstate(state))
     r.t = t_saved
     for row in first:
-        r.step(2e-3, F1=3.0)
+        ramp_step(r, miura, 2e-3)
         assert tuple(r.get(miura.outputs)) == row
+
+
+def test_a_crease_folding_through_itself_is_discarded(miura, make_slave):
+    """A sudden F1 = 3 N from rest closes crease 1 of the 2x2 unit through fully folded within
+    0.4 ms (its facets pass through each other: the model has no self-contact, and the crease
+    potential jumps at 0 = 360 deg). The step is refused with fmi2Discard and the reason logged;
+    the state and fmi2LastSuccessfulTime are those before the step."""
+    s = make_slave(miura).init(PARAMS)
+    ramp_step(s, miura, 2e-3)
+    before = s.outputs()
+    with pytest.raises(FMICallException) as e:
+        s.step(2e-3, F1=3.0)
+    assert e.value.status == 2  # fmi2Discard
+    assert s.outputs() == before
+    assert any("folds through itself" in m for (_, _, m) in s.log), s.log
+    assert s.fmu.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(2e-3, abs=1e-15)
 
 
 def test_input_derivatives_ramp_the_input_over_a_step(miura, make_slave):
