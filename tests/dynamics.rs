@@ -253,3 +253,22 @@ fn a_crease_folding_through_itself_fails_the_step() {
         o.w_ext
     );
 }
+
+/// The stress field behind `membrane run --stress-at`: one sample per element, its maximum is
+/// the `sigma_vm_max` output, and the first element of a facet sits at the vertex o.
+#[test]
+fn stress_field_holds_the_peak_output_and_locates_it() {
+    let mut m = miura(2, 1e-4);
+    for k in 0..5 {
+        m.step_ramp(&[150.0 * k as f64 * 2e-3], &[150.0], 2e-3)
+            .unwrap();
+    }
+    let field = m.stress_field();
+    assert_eq!(field.len(), 4 * 2 * 2);
+    let peak = field.iter().map(|s| s.sigma_vm).fold(0.0, f64::max);
+    assert_eq!(peak, m.outputs().sigma_vm_max);
+    for s in field.iter().filter(|s| s.element == 0) {
+        assert_eq!(s.nearest.0, "o", "{s:?}");
+        assert!(s.nearest.1 < 0.05 / 2.0 * 1.5, "{s:?}");
+    }
+}

@@ -84,6 +84,14 @@ enum Cmd {
         /// runs ramp it inside each step).
         #[arg(long)]
         input: Option<PathBuf>,
+        /// Flexible: times (s, comma-separated, on the output steps) at which to write the von
+        /// Mises field (one row per element: its peak Gauss point) to --stress-dir/vm_t<t>.csv
+        /// and print the peak and where it sits to stderr.
+        #[arg(long, value_delimiter = ',')]
+        stress_at: Vec<f64>,
+        /// Directory of the --stress-at fields.
+        #[arg(long, default_value = "target/stress")]
+        stress_dir: PathBuf,
     },
     /// Run the verification benchmarks (plates and shells); non-zero exit status when a case fails.
     Verify {
@@ -414,6 +422,8 @@ fn run(cli: Cli) -> Result<(), String> {
             spectral_radius,
             fixed_step,
             input,
+            stress_at,
+            stress_dir,
         } => {
             if is_static || is_plate_scene(&scene) {
                 return match mode.as_deref() {
@@ -552,6 +562,10 @@ fn run(cli: Cli) -> Result<(), String> {
                 };
                 res.map_err(|e| format!("t = {}: {e}", k as f64 * step))?;
                 print(k as f64 * step, f, model.as_ref());
+                let t = k as f64 * step;
+                if stress_at.iter().any(|&ts| (ts - t).abs() < 0.25 * step) {
+                    write_stress_field(model.as_ref(), t, &stress_dir)?;
+                }
             }
             eprintln!("wall time {:.3} s", wall.elapsed().as_secs_f64());
             if let Some(r) = model.work_report() {
@@ -762,6 +776,53 @@ fn run_static(path: &Path) -> Result<(), String> {
         model.strain_energy(&x)
     );
     print!("{}", model.positions_csv(&x));
+    Ok(())
+}
+
+/// Writes the von Mises field at time `t` to `dir/vm_t<t>.csv` and prints its peak to stderr.
+fn write_stress_field(model: &dyn Model, t: f64, dir: &Path) -> Result<(), String> {
+    let field = model.stress_field();
+    if field.is_empty() {
+        return Err("--stress-at needs a flexible model".into());
+    }
+    std::fs::create_dir_all(dir).map_err(|e| e.to_string())?;
+    let mut csv = String::from(
+        "facet,element,x_m,y_m,z_m,x0_m,y0_m,z0_m,sigma_vm_Pa,nearest_point,distance_m\n",
+    );
+    for s in &field {
+        csv += &format!(
+            "{},{},{:e},{:e},{:e},{:e},{:e},{:e},{:e},{},{:e}\n",
+            s.facet,
+            s.element,
+            s.current.x,
+            s.current.y,
+            s.current.z,
+            s.reference.x,
+            s.reference.y,
+            s.reference.z,
+            s.sigma_vm,
+            s.nearest.0,
+            s.nearest.1
+        );
+    }
+    let path = dir.join(format!("vm_t{t}.csv"));
+    std::fs::write(&path, csv).map_err(|e| format!("{}: {e}", path.display()))?;
+    let peak = field
+        .iter()
+        .max_by(|a, b| a.sigma_vm.total_cmp(&b.sigma_vm))
+        .expect("not empty");
+    let mut sorted: Vec<f64> = field.iter().map(|s| s.sigma_vm).collect();
+    sorted.sort_by(f64::total_cmp);
+    eprintln!(
+        "t = {t} s: sigma_vm max {:.1} MPa (median over elements {:.2} MPa) in facet {} element {}, {:.2} mm from point {} (reference); field in {}",
+        peak.sigma_vm / 1e6,
+        sorted[sorted.len() / 2] / 1e6,
+        peak.facet,
+        peak.element,
+        peak.nearest.1 * 1e3,
+        peak.nearest.0,
+        path.display()
+    );
     Ok(())
 }
 

@@ -22,7 +22,7 @@ use crate::problem::{CreaseCouple, EdgeSupport, Load, NodeCoord, PlateProblem, S
 use crate::rigid::mechanism::projected_area;
 use crate::rigid::RigidModel;
 use crate::scene::{ActuatorControl, Mode, Scene, SceneError};
-use crate::simulation::{BuildError, Model, Outputs, State, StepError};
+use crate::simulation::{BuildError, Model, Outputs, State, StepError, VonMisesSample};
 use crate::solve::dynamics::{DynError, DynState, Integrator, IntegratorOptions, StepCounters};
 use crate::solve::linear::SparseSolver;
 use crate::solve::minimize::{minimize, Control, IterationMatrix, MinimizeOptions};
@@ -619,6 +619,50 @@ impl FlexibleModel {
         acc.iter().map(|a| (a.0 / a.1, a.2, a.3)).collect()
     }
 
+    /// Per element, the largest von Mises stress over its Gauss points and where that Gauss
+    /// point sits (current and reference positions).
+    pub fn von_mises_field(&self, x: &[f64]) -> Vec<VonMisesSample> {
+        let q = self.sys.coordinates(x);
+        let mels = self.sys.mesh.elements();
+        self.sys
+            .elements
+            .iter()
+            .zip(&self.sys.element_slots)
+            .zip(&mels)
+            .map(|((el, s), me)| {
+                let e: Vec36 = self.sys.mesh.gather(&q, s);
+                let (vm, (xi, eta)) = el.von_mises_gauss_max(&e);
+                let reference = el.position(el.reference(), xi, eta);
+                VonMisesSample {
+                    facet: me.facet,
+                    element: me.local,
+                    sigma_vm: vm,
+                    current: el.position(&e, xi, eta),
+                    reference,
+                    nearest: self.nearest_named_point(&reference),
+                }
+            })
+            .collect()
+    }
+
+    /// The named point of the layout (a facet corner: "o", "A", … "H") nearest to the
+    /// reference position `p`, and its distance (m).
+    pub fn nearest_named_point(&self, p: &Vector3<f64>) -> (&'static str, f64) {
+        let mut best = ("", f64::INFINITY);
+        for (name, places) in &self.layout.places {
+            for pl in places {
+                if let layout::Place::Corner { facet, corner } = *pl {
+                    let node = self.sys.mesh.corner_node(facet, corner);
+                    let d = (self.sys.mesh.reference_position(node) - p).norm();
+                    if d < best.1 {
+                        best = (name, d);
+                    }
+                }
+            }
+        }
+        best
+    }
+
     /// Largest von Mises stress over the Gauss points and the element where it sits.
     pub fn von_mises_max(&self, x: &[f64]) -> (f64, usize) {
         let q = self.sys.coordinates(x);
@@ -1117,6 +1161,10 @@ impl Model for FlexibleModel {
 
     fn outputs(&self) -> Outputs {
         self.outputs_at(&self.state.q, self.force)
+    }
+
+    fn stress_field(&self) -> Vec<VonMisesSample> {
+        self.von_mises_field(&self.state.q)
     }
 
     fn work_report(&self) -> Option<String> {

@@ -204,6 +204,22 @@ impl From<LawError> for BuildError {
     }
 }
 
+/// One element's peak von Mises stress over its Gauss points (flexible models).
+#[derive(Clone, Copy, Debug)]
+pub struct VonMisesSample {
+    pub facet: usize,
+    /// Element index inside the facet.
+    pub element: usize,
+    /// Pa.
+    pub sigma_vm: f64,
+    /// Position of the Gauss point (m), current and reference.
+    pub current: nalgebra::Vector3<f64>,
+    pub reference: nalgebra::Vector3<f64>,
+    /// The named point of the scene (e.g. "o", "F") nearest in the reference configuration, and
+    /// its distance (m).
+    pub nearest: (&'static str, f64),
+}
+
 /// A model of a scene at one fidelity and mode.
 pub trait Model: Send {
     fn state(&self) -> &State;
@@ -217,6 +233,11 @@ pub trait Model: Send {
     /// model counts it.
     fn work_report(&self) -> Option<String> {
         None
+    }
+    /// The von Mises stress field of the state, one sample per element (empty for models
+    /// without one, e.g. rigid panels).
+    fn stress_field(&self) -> Vec<VonMisesSample> {
+        Vec::new()
     }
     /// Advances by h with the inputs ramped over the step, u(t) = inputs + slopes·(t − t_n)
     /// (first-order input derivatives from the master). Default, for models that cannot ramp
