@@ -115,3 +115,33 @@ def test_input_derivatives_drive_the_flexible_dynamics(miura, make_slave):
     d_held = max(abs(a - b) for a, b in zip(fine, held))
     print(f"rho {fine} / {coarse} / {held}: {d_ramp:.2e} vs {d_held:.2e}")
     assert d_ramp < 0.2 * d_held
+
+
+def test_communication_steps_do_not_set_the_dynamics(miura, make_slave):
+    """The paper's slope (1.269 N/s) for 2 s on the 2x2 unit, the slope sent as input derivative:
+    0.5 s communication steps give the rho(t) of 1 ms steps at the common points within
+    0.5 x the integrator tolerance, and closer at the tighter tolerance (measured 5.3e-6 at
+    1e-4 and 2.2e-6 at 1e-5)."""
+    slope = 1.269
+
+    def run(comm, tol):
+        s = make_slave(miura, f"c{comm}{tol}").init({**PARAMS, "integrator_tolerance": tol})
+        rho = {}
+        for k in range(round(2.0 / comm)):
+            s.set("F1", slope * k * comm)
+            s.fmu.setRealInputDerivatives([miura.vr["F1"]], [1], [slope])
+            s.step(comm)
+            t = round((k + 1) * comm, 9)
+            if abs(t / 0.5 - round(t / 0.5)) < 1e-9:
+                rho[t] = s.get("rho")
+        return rho
+
+    diffs = {}
+    for tol in (1e-4, 1e-5):
+        fine, coarse = run(1e-3, tol), run(0.5, tol)
+        assert sorted(fine) == sorted(coarse) == [0.5, 1.0, 1.5, 2.0]
+        diffs[tol] = max(abs(fine[t] - coarse[t]) for t in fine)
+        print(f"tol {tol:g}: rho {coarse}, max |0.5 s - 1 ms| = {diffs[tol]:.2e}")
+        assert diffs[tol] <= 0.5 * tol
+    assert diffs[1e-5] < diffs[1e-4]
+    assert fine[2.0] > fine[0.5] > 0.2  # it deploys
