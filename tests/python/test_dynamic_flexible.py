@@ -1,12 +1,15 @@
 """10. Flexible dynamics through fmpy, and first-order input derivatives (canInterpolateInputs)."""
 
+import csv
+import io
 import math
+import subprocess
 
 import pytest
 from fmpy.fmi1 import FMICallException
 from fmpy.fmi2 import fmi2LastSuccessfulTime
 
-from conftest import DYNAMIC, FLEXIBLE, QUASISTATIC
+from conftest import DYNAMIC, FLEXIBLE, QUASISTATIC, ROOT
 
 PARAMS = {"fidelity": FLEXIBLE, "mode": DYNAMIC, "mesh": 2}
 
@@ -145,3 +148,44 @@ def test_communication_steps_do_not_set_the_dynamics(miura, make_slave):
         assert diffs[tol] <= 0.5 * tol
     assert diffs[1e-5] < diffs[1e-4]
     assert fine[2.0] > fine[0.5] > 0.2  # it deploys
+
+
+def test_planned_force_ends_at_the_quasi_static_deployment(miura, make_slave):
+    """The planned force (`membrane plan`, flexible path, 2x2, rho rising linearly to 0.99 in
+    10 s) drives the dynamic FMU, stepped at 0.05 s with the plan's slopes as input
+    derivatives: rho rises nearly linearly and ends within 0.01 of the quasi-static rho at the
+    plan's final force."""
+    plan = list(csv.DictReader(io.StringIO(subprocess.run(
+        [str(ROOT / "target" / "release" / "membrane"), "plan",
+         str(ROOT / "fmu" / "scenes" / "miura.toml"), "--fidelity", "flexible", "--mesh", "2",
+         "--rho-end", "0.99", "--samples", "200"],
+        check=True, capture_output=True, text=True).stdout)))
+    ts = [float(r["time"]) for r in plan]
+    fs = [float(r["F1"]) for r in plan]
+
+    def force(t):
+        for (t0, f0), (t1, f1) in zip(zip(ts, fs), zip(ts[1:], fs[1:])):
+            if t0 <= t <= t1:
+                return f0 + (f1 - f0) * (t - t0) / (t1 - t0)
+        return fs[-1]
+
+    comm = 0.05
+    s = make_slave(miura, "plan").init(PARAMS)
+    rho = []
+    for k in range(round(10.0 / comm)):
+        t0, t1 = k * comm, (k + 1) * comm
+        s.set("F1", force(t0))
+        s.fmu.setRealInputDerivatives([miura.vr["F1"]], [1], [(force(t1) - force(t0)) / comm])
+        s.step(comm)
+        rho.append(s.get("rho"))
+    q = make_slave(miura, "qs").init({"fidelity": FLEXIBLE, "mode": QUASISTATIC, "mesh": 2})
+    for k in range(1, 21):
+        q.step(0.5, F1=fs[-1] * k / 20)
+    rho_qs = q.get("rho")
+    print(f"plan to F1 = {fs[-1]:.3f} N: rho(10 s) dynamic {rho[-1]:.5f}, quasi-static {rho_qs:.5f}")
+    assert abs(rho[-1] - rho_qs) < 0.01
+    # nearly linear in time from 1 s on: within 0.05 of the straight line through the ends
+    r0 = rho[round(1.0 / comm) - 1]
+    for k in range(round(1.0 / comm), len(rho)):
+        line = r0 + (rho[-1] - r0) * (k + 1 - 1.0 / comm) / (len(rho) - 1.0 / comm)
+        assert abs(rho[k] - line) < 0.05, (k, rho[k], line)
