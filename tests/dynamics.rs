@@ -272,3 +272,29 @@ fn stress_field_holds_the_peak_output_and_locates_it() {
         assert!(s.nearest.1 < 0.05 / 2.0 * 1.5, "{s:?}");
     }
 }
+
+/// The Z-fold 10×5 under its full load applied suddenly (50 ms, damped by the default β_K):
+/// with the damping work integrated like W_ext (½(Cv_n + Cv_{n+1})·Δq) the remainder E_num is
+/// a small positive numerical dissipation that shrinks with the integrator tolerance (measured
+/// +6.1e-3 J and +2.0e-3 J of 3.35 J; the rule ½h(vᵀCv_n + vᵀCv_{n+1}) made it negative).
+#[test]
+fn damping_work_quadrature_leaves_a_positive_numerical_dissipation() {
+    let run = |tol: f64| {
+        let mut sc = verify::zfold::scene(10, 5, 1.0);
+        sc.simulation.fidelity = Fidelity::Flexible;
+        sc.simulation.mode = Mode::Dynamic;
+        sc.solver.integrator_tolerance = tol;
+        let mut m = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
+        m.step(&[sc.actuators[0].full_load], 0.05).unwrap();
+        m.outputs()
+    };
+    let (a, b) = (run(1e-4), run(1e-5));
+    println!(
+        "E_num {:.3e} J (1e-4), {:.3e} J (1e-5); E_damping {:.4} J, W_ext {:.4} J",
+        a.e_num, b.e_num, b.e_damping, b.w_ext
+    );
+    assert!(a.e_damping > 0.5 * a.w_ext, "the damping carries the work");
+    assert!(a.e_num > 0.0 && b.e_num > 0.0, "{} {}", a.e_num, b.e_num);
+    assert!(a.e_num < 1e-2 * a.w_ext);
+    assert!(b.e_num < 0.5 * a.e_num);
+}

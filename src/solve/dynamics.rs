@@ -27,9 +27,14 @@
 //! step that does not converge or is too inaccurate is cut and retried, and steps land exactly on
 //! the end of each call ([`Integrator::advance`]).
 //!
-//! Energies: the actuator and gravity work W_ext and the damping dissipation E_damping are
-//! integrated per step by the trapezoidal rule (quadratures, second order), so that
+//! Energies: the actuator and gravity work W_ext = ∫ f·dq and the damping dissipation
+//! E_damping = ∫ vᵀCv dt = ∫ (Cv)·dq are integrated per step by the same trapezoidal rule on
+//! the step's displacement, ½(f_n + f_{n+1})·Δq (quadratures, second order), so that
 //! E_num = W_ext − ΔW_int − ΔE_kinetic − E_damping is the integrator's numerical dissipation.
+//! (The rule ½h(vᵀCv)_n + ½h(vᵀCv)_{n+1} is not consistent with the scheme's Δq ≠ h v̄: on the
+//! Z-fold under a sudden full load it overstated E_damping by 1.9e-2 J of 3.3 J and so made
+//! E_num negative, −1.3e-2 J; with the force·Δq rule E_num is +6.2e-3 J at tolerance 1e-4 and
+//! +1.6e-3 J at 1e-5.)
 
 use std::time::Instant;
 
@@ -331,16 +336,6 @@ impl Integrator {
             Some(c) => c.mul_vec(pattern, v, out),
             None => out.iter_mut().for_each(|x| *x = 0.0),
         }
-    }
-
-    /// Damping power vᵀCv (W).
-    fn damping_power(&self, sys: &impl EnergySystem, v: &[f64]) -> f64 {
-        if self.damping.is_none() {
-            return 0.0;
-        }
-        let mut cv = vec![0.0; v.len()];
-        self.cv(sys.pattern(), v, &mut cv);
-        dot(v, &cv)
     }
 
     /// Makes `st.acc` consistent with the equations of motion at (q, v, λ) and restarts the
@@ -730,7 +725,17 @@ impl Integrator {
             let dq = q[i] - s.q[i];
             w += (0.5 * (s.lambda + lam1) * q_load[i] + self.gravity[i]) * dq;
         }
-        let e_d = 0.5 * h * (self.damping_power(sys, &s.v) + self.damping_power(sys, &v));
+        // Damping work ∫ (Cv)·dq by the trapezoidal rule, as W_ext is: ½(C v_n + C v_{n+1})·Δq.
+        let e_d = if self.damping.is_some() {
+            let (mut c0, mut c1) = (vec![0.0; n], vec![0.0; n]);
+            self.cv(sys.pattern(), &s.v, &mut c0);
+            self.cv(sys.pattern(), &v, &mut c1);
+            (0..n)
+                .map(|i| 0.5 * (c0[i] + c1[i]) * (q[i] - s.q[i]))
+                .sum()
+        } else {
+            0.0
+        };
         Ok(Some((
             DynState {
                 t: s.t + h,
