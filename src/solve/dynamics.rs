@@ -106,14 +106,18 @@ pub struct IntegratorOptions {
     pub min_step: f64,
     /// The Newton iterations of a step stop when the estimated remaining position error is below
     /// this fraction of the local error tolerance (× size; with fixed steps, of `tolerance` ×
-    /// size) (default 1e-4: on the Z-fold under a sudden load, 1e-2 left enough residual to
-    /// create energy (E_num < 0) and to put noise into the accelerations that the step control
-    /// then resolved with 1.6 times more steps).
+    /// size) (default 1e-2, with `refresh_ratio` 0.25; against 1e-4 and 0.5, measured on one
+    /// core: the falling plate 8×8 for 1 s 6.2 s instead of 9.9 s with its corner as close to
+    /// the reference (1.89 against 1.88 mm); the 4×4 Miura-ori slope 7.2 s instead of 8.4 s,
+    /// ρ(t) within 7.2e-6 of a 1 ms, tolerance 1e-5 run (8.9e-6 before); the Z-fold 20×10 under
+    /// a sudden full load 259 steps instead of 263, E_num +5.8e-3 J instead of +6.2e-3 J. The
+    /// earlier finding that 1e-2 created energy there came from the damping-work quadrature,
+    /// since corrected).
     pub newton_fraction: f64,
     /// Newton iterations per step attempt (default 25).
     pub max_iterations: usize,
     /// A correction that is not smaller than this fraction of the previous one triggers a new
-    /// iteration matrix (default 0.5).
+    /// iteration matrix (default 0.25, see `newton_fraction`).
     pub refresh_ratio: f64,
     /// Rayleigh damping C = α_M M + β_K K₀ (K₀ the tangent where the integrator was built):
     /// α_M (1/s), default 0.
@@ -131,9 +135,9 @@ impl Default for IntegratorOptions {
             initial_step: 1e-4,
             max_step: f64::INFINITY,
             min_step: 1e-9,
-            newton_fraction: 1e-4,
+            newton_fraction: 1e-2,
             max_iterations: 25,
-            refresh_ratio: 0.5,
+            refresh_ratio: 0.25,
             rayleigh_mass: 0.0,
             rayleigh_stiffness: 0.0,
         }

@@ -158,7 +158,7 @@ pub fn adaptive_options() -> IntegratorOptions {
 /// 0.38 s with membrane strains of ~20%, where the two measures differ (bound 2 cm, see the
 /// README).
 pub fn cases() -> Vec<CaseResult> {
-    // Fixed steps: the Newton iterations converged to 3e-11 m (tolerance × size × 1e-4).
+    // Fixed steps: the Newton iterations converged to 3e-9 m (tolerance × size × 1e-2).
     let fixed_opts = IntegratorOptions {
         fixed_step: 1e-3,
         tolerance: 1e-6,
