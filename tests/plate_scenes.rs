@@ -4,8 +4,9 @@
 mod common;
 use common::root;
 use membrane::mesh::slot;
-use membrane::problem::{solve_plate_scene, EdgeSupport, StaticModel};
+use membrane::problem::{EdgeSupport, StaticModel};
 use membrane::scene::plate::PlateScene;
+use membrane::simulation::plate::solve_plate_scene;
 use membrane::verify::{kirchhoff, strip};
 
 fn solve(name: &str) -> (StaticModel, Vec<f64>, PlateScene) {

@@ -766,7 +766,7 @@ fn study(
 fn run_static(path: &Path) -> Result<(), String> {
     let sc = membrane::scene::plate::PlateScene::from_file(path).map_err(|e| e.to_string())?;
     eprintln!("lambda,iterations,residual");
-    let (model, x, report) = membrane::problem::solve_plate_scene(&sc, |rec, _| {
+    let (model, x, report) = membrane::simulation::plate::solve_plate_scene(&sc, |rec, _| {
         eprintln!("{:.6},{},{:.3e}", rec.lambda, rec.iterations, rec.residual)
     })?;
     eprintln!(
@@ -868,7 +868,7 @@ fn run_plate_dynamic(
     head.extend(["W_ext", "E_strain", "E_kinetic"].map(String::from));
     println!("{}", head.join(","));
     let clock = std::time::Instant::now();
-    let (model, integ, st) = membrane::problem::integrate_plate(
+    let (model, integ, st) = membrane::simulation::plate::integrate_plate(
         &problem,
         sc.dynamics.gravity(),
         sc.size(),

@@ -9,6 +9,8 @@ use crate::scene::{Fidelity, Scene, SceneError};
 use std::fmt;
 use std::path::Path;
 
+pub mod plate;
+
 /// The dynamic state of a model. Workspaces (factorizations, buffers) are not part of it.
 #[derive(Clone, Debug, PartialEq, Default)]
 pub struct State {

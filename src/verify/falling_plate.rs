@@ -22,7 +22,8 @@ use super::CaseResult;
 use crate::element::{Curvature, PlateMaterial};
 use crate::mesh::facet::Refine;
 use crate::mesh::Facet;
-use crate::problem::{integrate_plate, NodeCoord, PlateProblem};
+use crate::problem::{NodeCoord, PlateProblem};
+use crate::simulation::plate::integrate_plate;
 use crate::solve::dynamics::{IntegratorOptions, StepCounters};
 use crate::solve::Counters;
 
