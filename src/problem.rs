@@ -954,6 +954,28 @@ mod tests {
         p
     }
 
+    /// The second facet swung from 0.5 to 0.6 rad is a step the model represents; swung from
+    /// 3.0 to −3.0 rad (past fully folded, through the first facet) it is not: the fold angle
+    /// wraps at 0 = 2π.
+    #[test]
+    fn a_crease_folding_through_itself_is_not_admissible() {
+        use crate::solve::minimize::EnergySystem;
+        let m = StaticModel::try_new(&two_facets(0.5, true)).unwrap();
+        let x = |fold: f64| {
+            StaticModel::try_new(&two_facets(fold, true))
+                .unwrap()
+                .initial_state()
+        };
+        let theta = |fold: f64| m.crease_angles(&x(fold))[0].1;
+        assert!((theta(0.6) - theta(0.5)).abs() < 0.2);
+        assert!(m.admissible(&x(0.5), &x(0.6)).is_ok());
+        assert!(m.admissible(&x(3.0), &x(2.9)).is_ok());
+        let (a, b) = (theta(3.0), theta(-3.0));
+        assert!((a - b).abs() > std::f64::consts::PI, "{a} {b}");
+        let err = m.admissible(&x(3.0), &x(-3.0)).unwrap_err();
+        assert!(err.contains("crease 4 folds through itself"), "{err}");
+    }
+
     #[test]
     fn a_flat_crease_is_a_build_error_naming_it() {
         assert!(StaticModel::try_new(&two_facets(0.5, true)).is_ok());

@@ -25,7 +25,7 @@ use crate::scene::{ActuatorControl, Mode, Scene, SceneError};
 use crate::simulation::{BuildError, Model, Outputs, State, StepError, VonMisesSample};
 use crate::solve::dynamics::{DynError, DynState, Integrator, IntegratorOptions, StepCounters};
 use crate::solve::linear::SparseSolver;
-use crate::solve::minimize::{minimize, Control, IterationMatrix, MinimizeOptions};
+use crate::solve::minimize::{minimize, Control, EnergySystem, IterationMatrix, MinimizeOptions};
 use crate::solve::newton::{newton_solve, NewtonOptions, NonlinearSystem};
 use crate::solve::Counters;
 
@@ -821,6 +821,13 @@ impl FlexibleModel {
             match res {
                 Ok(rep) => {
                     iterations += rep.iterations;
+                    // An equilibrium behind a crease folded through itself is not one of this
+                    // model (no self-contact; the crease potential jumps at the wrap).
+                    if let Err(reason) = self.sys.admissible(x, &trial) {
+                        return Err(StepError::NotConverged {
+                            detail: format!("at input {st:.6}: {reason}"),
+                        });
+                    }
                     let ft = if displacement { rep.lambda } else { st };
                     let mv = self.max_node_move(x, &trial);
                     if debug {
