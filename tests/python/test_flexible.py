@@ -100,7 +100,7 @@ def test_miura_flexible_discard_leaves_the_state_unchanged(miura, make_slave):
     those before it, and the host can restore the last state and continue."""
     from fmpy.fmi1 import FMICallException
 
-    s = make_slave(miura).init({"fidelity": FLEXIBLE, "mesh": 4})
+    s = make_slave(miura).init({"fidelity": FLEXIBLE, "mesh": 2})
     s.step(0.01, F1=0.05)
     before = s.outputs()
     saved = s.fmu.getFMUstate()
