@@ -65,12 +65,14 @@ fn miura_form_finding_moves_the_rigid_rest_state() {
 /// facets' flexibility shows as a force error that falls like 1/E (4×4, worst over the path where
 /// θ1 < 170°: 1.7% at E × 1e4, 0.18% at E × 1e5, 0.018% at E × 1e6); with E × 1e6 the force at
 /// the flexible θ1 is within 1% of the applied one everywhere, including the steep end near flat.
+/// The test runs the 2×2 unit (stiff facets need no mesh; 34 s against 66 s for 4×4 in the suite):
+/// worst |Δθ1| 0.015°, force error 0.015% (θ1 < 170°) and 0.20% (θ1 ≥ 170°) at E × 1e6.
 #[test]
 fn stiff_flexible_miura_follows_the_rigid_force_law() {
     use membrane::rigid::RigidModel;
     let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
     sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
-    sc.mesh.n = 4;
+    sc.mesh.n = 2;
     let stiff: f64 = std::env::var("MEMBRANE_STIFF")
         .ok()
         .and_then(|s| s.parse().ok())
