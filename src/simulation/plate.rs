@@ -81,23 +81,20 @@ pub fn integrate_plate(
         v: vec![0.0; n],
         ..DynState::default()
     };
-    let emit =
-        |sys: &StaticModel, integ: &Integrator, st: &DynState, f: &mut dyn FnMut(&PlateSample)| {
-            f(&PlateSample {
-                t: st.t,
-                model: sys,
-                integrator: integ,
-                state: st,
-            })
-        };
-    emit(&sys, &integ, &st, &mut on_sample);
     let samples = (t_end / sample).round() as usize;
-    for k in 1..=samples {
-        let t = (k as f64 * sample).min(t_end);
-        integ
-            .advance(&mut sys, &mut st, t, &|_| 1.0)
-            .map_err(|e| e.to_string())?;
-        emit(&sys, &integ, &st, &mut on_sample);
+    for k in 0..=samples {
+        if k > 0 {
+            let t = (k as f64 * sample).min(t_end);
+            integ
+                .advance(&mut sys, &mut st, t, &|_| 1.0)
+                .map_err(|e| e.to_string())?;
+        }
+        on_sample(&PlateSample {
+            t: st.t,
+            model: &sys,
+            integrator: &integ,
+            state: &st,
+        });
     }
     Ok((sys, integ, st))
 }

@@ -182,6 +182,20 @@ pub struct StepCounters {
     pub max_error_ratio: f64,
 }
 
+impl StepCounters {
+    /// The steps, rejections, iterations and restarts since `earlier` (counters of the same
+    /// integrator, taken before); the largest error ratio is this one's.
+    pub fn since(&self, earlier: &StepCounters) -> StepCounters {
+        StepCounters {
+            steps: self.steps - earlier.steps,
+            rejected: self.rejected - earlier.rejected,
+            iterations: self.iterations - earlier.iterations,
+            restarts: self.restarts - earlier.restarts,
+            max_error_ratio: self.max_error_ratio,
+        }
+    }
+}
+
 /// Why a call could not reach its end time (the state is then unchanged).
 #[derive(Clone, Debug, PartialEq)]
 pub enum DynError {
@@ -729,14 +743,12 @@ impl Integrator {
             let dq = q[i] - s.q[i];
             w += (0.5 * (s.lambda + lam1) * q_load[i] + self.gravity[i]) * dq;
         }
-        // Damping work ∫ (Cv)·dq by the trapezoidal rule, as W_ext is: ½(C v_n + C v_{n+1})·Δq.
+        // Damping work ∫ (Cv)·dq by the trapezoidal rule, as W_ext is: ½C(v_n + v_{n+1})·Δq.
         let e_d = if self.damping.is_some() {
-            let (mut c0, mut c1) = (vec![0.0; n], vec![0.0; n]);
-            self.cv(sys.pattern(), &s.v, &mut c0);
-            self.cv(sys.pattern(), &v, &mut c1);
-            (0..n)
-                .map(|i| 0.5 * (c0[i] + c1[i]) * (q[i] - s.q[i]))
-                .sum()
+            let v_sum: Vec<f64> = (0..n).map(|i| s.v[i] + v[i]).collect();
+            let mut cv_sum = vec![0.0; n];
+            self.cv(sys.pattern(), &v_sum, &mut cv_sum);
+            (0..n).map(|i| 0.5 * cv_sum[i] * (q[i] - s.q[i])).sum()
         } else {
             0.0
         };

@@ -314,7 +314,7 @@ pub fn falling_plate_bench(t_end: f64, repeats: usize) -> DynBenchRow {
             );
             DynBenchRow {
                 name: "falling plate 8x8".into(),
-                unknowns: 726,
+                unknowns: r.unknowns,
                 simulated: t_end,
                 steps: r.steps,
                 counters: r.counters,
@@ -354,11 +354,8 @@ pub fn miura_slope_bench(n: u32, repeats: usize) -> Result<DynBenchRow, String> 
                 .map_err(|e| format!("miura {n}x{n}, step {k}: {e}"))?;
         }
         let total = t.elapsed().as_secs_f64();
-        let (mut s, c) = m.dynamic_counters().ok_or("not a dynamic model")?;
-        let c = c.since(&c0);
-        s.steps -= s0.steps;
-        s.rejected -= s0.rejected;
-        s.iterations -= s0.iterations;
+        let (s, c) = m.dynamic_counters().ok_or("not a dynamic model")?;
+        let (s, c) = (s.since(&s0), c.since(&c0));
         runs.push(DynBenchRow {
             name: format!("miura {n}x{n} slope"),
             unknowns: m.state().q.len(),

@@ -81,6 +81,8 @@ pub fn problem(n: usize, curvature: Curvature) -> PlateProblem {
 pub struct Run {
     /// (t, position of the corner opposite the pin).
     pub history: Vec<(f64, Vector3<f64>)>,
+    /// Free unknowns of the model.
+    pub unknowns: usize,
     /// Gravity work, strain energy, kinetic energy at the end (J).
     pub w_ext: f64,
     pub e_strain: f64,
@@ -133,6 +135,7 @@ pub fn run(n: usize, curvature: Curvature, opts: IntegratorOptions, t_end: f64) 
     .unwrap_or_else(|e| panic!("falling plate: {e}"));
     Run {
         history,
+        unknowns: st.q.len(),
         w_ext: st.w_ext,
         e_strain: sys.strain_energy(&st.q),
         e_kinetic: integ.kinetic_energy(&sys, &st.v),
