@@ -174,3 +174,100 @@ fn c_host_dlopens_instantiates_steps_and_frees_repeatedly() {
     // The GUID refusal was logged through the variadic logger.
     assert!(String::from_utf8_lossy(&out.stderr).contains("GUID"));
 }
+
+/// The C host of `tests/c/memcheck.c` under valgrind memcheck: instantiate, parameters, steps,
+/// state get/set/serialize/deserialize, a refused torn state, a discarded step, reset and free,
+/// with the library loaded and unloaded each cycle. Any memory error or definite/indirect leak
+/// fails the test (valgrind is installed by the test command where it is missing).
+#[test]
+fn c_host_under_valgrind_memcheck_is_clean() {
+    let dir = tempdir("memcheck");
+    let exe = dir.join("memcheck");
+    let cc = Command::new("gcc")
+        .args(["-std=c99", "-g", "-Wall", "-Wextra", "-Werror", "-o"])
+        .arg(&exe)
+        .arg(root().join("tests/c/memcheck.c"))
+        .arg("-ldl")
+        .status()
+        .expect("gcc runs");
+    assert!(cc.success(), "memcheck.c does not compile");
+    let has_valgrind = Command::new("valgrind").arg("--version").output().is_ok();
+    assert!(
+        has_valgrind,
+        "valgrind is not installed (scripts/test.sh installs it with apt-get)"
+    );
+    // (label, scene edits, load, steps, cycles)
+    type Case<'a> = (&'a str, &'a [(&'a str, &'a str)], f64, u32, u32);
+    let cases: [Case; 2] = [
+        ("rigid", &[], 12.0, 10, 3),
+        (
+            "flexible 2x2",
+            &[
+                ("fidelity = \"rigid\"", "fidelity = \"flexible\""),
+                ("[mesh]\nn = 8", "[mesh]\nn = 2"),
+            ],
+            1.0,
+            4,
+            // One cycle (it resets and initializes twice inside): under memcheck the flexible
+            // build is about 150 times slower than natively (70 s against 0.45 s).
+            1,
+        ),
+    ];
+    for (label, edits, load, steps, cycles) in cases {
+        let d = dir.join(label.replace(' ', "_"));
+        let res = resources("miura.toml", &d);
+        let mut text = std::fs::read_to_string(res.join("scene.toml")).unwrap();
+        for (a, b) in edits {
+            assert!(text.contains(a));
+            text = text.replace(a, b);
+        }
+        std::fs::write(res.join("scene.toml"), &text).unwrap();
+        let scene = Scene::from_toml_str(&text).unwrap();
+        let clock = std::time::Instant::now();
+        let out = Command::new("valgrind")
+            .args([
+                "--error-exitcode=97",
+                "--leak-check=full",
+                "--show-leak-kinds=definite,indirect",
+                "--errors-for-leak-kinds=definite,indirect",
+            ])
+            .arg(&exe)
+            .arg(library())
+            .arg(format!("file://{}", res.display()))
+            .arg(guid(&scene))
+            .arg(vr_of(&scene, "F1").to_string())
+            .arg(vr_of(&scene, "rho").to_string())
+            .arg(vr_of(&scene, "E").to_string())
+            .arg(load.to_string())
+            .arg(steps.to_string())
+            .arg(cycles.to_string())
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        let summary: Vec<&str> = stderr
+            .lines()
+            .filter(|l| {
+                l.contains("ERROR SUMMARY")
+                    || l.contains("definitely lost")
+                    || l.contains("indirectly lost")
+                    || l.contains("possibly lost")
+                    || l.contains("still reachable")
+            })
+            .collect();
+        eprintln!(
+            "valgrind, {label} ({:.1} s): {}",
+            clock.elapsed().as_secs_f64(),
+            summary.join(" | ")
+        );
+        assert!(
+            out.status.success(),
+            "{label}: memcheck host failed ({:?})\n{}\n{stderr}",
+            out.status,
+            String::from_utf8_lossy(&out.stdout)
+        );
+        assert!(
+            stderr.contains("ERROR SUMMARY: 0 errors"),
+            "{label}: valgrind reports errors\n{stderr}"
+        );
+    }
+}

@@ -119,6 +119,14 @@ enum Cmd {
         /// factorizations, the time split and the real-time factor.
         #[arg(long)]
         dynamics: Option<String>,
+        /// Instead: long runs under a stationary load cycle through the FMU layer (10^5 rigid
+        /// and 10^4 flexible 2x2 steps): time per step and resident memory over the first and
+        /// the last window, and the drift of rho per cycle.
+        #[arg(long)]
+        long: bool,
+        /// With --long: divide the step counts by this (a quick look).
+        #[arg(long, default_value_t = 1)]
+        long_scale: usize,
     },
     /// Plan the driving force: F(t) for a linear rise of rho from its initial value to --rho-end
     /// in --time seconds, from the quasi-static path (CSV in fmpy's input format to stdout).
@@ -373,6 +381,14 @@ fn run(cli: Cli) -> Result<(), String> {
             let plan = path.plan(rho_end, time, samples)?;
             print!("{}", membrane::plan::to_csv(&plan, &sc.actuators[0].name));
         }
+        Cmd::Bench {
+            long: true,
+            long_scale,
+            ..
+        } => membrane::verify::longrun::print_long_runs(
+            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu/scenes"),
+            long_scale,
+        )?,
         Cmd::Bench {
             repeats,
             dynamics: Some(meshes),

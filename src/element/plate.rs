@@ -437,9 +437,14 @@ impl ThinPlate {
             gather(e, &d[4]),
         ];
         let c = g[0].cross(&g[1]);
+        // A degenerate configuration (r_x parallel to r_y, or non-finite coordinates) has no
+        // normal: its curvatures are NaN, which the callers see as a failed evaluation.
         let cn = c.norm();
-        assert!(cn > 0.0, "degenerate configuration: r_x parallel to r_y");
-        let n = c / cn;
+        let n = if cn > 0.0 {
+            c / cn
+        } else {
+            Vector3::repeat(f64::NAN)
+        };
         let t = Vector3::new(
             0.5 * g[0].dot(&g[0]),
             0.5 * g[1].dot(&g[1]),
@@ -1047,6 +1052,10 @@ impl ThinPlate {
         for gp in &self.gauss {
             let (t, k) = Self::covariant_raw(self.curvature, e, &gp.d, &gp.t0, &gp.k0);
             let vm = self.von_mises_from(&(self.to_voigt * t), &(self.to_voigt * k));
+            if vm.is_nan() {
+                // A degenerate configuration: the stress is undefined, and says so.
+                return (f64::NAN, (gp.xi, gp.eta));
+            }
             if vm > best.0 {
                 best = (vm, (gp.xi, gp.eta));
             }

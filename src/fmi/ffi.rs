@@ -691,16 +691,14 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
             return comp.inst.fail("fmi2DeSerializeFMUstate: FMUstate is NULL");
         }
         match Saved::from_bytes(bytes) {
-            Some(saved) => {
+            Ok(saved) => {
                 *state = Box::into_raw(Box::new(StateBox {
                     magic: STATE_MAGIC,
                     saved,
                 })) as fmi2FMUstate;
                 Status::Ok
             }
-            None => comp
-                .inst
-                .fail("fmi2DeSerializeFMUstate: the bytes are not a serialized state of this FMU"),
+            Err(e) => comp.inst.fail(&format!("fmi2DeSerializeFMUstate: {e}")),
         }
     })
 }

@@ -104,13 +104,25 @@ pub type LogFn = Box<dyn Fn(Status, &str, &str) + Send>;
 pub struct Saved {
     fingerprint: String,
     fmi_state: FmiState,
-    inputs: Vec<f64>,
-    model: State,
+    /// The inputs held at the save.
+    pub inputs: Vec<f64>,
+    /// The model's state.
+    pub model: State,
+}
+
+/// FNV-1a, 64 bit: the serialized state's checksum, so that a corrupted byte image (a flipped bit,
+/// a torn write) is refused instead of restored as a different state.
+fn fnv1a(bytes: &[u8]) -> u64 {
+    bytes.iter().fold(0xcbf2_9ce4_8422_2325, |h, &b| {
+        (h ^ u64::from(b)).wrapping_mul(0x0000_0100_0000_01b3)
+    })
 }
 
 impl Saved {
-    const MAGIC: &'static [u8; 8] = b"MEMFMUS1";
+    const MAGIC: &'static [u8; 8] = b"MEMFMUS2";
 
+    /// The byte image: magic, fingerprint, FMI state, inputs, the model state, and last the
+    /// FNV-1a checksum of everything before it.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut out = Vec::new();
         out.extend_from_slice(Self::MAGIC);
@@ -123,10 +135,28 @@ impl Saved {
             out.extend_from_slice(&x.to_bits().to_le_bytes());
         }
         out.extend_from_slice(&self.model.to_bytes());
+        let sum = fnv1a(&out);
+        out.extend_from_slice(&sum.to_le_bytes());
         out
     }
 
-    pub fn from_bytes(b: &[u8]) -> Option<Saved> {
+    /// Parses a byte image of [`Saved::to_bytes`]; the reason when it is not one.
+    pub fn from_bytes(bytes: &[u8]) -> Result<Saved, String> {
+        let bad = || "the bytes are not a serialized state of this FMU".to_string();
+        let n = bytes.len().checked_sub(8).ok_or_else(bad)?;
+        let (b, sum) = bytes.split_at(n);
+        if b.get(..8) != Some(Self::MAGIC.as_slice()) {
+            return Err(bad());
+        }
+        if fnv1a(b).to_le_bytes() != sum {
+            return Err(
+                "the serialized state is corrupted (its checksum does not match its bytes)".into(),
+            );
+        }
+        Self::parse(b).ok_or_else(bad)
+    }
+
+    fn parse(b: &[u8]) -> Option<Saved> {
         let word = |i: usize| -> Option<u64> {
             Some(u64::from_le_bytes(b.get(i..i + 8)?.try_into().ok()?))
         };
@@ -148,8 +178,8 @@ impl Saved {
         ]
         .into_iter()
         .find(|s| *s as u32 == st)?;
-        let ni = word(fp_end + 8)? as usize;
-        let mut p = fp_end + 16;
+        let ni = word(fp_end.checked_add(8)?)? as usize;
+        let mut p = fp_end.checked_add(16)?;
         let mut inputs = Vec::new();
         for _ in 0..ni {
             inputs.push(f64::from_bits(word(p)?));
@@ -441,6 +471,23 @@ impl Instance {
             );
             return self.fail(&msg);
         }
+        let end: Vec<f64> = self
+            .inputs
+            .iter()
+            .zip(&self.slopes)
+            .map(|(u, d)| u + d * h)
+            .collect();
+        let range = simulation::check_input_range(&self.scene, &self.inputs)
+            .and_then(|()| simulation::check_input_range(&self.scene, &end));
+        if let Err(m) = range {
+            self.state = FmiState::StepFailed;
+            self.log(
+                Status::Discard,
+                "logStatusDiscard",
+                &format!("fmi2DoStep at t = {t}, h = {h}: {m}; the state is unchanged"),
+            );
+            return Status::Discard;
+        }
         match model.step_ramp(&self.inputs, &self.slopes, h) {
             Ok(()) => {
                 // The ramp reaches u + du·h at the new communication point.
@@ -501,6 +548,12 @@ impl Instance {
     pub fn restore(&mut self, s: &Saved) -> Result<(), String> {
         if s.fingerprint != self.fingerprint() {
             return Err("the FMU state was saved with other parameters or another model".into());
+        }
+        if let Some(what) = s.model.non_finite() {
+            return Err(format!("the FMU state holds a non-finite {what}"));
+        }
+        if s.inputs.iter().any(|x| !x.is_finite()) {
+            return Err("the FMU state holds a non-finite input".into());
         }
         self.ensure_model()?;
         let m = self.model.as_mut().expect("built");
@@ -607,8 +660,18 @@ mod tests {
             },
         };
         let b = s.to_bytes();
-        assert_eq!(Saved::from_bytes(&b), Some(s));
-        assert_eq!(Saved::from_bytes(&b[..b.len() - 3]), None);
-        assert_eq!(Saved::from_bytes(b"garbage!"), None);
+        assert_eq!(Saved::from_bytes(&b), Ok(s));
+        assert!(Saved::from_bytes(&b[..b.len() - 3]).is_err());
+        assert!(Saved::from_bytes(b"garbage!").is_err());
+        // Any flipped bit is caught by the checksum and named as corruption.
+        for bit in [0, 77, 8 * b.len() - 70] {
+            let mut c = b.clone();
+            c[bit / 8] ^= 1 << (bit % 8);
+            let e = Saved::from_bytes(&c).unwrap_err();
+            assert!(
+                e.contains("corrupted") || e.contains("not a serialized"),
+                "{e}"
+            );
+        }
     }
 }

@@ -243,11 +243,17 @@ impl RigidModel {
         let mut dt = (0.05 / self.omega).min(h);
         let mut lost = 0.0;
         let mut steps = 0usize;
+        // A work budget: 1000 times the substeps of the nominal size 0.05/ω, so that a load that
+        // makes the motion far faster than the structure's own (a fraction of a microsecond per
+        // substep) ends in a refused step, not in a host that waits for hours.
+        let budget = 1000.0 * (h / dt).ceil() + 1e5;
         while t < h {
             steps += 1;
-            if steps > 50_000_000 {
+            if steps as f64 > budget {
                 return Err(StepError::NotConverged {
-                    detail: "time integration needs too many substeps".into(),
+                    detail: format!(
+                        "time integration needs more than {budget:.0} substeps (1000 times the nominal count) at t = {t:.6e} s of the step"
+                    ),
                 });
             }
             // Resting on a stop while the load presses into it: stays there.

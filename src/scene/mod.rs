@@ -335,6 +335,11 @@ fn err(key: &str, message: impl Into<String>) -> SceneError {
     }
 }
 
+/// Largest `mesh.n` (elements per facet edge of the Miura-ori unit) a scene may ask for.
+pub const MAX_MESH_N: u32 = 32;
+/// Largest `mesh.nx`, `mesh.ny` (elements per Z-fold facet, across and along the crease).
+pub const MAX_MESH_XY: u32 = 64;
+
 /// Checks lo < v < hi (open) or with closed ends as flagged; names the key and the range.
 fn check_range(
     key: &str,
@@ -360,27 +365,53 @@ fn check_range(
     }
 }
 
+/// A TOML or serde error of a scene text, with the offending key and its line.
+pub(crate) fn toml_error(text: &str, e: &toml::de::Error) -> SceneError {
+    let msg = e.message().to_string();
+    // serde names the offending key in its message ("unknown field `x`, expected …"); for a
+    // wrong value ("invalid type: string …") the key is the one on the line the error points at.
+    let key = msg
+        .split('`')
+        .nth(1)
+        .filter(|_| msg.contains("field"))
+        .map(str::to_string)
+        .or_else(|| e.span().and_then(|sp| key_at(text, sp.start)))
+        .unwrap_or_default();
+    let at = e
+        .span()
+        .map(|s| {
+            let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
+            format!(" (line {line})")
+        })
+        .unwrap_or_default();
+    err(&key, format!("{msg}{at}"))
+}
+
+/// The dotted key (`table.key`) of the `key = value` line that holds byte `offset` of a TOML text.
+pub(crate) fn key_at(text: &str, offset: usize) -> Option<String> {
+    let offset = offset.min(text.len());
+    let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
+    let line = text[start..].lines().next()?;
+    let key = line.split_once('=')?.0.trim().trim_matches('"');
+    if key.is_empty() || key.starts_with('[') {
+        return None;
+    }
+    let table = text[..start]
+        .lines()
+        .rev()
+        .map(str::trim)
+        .find(|l| l.starts_with('['))
+        .map(|l| l.trim_matches(|c| c == '[' || c == ']').trim());
+    Some(match table {
+        Some(t) if !t.is_empty() => format!("{t}.{key}"),
+        _ => key.to_string(),
+    })
+}
+
 impl Scene {
     /// Parses and validates a scene.
     pub fn from_toml_str(text: &str) -> Result<Scene, SceneError> {
-        let scene: Scene = toml::from_str(text).map_err(|e| {
-            let msg = e.message().to_string();
-            // serde names the offending key in its message ("unknown field `x`, expected …").
-            let key = msg
-                .split('`')
-                .nth(1)
-                .filter(|_| msg.contains("field"))
-                .unwrap_or("")
-                .to_string();
-            let at = e
-                .span()
-                .map(|s| {
-                    let line = text[..s.start.min(text.len())].matches('\n').count() + 1;
-                    format!(" (line {line})")
-                })
-                .unwrap_or_default();
-            err(&key, format!("{msg}{at}"))
-        })?;
+        let scene: Scene = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
         scene.validate()?;
         Ok(scene)
     }
@@ -536,8 +567,15 @@ impl Scene {
             check_range(&format!("simulation.gravity.{k}"), g, -1e3, 1e3, true, true)?;
         }
         let me = &self.mesh;
-        for (k, v) in [("mesh.n", me.n), ("mesh.nx", me.nx), ("mesh.ny", me.ny)] {
-            check_range(k, v as f64, 1.0, 200.0, true, true)?;
+        // The validated maxima: the largest meshes that the benchmarks and studies ran (Miura-ori
+        // 16×16, Z-fold 20×20), doubled. Beyond them a build takes minutes to hours and
+        // gigabytes, which a host would see as a hang.
+        for (k, v, max) in [
+            ("mesh.n", me.n, MAX_MESH_N),
+            ("mesh.nx", me.nx, MAX_MESH_XY),
+            ("mesh.ny", me.ny, MAX_MESH_XY),
+        ] {
+            check_range(k, v as f64, 1.0, max as f64, true, true)?;
         }
         check_range(
             "mesh.crease_grading",

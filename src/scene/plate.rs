@@ -235,15 +235,7 @@ impl PlateScene {
     }
 
     pub fn from_toml_str(text: &str) -> Result<PlateScene, SceneError> {
-        let s: PlateScene = toml::from_str(text).map_err(|e| {
-            let msg = e.message().to_string();
-            let key = msg
-                .split('`')
-                .nth(1)
-                .filter(|_| msg.contains("field"))
-                .unwrap_or("");
-            err(key.into(), msg.clone())
-        })?;
+        let s: PlateScene = toml::from_str(text).map_err(|e| super::toml_error(text, &e))?;
         s.to_problem()?;
         Ok(s)
     }
@@ -268,16 +260,35 @@ impl PlateScene {
                 Err(err(key.into(), format!("{v} is out of range {what}")))
             }
         };
-        range("material.E", m.young, m.young > 0.0, "(0, inf)")?;
+        // The ranges of the deployment scenes (`Scene::validate`).
+        range(
+            "material.E",
+            m.young,
+            m.young > 0.0 && m.young <= 1e15,
+            "(0, 1e15] Pa",
+        )?;
         range("material.nu", m.nu, (0.0..0.5).contains(&m.nu), "[0, 0.5)")?;
-        range("material.h", m.h, m.h > 0.0, "(0, inf)")?;
-        range("material.density", m.density, m.density > 0.0, "(0, inf)")?;
+        range("material.h", m.h, m.h > 0.0 && m.h <= 1.0, "(0, 1] m")?;
+        range(
+            "material.density",
+            m.density,
+            m.density > 0.0 && m.density <= 1e5,
+            "(0, 1e5] kg/m³",
+        )?;
         if self.facets.is_empty() {
             return Err(err("facets".into(), "at least one facet is needed".into()));
         }
         let mut facets = Vec::new();
         let mut supports = Vec::new();
         for (i, f) in self.facets.iter().enumerate() {
+            for (key, v) in [("origin", f.origin), ("a", f.a), ("b", f.b)] {
+                if let Some(x) = v.iter().find(|x| !(x.is_finite() && x.abs() <= 1e6)) {
+                    return Err(err(
+                        format!("facets[{i}].{key}"),
+                        format!("{x} is out of range [-1e6, 1e6] m"),
+                    ));
+                }
+            }
             let (a, b) = (vec3(f.a), vec3(f.b));
             let n = a.cross(&b);
             if n.norm().is_nan() || n.norm() <= 1e-12 * a.norm() * b.norm() {
@@ -287,10 +298,10 @@ impl PlateScene {
                 ));
             }
             for (k, v) in f.mesh.iter().enumerate() {
-                if !(1..=512).contains(v) {
+                if !(1..=128).contains(v) {
                     return Err(err(
                         format!("facets[{i}].mesh[{k}]"),
-                        format!("{v} is out of range [1, 512]"),
+                        format!("{v} is out of range [1, 128]"),
                     ));
                 }
             }

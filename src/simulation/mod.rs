@@ -78,6 +78,30 @@ impl State {
         out
     }
 
+    /// The first non-finite number of the state, named; `None` when all are finite.
+    pub fn non_finite(&self) -> Option<&'static str> {
+        let names = [
+            "coordinate",
+            "velocity",
+            "input",
+            "linearization point",
+            "path point",
+            "acceleration",
+            "integrator history value",
+        ];
+        if !self.time.is_finite() {
+            return Some("time");
+        }
+        if !(self.w_ext.is_finite() && self.e_dissipated.is_finite()) {
+            return Some("energy");
+        }
+        self.vectors()
+            .iter()
+            .zip(names)
+            .find(|(v, _)| v.iter().any(|x| !x.is_finite()))
+            .map(|(_, n)| n)
+    }
+
     pub fn from_bytes(bytes: &[u8]) -> Option<State> {
         if !bytes.len().is_multiple_of(8) || bytes.len() < 88 {
             return None;
@@ -251,6 +275,27 @@ pub trait Model: Send {
             Some(end) => self.step(&end, h),
         }
     }
+}
+
+/// Inputs are validated up to this multiple of each actuator's `full_load`. At 100 times the
+/// shipped full loads the membrane stress F/(L·h) of the Miura-ori unit is about 250 MPa (and q/h
+/// of the Z-fold 1.5 GPa), past the tensile strength of the polyimide films these scenes model
+/// (about 230 MPa): no result there means anything, and the solvers' work grows without bound.
+pub const INPUT_RANGE_FACTOR: f64 = 100.0;
+
+/// Refuses inputs beyond [`INPUT_RANGE_FACTOR`] × `full_load` (in magnitude), naming the actuator
+/// and the range; an actuator with a zero full load has no range.
+pub fn check_input_range(scene: &Scene, inputs: &[f64]) -> Result<(), String> {
+    for (a, &u) in scene.actuators.iter().zip(inputs) {
+        let max = INPUT_RANGE_FACTOR * a.full_load;
+        if max > 0.0 && u.abs() > max {
+            return Err(format!(
+                "input {} = {u:e} is outside the validated range ±{max:e} ({INPUT_RANGE_FACTOR} × its full load {:e})",
+                a.name, a.full_load
+            ));
+        }
+    }
+    Ok(())
 }
 
 /// Checks input derivatives against the inputs and returns the inputs advanced by `dt` along

@@ -6,11 +6,13 @@
 //! * [`vibration`]: cantilever square plate frequencies.
 //! * [`falling_plate`]: the Dufva–Shabana falling plate pendulum against Exudyn.
 //! * [`bench`]: timing table.
+//! * [`longrun`]: long runs through the FMU layer (memory and time per step, start and end).
 
 pub mod bench;
 pub mod crease;
 pub mod falling_plate;
 pub mod kirchhoff;
+pub mod longrun;
 pub mod miura;
 pub mod skew;
 pub mod strip;
