@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MiuraOri" guid="{7af557b4-0b12-7263-91a5-a3327af07bdd}" description="Miura-ori unit membrane deployed by dragging forces at its corners (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraOri" guid="{bf5c9bf7-f7f1-575c-7047-f383c1a01812}" description="Miura-ori unit membrane deployed by dragging forces at its corners (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MiuraOri" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -57,7 +57,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="10.0" stepSize="1e-2"/>
   <ModelVariables>
-    <ScalarVariable name="F1" valueReference="1" description="dragging force F1 at corners F and G along the facet diagonals in the deployment plane; F4 = F1*tan(gamma0/2) at E and H" causality="input" variability="continuous">
+    <ScalarVariable name="F1" valueReference="1" description="dragging force F1 at corners F and G along the facet diagonals in the deployment plane; F4 = F1*tan(gamma0/2) at E and H; validated for |value| &lt;= 100 x the full load = 1.269e3 N: a step beyond is discarded (fmi2Discard, state unchanged)" causality="input" variability="continuous">
       <Real unit="N" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="rho" valueReference="2" description="deployment ratio: projected area on the deployment plane / flat area" causality="output" variability="continuous" initial="calculated">

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{023e883b-9af3-7e5b-955a-747e866df94d}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{6b346bff-013f-9e9f-e88f-026f11f68b04}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ZFold" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -57,7 +57,7 @@
   </LogCategories>
   <DefaultExperiment startTime="0.0" stopTime="10.0" stepSize="1e-2"/>
   <ModelVariables>
-    <ScalarVariable name="q" valueReference="1" description="dragging load per unit length on both free edges, in the deployment plane, perpendicular to the crease" causality="input" variability="continuous">
+    <ScalarVariable name="q" valueReference="1" description="dragging load per unit length on both free edges, in the deployment plane, perpendicular to the crease; validated for |value| &lt;= 100 x the full load = 1.46e5 N/m: a step beyond is discarded (fmi2Discard, state unchanged)" causality="input" variability="continuous">
       <Real unit="N/m" displayUnit="N/mm" start="0.0"/>
     </ScalarVariable>
     <ScalarVariable name="rho" valueReference="2" description="deployment ratio: projected area on the deployment plane / flat area" causality="output" variability="continuous" initial="calculated">

@@ -224,7 +224,10 @@ fn c_host_under_valgrind_memcheck_is_clean() {
         std::fs::write(res.join("scene.toml"), &text).unwrap();
         let scene = Scene::from_toml_str(&text).unwrap();
         let clock = std::time::Instant::now();
+        // valgrind 3.19 does not decode every AVX instruction of the element kernels: memcheck
+        // runs the portable ones (bit-identical, the same source; tested in the element module).
         let out = Command::new("valgrind")
+            .env("MEMBRANE_PORTABLE_KERNELS", "1")
             .args([
                 "--error-exitcode=97",
                 "--leak-check=full",
@@ -248,6 +251,8 @@ fn c_host_under_valgrind_memcheck_is_clean() {
             .lines()
             .filter(|l| {
                 l.contains("ERROR SUMMARY")
+                    || l.contains("in use at exit")
+                    || l.contains("All heap blocks")
                     || l.contains("definitely lost")
                     || l.contains("indirectly lost")
                     || l.contains("possibly lost")

@@ -23,7 +23,7 @@ use membrane::fmi::variables::{get_param, table, Binding, Causality, Value, VarT
 use membrane::Scene;
 use proptest::prelude::*;
 use proptest::sample::Index;
-use proptest::test_runner::{RngSeed, TestCaseError, TestRunner};
+use proptest::test_runner::{TestCaseError, TestRunner};
 use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::ffi::{c_char, c_int, c_void, CStr, CString};
@@ -80,20 +80,7 @@ fn callbacks(log: &Log) -> fmi2CallbackFunctions {
 }
 
 fn config(default: u32) -> proptest::test_runner::Config {
-    let base = proptest::test_runner::Config::default();
-    proptest::test_runner::Config {
-        cases: std::env::var("PROPTEST_CASES")
-            .ok()
-            .and_then(|s| s.parse().ok())
-            .unwrap_or(default),
-        failure_persistence: None,
-        rng_seed: if std::env::var_os("PROPTEST_RNG_SEED").is_some() {
-            base.rng_seed
-        } else {
-            RngSeed::Fixed(29)
-        },
-        ..base
-    }
+    proptest_config(default, 29)
 }
 
 // ------------------------------------------------------------------ calls
@@ -931,8 +918,17 @@ fn nonsense_inputs_are_discarded_or_refused_and_reset_recovers() {
         }
         // Inside the range, a load far past folding (negative) and a large one: a step or a
         // discard with a reason, never an error.
-        for u in [-0.5 * full, 20.0 * full] {
+        for u in [-0.5 * full, -50.0 * full, 20.0 * full, 99.0 * full] {
             let s = f.step(u, 0.01);
+            eprintln!(
+                "flexible {flexible}, dynamic {dynamic}: input = {:.1} x full load -> status {s}{}",
+                u / full,
+                if s == DISCARD {
+                    format!(" ({})", f.last_log().1)
+                } else {
+                    String::new()
+                }
+            );
             assert!(
                 matches!(s, OK | WARNING | DISCARD),
                 "u = {u}: {s} {:?}",

@@ -19,29 +19,13 @@ use membrane::simulation::plate::solve_plate_scene;
 use membrane::{simulation, Outputs, Scene};
 use proptest::prelude::*;
 use proptest::sample::Index;
-use proptest::test_runner::{RngSeed, TestCaseError, TestRunner};
+use proptest::test_runner::{TestCaseError, TestRunner};
 use std::cell::RefCell;
 use std::path::{Path, PathBuf};
 use toml::Value as Toml;
 
-/// Cases per property: `PROPTEST_CASES` or `default`.
 fn config(default: u32) -> ProptestConfig {
-    let cases = std::env::var("PROPTEST_CASES")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(default);
-    let base = ProptestConfig::default();
-    ProptestConfig {
-        cases,
-        failure_persistence: None,
-        // The suite draws the same cases every run; a long run picks its own seed.
-        rng_seed: if std::env::var_os("PROPTEST_RNG_SEED").is_some() {
-            base.rng_seed
-        } else {
-            RngSeed::Fixed(13)
-        },
-        ..base
-    }
+    proptest_config(default, 13)
 }
 
 // ------------------------------------------------------------------ TOML documents as trees

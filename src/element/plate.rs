@@ -96,10 +96,18 @@ impl PlateMaterial {
 /// Which instruction-set variant of the element kernels runs.
 #[cfg(target_arch = "x86_64")]
 mod simd {
-    /// Whether the CPU has AVX2 and FMA (std caches the detection).
+    /// Whether the AVX2 kernels run: the CPU has AVX2 and FMA (std caches the detection), and
+    /// `MEMBRANE_PORTABLE_KERNELS` is not set. That variable selects the portable kernels (the
+    /// same results, bit for bit) for tools that do not decode every AVX instruction, such as
+    /// valgrind 3.19; it is read once per process.
     #[inline]
     pub fn avx2_fma() -> bool {
-        std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        static PORTABLE: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        let portable =
+            *PORTABLE.get_or_init(|| std::env::var_os("MEMBRANE_PORTABLE_KERNELS").is_some());
+        !portable
+            && std::arch::is_x86_feature_detected!("avx2")
+            && std::arch::is_x86_feature_detected!("fma")
     }
 }
 

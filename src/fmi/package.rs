@@ -35,6 +35,11 @@ mechanism); <code>flexible</code>: ANCF thin plate facets. Mode <code>quasistati
 stable equilibrium for the input held over the step, snapping to the neighbouring stable equilibrium where \
 the path has a limit point or a bifurcation (fmi2Discard, state unchanged, where none is found); \
 <code>dynamic</code>: the equations of motion are integrated. SI units throughout.</p>\n\
+<p>Bad input never stops the host: a step whose input lies outside the validated range stated with the \
+input below, or that the solver cannot complete, returns fmi2Discard with the state unchanged and the reason \
+logged; non-finite values, unknown value references and calls the FMI state machine forbids return fmi2Error \
+with the reason logged (fmi2Reset makes the instance usable again). Serialized FMU states carry a checksum: \
+a corrupted or truncated byte image is refused, as is a state of another model or parameter set.</p>\n\
 <table border=\"1\"><tr><th>name</th><th>causality</th><th>unit</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
         name = html_escape(&scene.name),
         desc = html_escape(&scene.description),

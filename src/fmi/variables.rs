@@ -186,6 +186,19 @@ impl TableBuilder {
 }
 
 /// The variable table of a scene.
+/// The validated input range of an actuator, as the documentation states it.
+fn input_range(full_load: f64, unit: &str) -> String {
+    let f = crate::simulation::INPUT_RANGE_FACTOR;
+    if full_load > 0.0 {
+        format!(
+            "validated for |value| <= {f} x the full load = {:e} {unit}: a step beyond is discarded (fmi2Discard, state unchanged)",
+            f * full_load
+        )
+    } else {
+        "no validated range (full load 0)".into()
+    }
+}
+
 pub fn table(scene: &Scene) -> Vec<Variable> {
     use Causality::*;
     use VarType::*;
@@ -206,9 +219,11 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
                 crate::scene::LoadPattern::DiagonalCorners => "work-conjugate displacement of the dragging forces from the initial state, U = u_F + u_G + tan(gamma0/2)*(u_E + u_H), = 2*u1 + 2*tan(gamma0/2)*u4 for a mirror-symmetric deformation (prescribed; the force is the output)",
                 crate::scene::LoadPattern::FreeEdges => "work-conjugate displacement of the edge load from the initial state, per unit edge length (prescribed; the load is the output)",
             };
-            t.push(&a.name, Real, Input, Some("m"), udesc, Binding::Input(i));
+            let d = format!("{udesc}; {}", input_range(a.full_load, "m"));
+            t.push(&a.name, Real, Input, Some("m"), &d, Binding::Input(i));
         } else {
-            t.push(&a.name, Real, Input, Some(unit), desc, Binding::Input(i));
+            let d = format!("{desc}; {}", input_range(a.full_load, unit));
+            t.push(&a.name, Real, Input, Some(unit), &d, Binding::Input(i));
         }
     }
     for (i, a) in scene.actuators.iter().enumerate() {

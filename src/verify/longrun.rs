@@ -77,7 +77,10 @@ pub fn long_run(
             "{name}: {steps} steps are too few for two windows after a cycle"
         ));
     }
-    let mut rhos = Vec::with_capacity(steps);
+    // ρ of the last cycle (a ring): the drift is measured on line, so that the bench's own memory
+    // stays flat too.
+    let mut ring = vec![f64::NAN; period];
+    let mut drift: f64 = 0.0;
     let (mut t_first, mut rss_first) = (0.0, 0);
     let h = 0.01;
     let mut clock = Instant::now();
@@ -90,7 +93,12 @@ pub fn long_run(
             return Err(format!("{name}: step {k} at F = {f} returned {s:?}"));
         }
         match inst.get(&[rho], crate::fmi::variables::VarType::Real)?[0] {
-            Value::Real(x) => rhos.push(x),
+            Value::Real(x) => {
+                if k >= period {
+                    drift = drift.max((x - ring[k % period]).abs());
+                }
+                ring[k % period] = x;
+            }
             _ => return Err("rho is not real".into()),
         }
         // The first window starts after one whole cycle (the first step goes from rest to the
@@ -107,9 +115,6 @@ pub fn long_run(
         }
     }
     let t_last = clock.elapsed().as_secs_f64() / window as f64;
-    let drift = (period..steps)
-        .map(|k| (rhos[k] - rhos[k - period]).abs())
-        .fold(0.0, f64::max);
     let _ = std::fs::remove_dir_all(&dir);
     Ok(LongRunRow {
         name: name.into(),

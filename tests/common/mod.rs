@@ -36,3 +36,22 @@ pub fn tempdir(tag: &str) -> PathBuf {
     std::fs::create_dir_all(&d).unwrap();
     d
 }
+
+/// Property-test settings: `PROPTEST_CASES` or `default` cases; the suite draws the same cases every
+/// run (`seed`), a long run picks its own with `PROPTEST_RNG_SEED`; no regression files are written.
+pub fn proptest_config(default: u32, seed: u64) -> proptest::test_runner::Config {
+    let base = proptest::test_runner::Config::default();
+    proptest::test_runner::Config {
+        cases: std::env::var("PROPTEST_CASES")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(default),
+        failure_persistence: None,
+        rng_seed: if std::env::var_os("PROPTEST_RNG_SEED").is_some() {
+            base.rng_seed
+        } else {
+            proptest::test_runner::RngSeed::Fixed(seed)
+        },
+        ..base
+    }
+}
