@@ -204,6 +204,9 @@ struct Slot {
     state: fmi2FMUstate,
     fmi: FmiState,
     time: f64,
+    /// The input held at the save, and ρ where it could be read then.
+    input: f64,
+    rho: Option<u64>,
 }
 
 struct Host<'a> {
@@ -222,6 +225,9 @@ struct Host<'a> {
     /// or a state; dropped by fmi2SetupExperiment, a parameter change and fmi2Reset).
     built: bool,
     scene: &'a Scene,
+    /// The input and its derivative the next step will use.
+    input: f64,
+    slope: f64,
 }
 
 impl Host<'_> {
@@ -235,6 +241,16 @@ impl Host<'_> {
             Vr::Param(i) => i.get(&of(Causality::Parameter)).vr,
             Vr::Unknown(u) => u,
         }
+    }
+
+    /// ρ's bits, read only where reading is legal in the expected state (an illegal read would
+    /// change the state).
+    unsafe fn read_rho(&self, state: FmiState) -> Option<u64> {
+        if allowed_states(Func::GetValue) & (state as u32) == 0 || !self.built {
+            return None;
+        }
+        let (vr, mut x) = (self.rho(), f64::NAN);
+        (fmi2GetReal(self.c, &vr, 1, &mut x) == OK).then_some(x.to_bits())
     }
 
     fn rho(&self) -> u32 {
@@ -318,6 +334,8 @@ impl Host<'_> {
                     self.start = 0.0;
                     self.time = 0.0;
                     self.built = false;
+                    self.input = 0.0;
+                    self.slope = 0.0;
                 }
                 (Func::Reset, s, vec![OK], Some(FmiState::Instantiated))
             }
@@ -382,6 +400,13 @@ impl Host<'_> {
                     _ => self.value(r),
                 };
                 let s = fmi2SetReal(c, &vr, 1, &x);
+                if s == OK
+                    && var
+                        .as_ref()
+                        .is_some_and(|v| v.causality == Causality::Input)
+                {
+                    self.input = x;
+                }
                 if s == OK
                     && var
                         .as_ref()
@@ -467,9 +492,24 @@ impl Host<'_> {
                     Time::Wrong => self.time + 1.0,
                     Time::Nan => f64::NAN,
                 };
+                let before = self.read_rho(self.state);
                 let s = fmi2DoStep(c, at, h, 1);
                 let good = matches!(t, Time::Now) && h > 0.0 && h.is_finite();
+                let max = 100.0 * self.full_load;
+                let out_of_range =
+                    self.input.abs() > max || (self.input + self.slope * h).abs() > max;
+                if s == DISCARD {
+                    // A discarded step leaves the state as it was.
+                    let after = self.read_rho(FmiState::StepFailed);
+                    if after != before {
+                        return Err(format!(
+                            "a discarded step changed rho: {before:?} -> {after:?}"
+                        ));
+                    }
+                }
                 if matches!(s, OK | WARNING) {
+                    self.input += self.slope * h;
+                    self.slope = 0.0;
                     self.time += h;
                     let rho = self.rho();
                     let mut x = f64::NAN;
@@ -482,10 +522,14 @@ impl Host<'_> {
                     .borrow_mut()
                     .entry(format!("doStep {s}"))
                     .or_default() += 1;
-                let allowed = if good {
-                    vec![OK, WARNING, DISCARD]
-                } else {
+                // Beyond the validated input range exactly a discard; inside, a step or a discard
+                // with a reason (a crease folding through itself, a limit point).
+                let allowed = if !good {
                     vec![ERROR]
+                } else if out_of_range {
+                    vec![DISCARD]
+                } else {
+                    vec![OK, WARNING, DISCARD]
                 };
                 let next = match s {
                     DISCARD => Some(FmiState::StepFailed),
@@ -503,10 +547,13 @@ impl Host<'_> {
                         self.time = self.start;
                         self.built = true;
                     }
+                    let rho = self.read_rho(self.state);
                     self.slots[k] = Some(Slot {
                         state: st,
                         fmi: self.state,
                         time: self.time,
+                        input: self.input,
+                        rho,
                     });
                 }
                 (Func::FmuState, s, vec![OK], None)
@@ -525,6 +572,14 @@ impl Host<'_> {
                         if s == OK {
                             self.time = slot.time;
                             self.built = true;
+                            self.input = slot.input;
+                            self.slope = 0.0;
+                            let saved_rho = slot.rho;
+                            if let (Some(a), Some(b)) = (saved_rho, self.read_rho(next)) {
+                                if a != b {
+                                    return Err("a restored state gives another rho".into());
+                                }
+                            }
                         }
                         (vec![OK], Some(next))
                     }
@@ -576,6 +631,9 @@ impl Host<'_> {
                 let x = self.value(r);
                 let s = fmi2SetRealInputDerivatives(c, &vr, 1, &order, &x);
                 let ok = order == 1 && x.is_finite();
+                if s == OK {
+                    self.slope = x;
+                }
                 (
                     Func::SetRealInputDerivatives,
                     s,
@@ -589,7 +647,7 @@ impl Host<'_> {
                 let s = fmi2GetDirectionalDerivative(c, &u, 1, &k, 1, &dk, &mut du);
                 (Func::GetDirectionalDerivative, s, vec![ERROR], None)
             }
-            Call::CancelStep => (Func::CancelStep, fmi2CancelStep(c), vec![OK], None),
+            Call::CancelStep => (Func::CancelStep, fmi2CancelStep(c), vec![ERROR], None),
             Call::GetStatus => {
                 let mut v: fmi2Status = 0;
                 (
@@ -602,6 +660,12 @@ impl Host<'_> {
             Call::GetRealStatus(kind) => {
                 let mut v = f64::NAN;
                 let s = fmi2GetRealStatus(c, kind, &mut v);
+                if s == OK && (v - self.time).abs() > 1e-12 * self.time.abs().max(1.0) {
+                    return Err(format!(
+                        "last successful time {v}, the host's clock {}",
+                        self.time
+                    ));
+                }
                 (
                     Func::GetStatus,
                     s,
@@ -612,6 +676,11 @@ impl Host<'_> {
             Call::GetBooleanStatus(kind) => {
                 let mut v: c_int = -1;
                 let s = fmi2GetBooleanStatus(c, kind, &mut v);
+                if s == OK && v != 0 {
+                    return Err(format!(
+                        "fmi2Terminated status {v}: a step never ends the run"
+                    ));
+                }
                 (
                     Func::GetStatus,
                     s,
@@ -738,6 +807,8 @@ fn run_sequences(flexible: bool, dynamic: bool, cases: u32) {
             counts: &counts,
             built: false,
             scene: &scene,
+            input: 0.0,
+            slope: 0.0,
         };
         let mut trace = Vec::new();
         for call in &calls {

@@ -4,7 +4,7 @@
 //! a failure, with the smallest case it shrinks to).
 //!
 //! `PROPTEST_CASES=N` sets the cases per property (the suite's defaults are below; the long mode
-//! is `PROPTEST_CASES=5000 PROPTEST_RNG_SEED=$RANDOM cargo test --release --test generated_inputs`;
+//! is `PROPTEST_CASES=2000 PROPTEST_RNG_SEED=$RANDOM cargo test --release --test generated_inputs`;
 //! without a seed the suite draws the same cases every run).
 
 mod common;
@@ -295,6 +295,14 @@ fn finite_outputs(o: &Outputs) -> bool {
         .all(|x| x.is_finite())
 }
 
+/// Whether a refusal's key is `name` (its last dotted part, without an index), or the renamed
+/// `{name}x`.
+fn names_key(key: &str, name: &str) -> bool {
+    let last = key.rsplit('.').next().unwrap_or("");
+    let last = last.split('[').next().unwrap_or("");
+    last == name || last == format!("{name}x")
+}
+
 /// How a generated scene ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Outcome {
@@ -323,6 +331,7 @@ fn check_scene(
     text: &str,
     name: Option<&str>,
     single: bool,
+    structural: bool,
     dir: &Path,
 ) -> Result<Outcome, String> {
     match Scene::from_toml_str(text) {
@@ -331,10 +340,11 @@ fn check_scene(
             if e.message.is_empty() {
                 return Err(format!("an empty refusal: {msg:?}"));
             }
-            // One mutation: the refusal names the key it broke (or its line).
+            // One mutation: the refusal names a key; a broken structure (a key dropped, renamed,
+            // added) names that key (a changed value may be refused at the key it conflicts with).
             if let (true, Some(n)) = (single, name) {
-                if !msg.contains(n) && !msg.contains("line ") {
-                    return Err(format!("the refusal {msg:?} does not name `{n}`"));
+                if e.key.is_empty() || (structural && !names_key(&e.key, n)) {
+                    return Err(format!("the refusal {msg:?} names `{}`, not `{n}`", e.key));
                 }
             }
             Ok(Outcome::Refused)
@@ -368,7 +378,8 @@ fn check_scene(
 }
 
 /// Keys dropped, added, renamed; values NaN, ±inf, 0, negative, huge, of the wrong type; meshes
-/// 0 and above the validated maximum. Prints how the cases ended; each ending occurs.
+/// 0 and above the validated maximum. Prints how the cases ended; refusals and completed steps
+/// both occur.
 #[test]
 fn mutated_scene_files_are_refused_by_name_or_build() {
     let dir = law_dir();
@@ -384,7 +395,11 @@ fn mutated_scene_files_are_refused_by_name_or_build() {
             name = apply(&mut doc, m).or(name);
         }
         let mutated = toml::to_string(&doc).unwrap();
-        match check_scene(&mutated, name.as_deref(), muts.len() == 1, &dir) {
+        let structural = matches!(
+            muts[0],
+            Mutation::Drop(_) | Mutation::Rename(_) | Mutation::Add(..)
+        );
+        match check_scene(&mutated, name.as_deref(), muts.len() == 1, structural, &dir) {
             Ok(o) => {
                 *counts.borrow_mut().entry(format!("{o:?}")).or_default() += 1;
                 *counts.borrow_mut().entry((*label).to_string()).or_default() += 1;
@@ -428,10 +443,15 @@ proptest! {
             Err(e) => {
                 let msg = e.to_string();
                 prop_assert!(!e.message.is_empty());
+                let structural = matches!(
+                    muts[0],
+                    Mutation::Drop(_) | Mutation::Rename(_) | Mutation::Add(..)
+                );
                 if let (1, Some(n)) = (muts.len(), &name) {
                     prop_assert!(
-                        msg.contains(n.as_str()) || msg.contains("line "),
-                        "the refusal {msg:?} does not name `{n}`\n{mutated}"
+                        !e.key.is_empty() && (!structural || names_key(&e.key, n)),
+                        "the refusal {msg:?} names `{}`, not `{n}`\n{mutated}",
+                        e.key
                     );
                 }
             }
@@ -644,13 +664,22 @@ fn corruption() -> impl Strategy<Value = Corruption> {
     ]
 }
 
-/// After a refused or accepted restore the instance still steps: an error or finite outputs.
+/// After a refused or accepted restore the instance still steps: to a finite state, or with a
+/// discard or an error that leaves the model's state as it was.
 fn steps_on(inst: &mut Instance, t: f64) -> Result<(), String> {
+    let before = inst.save()?.model;
     let s = inst.do_step(t, 0.01) as i32;
-    if s > 3 {
-        return Err(format!("status {s}"));
+    let after = inst.save()?.model;
+    match s {
+        0 | 1 if after.non_finite().is_some() => Err(format!(
+            "a completed step left a non-finite {}",
+            after.non_finite().unwrap()
+        )),
+        0 | 1 => Ok(()),
+        2 | 3 if after != before => Err(format!("a refused step (status {s}) changed the state")),
+        2 | 3 => Ok(()),
+        _ => Err(format!("status {s}")),
     }
-    Ok(())
 }
 
 proptest! {
@@ -744,8 +773,12 @@ proptest! {
                 s.model.inputs[0] = x;
             }
         }
-        for _ in 0..grow {
+        if grow == 2 {
             s.model.q.push(0.0);
+        }
+        if grow == 1 {
+            // Inputs of another length (the byte image allows any).
+            s.inputs.push(0.0);
         }
         let t = match inst.restore(&s) {
             Ok(()) => s.model.time,
@@ -755,7 +788,7 @@ proptest! {
                 good.model.time
             }
         };
-        let status = inst.do_step(t, 0.01) as i32;
-        prop_assert!(status <= 3);
+        let r = steps_on(&mut inst, t);
+        prop_assert!(r.is_ok(), "{}", r.unwrap_err());
     }
 }

@@ -91,7 +91,9 @@ pub const fn allowed_states(f: Func) -> u32 {
         Func::SetValue | Func::SetRealInputDerivatives => INST | INIT | DONE,
         Func::GetRealOutputDerivatives => DONE | FAIL | CANC | TERM | ERR,
         Func::DoStep => DONE,
-        Func::CancelStep => CANC,
+        // Legal only while an asynchronous step is in progress (stepInProgress), which this FMU
+        // never has: its steps are synchronous.
+        Func::CancelStep => 0,
         Func::GetStatus => DONE | FAIL | CANC | TERM,
     }
 }
@@ -488,7 +490,27 @@ impl Instance {
             );
             return Status::Discard;
         }
-        match model.step_ramp(&self.inputs, &self.slopes, h) {
+        let start = model.state().clone();
+        let mut result = model.step_ramp(&self.inputs, &self.slopes, h);
+        if result.is_ok() {
+            // A safety net for states no solver produced (a restored state of garbage numbers):
+            // a step that ends in non-finite numbers did not happen.
+            let o = model.outputs();
+            let what = model.state().non_finite().or_else(|| {
+                let finite = [o.rho, o.d_e, o.e_crease, o.e_strain, o.e_kinetic, o.w_ext]
+                    .iter()
+                    .chain(&o.theta)
+                    .all(|x| x.is_finite());
+                (!finite).then_some("output")
+            });
+            if let Some(what) = what {
+                model.set_state(start).map_err(|e| e.to_string()).ok();
+                result = Err(StepError::NotConverged {
+                    detail: format!("the step ended in a non-finite {what}"),
+                });
+            }
+        }
+        match result {
             Ok(()) => {
                 // The ramp reaches u + du·h at the new communication point.
                 for (u, d) in self.inputs.iter_mut().zip(&mut self.slopes) {
@@ -555,12 +577,21 @@ impl Instance {
         if s.inputs.iter().any(|x| !x.is_finite()) {
             return Err("the FMU state holds a non-finite input".into());
         }
+        if s.inputs.len() != self.scene.actuators.len() {
+            return Err(format!(
+                "the FMU state holds {} inputs, this FMU has {}",
+                s.inputs.len(),
+                self.scene.actuators.len()
+            ));
+        }
         self.ensure_model()?;
         let m = self.model.as_mut().expect("built");
         m.set_state(s.model.clone())?;
         self.outputs = m.outputs();
         self.last_successful_time = s.model.time;
         self.inputs = s.inputs.clone();
+        // Input derivatives belong to the next step of the state they were set in.
+        self.slopes = vec![0.0; self.inputs.len()];
         // Restoring a state saved after a completed step makes stepping legal again.
         self.state = match s.fmi_state {
             FmiState::StepFailed | FmiState::StepCanceled => FmiState::StepComplete,
@@ -594,7 +625,62 @@ mod tests {
             (Func::EnterInitializationMode, &[Instantiated]),
             (Func::ExitInitializationMode, &[InitializationMode]),
             (Func::DoStep, &[StepComplete]),
-            (Func::CancelStep, &[StepCanceled]),
+            (Func::CancelStep, &[]),
+            (
+                Func::SetDebugLogging,
+                &[
+                    Instantiated,
+                    InitializationMode,
+                    StepComplete,
+                    StepFailed,
+                    StepCanceled,
+                    Terminated,
+                    Error,
+                ],
+            ),
+            (
+                Func::FreeInstance,
+                &[
+                    Instantiated,
+                    InitializationMode,
+                    StepComplete,
+                    StepFailed,
+                    StepCanceled,
+                    Terminated,
+                    Error,
+                ],
+            ),
+            (
+                Func::FmuState,
+                &[
+                    Instantiated,
+                    InitializationMode,
+                    StepComplete,
+                    StepFailed,
+                    StepCanceled,
+                    Terminated,
+                    Error,
+                ],
+            ),
+            (
+                Func::GetDirectionalDerivative,
+                &[
+                    InitializationMode,
+                    StepComplete,
+                    StepFailed,
+                    StepCanceled,
+                    Terminated,
+                    Error,
+                ],
+            ),
+            (
+                Func::SetRealInputDerivatives,
+                &[Instantiated, InitializationMode, StepComplete],
+            ),
+            (
+                Func::GetRealOutputDerivatives,
+                &[StepComplete, StepFailed, StepCanceled, Terminated, Error],
+            ),
             (Func::Terminate, &[StepComplete, StepFailed]),
             (
                 Func::SetValue,

@@ -246,13 +246,14 @@ impl RigidModel {
         // A work budget: 1000 times the substeps of the nominal size 0.05/ω, so that a load that
         // makes the motion far faster than the structure's own (a fraction of a microsecond per
         // substep) ends in a refused step, not in a host that waits for hours.
-        let budget = 1000.0 * (h / dt).ceil() + 1e5;
+        // At most 1e7 in all (about ten seconds), whatever the step size asks for.
+        let budget = (1000.0 * (h / dt).ceil() + 1e5).min(1e7);
         while t < h {
             steps += 1;
             if steps as f64 > budget {
                 return Err(StepError::NotConverged {
                     detail: format!(
-                        "time integration needs more than {budget:.0} substeps (1000 times the nominal count) at t = {t:.6e} s of the step"
+                        "time integration needs more than {budget:.0} substeps (the budget: 1000 times the nominal count, at most 1e7) at t = {t:.6e} s of the step"
                     ),
                 });
             }

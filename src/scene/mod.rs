@@ -392,8 +392,14 @@ pub(crate) fn key_at(text: &str, offset: usize) -> Option<String> {
     let offset = offset.min(text.len());
     let start = text[..offset].rfind('\n').map_or(0, |i| i + 1);
     let line = text[start..].lines().next()?;
+    let trimmed = line.trim();
+    if trimmed.starts_with('[') {
+        // A table header, `[x]` or `[[x]]`: the key is the table.
+        let t = trimmed.trim_matches(|c| c == '[' || c == ']').trim();
+        return (!t.is_empty()).then(|| t.to_string());
+    }
     let key = line.split_once('=')?.0.trim().trim_matches('"');
-    if key.is_empty() || key.starts_with('[') {
+    if key.is_empty() {
         return None;
     }
     let table = text[..start]
@@ -567,8 +573,8 @@ impl Scene {
             check_range(&format!("simulation.gravity.{k}"), g, -1e3, 1e3, true, true)?;
         }
         let me = &self.mesh;
-        // The validated maxima: the largest meshes that the benchmarks and studies ran (Miura-ori
-        // 16×16, Z-fold 20×20), doubled. Beyond them a build takes minutes to hours and
+        // The validated maxima, two to three times the largest meshes the benchmarks and studies
+        // ran (Miura-ori 16×16; Z-fold 20×10 and 10×20). Beyond them a build takes hours and
         // gigabytes, which a host would see as a hang.
         for (k, v, max) in [
             ("mesh.n", me.n, MAX_MESH_N),

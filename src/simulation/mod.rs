@@ -281,6 +281,9 @@ pub trait Model: Send {
 /// shipped full loads the membrane stress F/(L·h) of the Miura-ori unit is about 250 MPa (and q/h
 /// of the Z-fold 1.5 GPa), past the tensile strength of the polyimide films these scenes model
 /// (about 230 MPa): no result there means anything, and the solvers' work grows without bound.
+/// A displacement input gets the same factor; there it is only a bound on the solvers' work (the
+/// Miura-ori unit's U of full deployment is about 0.26 m, its bound 25 m): the path ends in a
+/// refused step long before.
 pub const INPUT_RANGE_FACTOR: f64 = 100.0;
 
 /// Refuses inputs beyond [`INPUT_RANGE_FACTOR`] × `full_load` (in magnitude), naming the actuator
