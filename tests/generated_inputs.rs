@@ -71,15 +71,17 @@ fn parent_mut<'a>(v: &'a mut Toml, path: &[Seg]) -> Option<&'a mut Toml> {
     Some(cur)
 }
 
-/// The name a message about `path` has to mention: its last key.
+/// The names a refusal about `path` may give: its keys, the last first (serde reports some errors
+/// at the enclosing table, e.g. an array of the wrong length inside `[geometry]`), joined by '|'.
 fn leaf_name(path: &[Seg]) -> String {
     path.iter()
         .rev()
-        .find_map(|s| match s {
+        .filter_map(|s| match s {
             Seg::Key(k) => Some(k.clone()),
             Seg::Idx(_) => None,
         })
-        .unwrap_or_default()
+        .collect::<Vec<_>>()
+        .join("|")
 }
 
 /// Values that do not belong where they are put.
@@ -295,12 +297,14 @@ fn finite_outputs(o: &Outputs) -> bool {
         .all(|x| x.is_finite())
 }
 
-/// Whether a refusal's key is `name` (its last dotted part, without an index), or the renamed
-/// `{name}x`.
-fn names_key(key: &str, name: &str) -> bool {
+/// Whether a refusal's key (its last dotted part, without an index) is the mutated key, the
+/// renamed `{key}x`, or a table enclosing it; `names` is [`leaf_name`]'s list.
+fn names_key(key: &str, names: &str) -> bool {
     let last = key.rsplit('.').next().unwrap_or("");
     let last = last.split('[').next().unwrap_or("");
-    last == name || last == format!("{name}x")
+    let mut it = names.split('|');
+    let leaf = it.next().unwrap_or("");
+    last == leaf || last == format!("{leaf}x") || it.any(|n| n == last)
 }
 
 /// How a generated scene ended.
