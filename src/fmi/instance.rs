@@ -620,59 +620,34 @@ mod tests {
             Error,
             Fatal,
         ];
+        // Every state but fatal, and every state where values can be read.
+        const NONFATAL: &[FmiState] = &[
+            Instantiated,
+            InitializationMode,
+            StepComplete,
+            StepFailed,
+            StepCanceled,
+            Terminated,
+            Error,
+        ];
+        const READABLE: &[FmiState] = &[
+            InitializationMode,
+            StepComplete,
+            StepFailed,
+            StepCanceled,
+            Terminated,
+            Error,
+        ];
         let table: &[(Func, &[FmiState])] = &[
             (Func::SetupExperiment, &[Instantiated]),
             (Func::EnterInitializationMode, &[Instantiated]),
             (Func::ExitInitializationMode, &[InitializationMode]),
             (Func::DoStep, &[StepComplete]),
             (Func::CancelStep, &[]),
-            (
-                Func::SetDebugLogging,
-                &[
-                    Instantiated,
-                    InitializationMode,
-                    StepComplete,
-                    StepFailed,
-                    StepCanceled,
-                    Terminated,
-                    Error,
-                ],
-            ),
-            (
-                Func::FreeInstance,
-                &[
-                    Instantiated,
-                    InitializationMode,
-                    StepComplete,
-                    StepFailed,
-                    StepCanceled,
-                    Terminated,
-                    Error,
-                ],
-            ),
-            (
-                Func::FmuState,
-                &[
-                    Instantiated,
-                    InitializationMode,
-                    StepComplete,
-                    StepFailed,
-                    StepCanceled,
-                    Terminated,
-                    Error,
-                ],
-            ),
-            (
-                Func::GetDirectionalDerivative,
-                &[
-                    InitializationMode,
-                    StepComplete,
-                    StepFailed,
-                    StepCanceled,
-                    Terminated,
-                    Error,
-                ],
-            ),
+            (Func::SetDebugLogging, NONFATAL),
+            (Func::FreeInstance, NONFATAL),
+            (Func::FmuState, NONFATAL),
+            (Func::GetDirectionalDerivative, READABLE),
             (
                 Func::SetRealInputDerivatives,
                 &[Instantiated, InitializationMode, StepComplete],
@@ -686,33 +661,12 @@ mod tests {
                 Func::SetValue,
                 &[Instantiated, InitializationMode, StepComplete],
             ),
-            (
-                Func::GetValue,
-                &[
-                    InitializationMode,
-                    StepComplete,
-                    StepFailed,
-                    StepCanceled,
-                    Terminated,
-                    Error,
-                ],
-            ),
+            (Func::GetValue, READABLE),
             (
                 Func::GetStatus,
                 &[StepComplete, StepFailed, StepCanceled, Terminated],
             ),
-            (
-                Func::Reset,
-                &[
-                    Instantiated,
-                    InitializationMode,
-                    StepComplete,
-                    StepFailed,
-                    StepCanceled,
-                    Terminated,
-                    Error,
-                ],
-            ),
+            (Func::Reset, NONFATAL),
         ];
         for (f, ok) in table {
             for s in all {
