@@ -335,6 +335,10 @@ fn err(key: &str, message: impl Into<String>) -> SceneError {
     }
 }
 
+/// Shortest crease or facet length a scene may give (m): below it areas underflow (a length of
+/// 1e-300 m made ρ = 0/0, found by the generated scenes).
+pub const MIN_LENGTH: f64 = 1e-6;
+
 /// Largest `mesh.n` (elements per facet edge of the Miura-ori unit) a scene may ask for.
 pub const MAX_MESH_N: u32 = 32;
 /// Largest `mesh.nx`, `mesh.ny` (elements per Z-fold facet, across and along the crease).
@@ -463,9 +467,9 @@ impl Scene {
                 check_range(
                     "geometry.crease_length",
                     *crease_length,
-                    0.0,
+                    MIN_LENGTH,
                     1e3,
-                    false,
+                    true,
                     true,
                 )?;
                 check_range(
@@ -485,18 +489,25 @@ impl Scene {
                 check_range(
                     "geometry.facet_length",
                     *facet_length,
-                    0.0,
+                    MIN_LENGTH,
                     1e3,
-                    false,
+                    true,
                     true,
                 )?;
-                check_range("geometry.facet_width", *facet_width, 0.0, 1e3, false, true)?;
+                check_range(
+                    "geometry.facet_width",
+                    *facet_width,
+                    MIN_LENGTH,
+                    1e3,
+                    true,
+                    true,
+                )?;
             }
         }
         let m = &self.material;
         check_range("material.E", m.young, 0.0, 1e15, false, true)?;
         check_range("material.nu", m.nu, 0.0, 0.5, true, false)?;
-        check_range("material.h", m.h, 0.0, 1.0, false, true)?;
+        check_range("material.h", m.h, 1e-9, 1.0, true, true)?;
         check_range("material.density", m.density, 0.0, 1e5, false, true)?;
         if self.crease_law.file.is_empty() {
             return Err(err("crease_law.file", "must name a CSV file"));
