@@ -686,18 +686,28 @@ fn steps_on(inst: &mut Instance, t: f64) -> Result<(), String> {
     }
 }
 
-proptest! {
-    #![proptest_config(config(256))]
-
-    /// Bit flips, truncation and extension of serialized states of the rigid and a small
-    /// flexible Miura-ori model: refused with a reason (the checksum catches every flip), and the
-    /// instance keeps its own state and steps on.
-    #[test]
-    fn corrupted_serialized_states_are_refused(which in 0usize..2, c in corruption()) {
-        let dir = tempdir("gen-state");
-        let params = if which == 0 { Vec::new() } else { flexible_params() };
-        let mut inst = stepped("miura.toml", &params, 2, &dir);
-        let bytes = inst.save().unwrap().to_bytes();
+/// Bit flips, truncation and extension of serialized states of the rigid and a small flexible
+/// Miura-ori model: refused with a reason (the checksum catches every flip), and the instance
+/// keeps its own state and steps on. The two instances are built once and put back into their
+/// saved state before each case.
+#[test]
+fn corrupted_serialized_states_are_refused() {
+    let dir = tempdir("gen-state");
+    let mut built = [
+        stepped("miura.toml", &[], 2, &dir.join("rigid")),
+        stepped("miura.toml", &flexible_params(), 2, &dir.join("flexible")),
+    ];
+    let goods: Vec<Vec<u8>> = built
+        .iter_mut()
+        .map(|i| i.save().unwrap().to_bytes())
+        .collect();
+    let insts = RefCell::new(built);
+    let mut runner = TestRunner::new(config(256));
+    let r = runner.run(&(0usize..2, corruption()), |(which, c)| {
+        let mut insts = insts.borrow_mut();
+        let inst = &mut insts[which];
+        let bytes = &goods[which];
+        prop_assert!(inst.restore(&Saved::from_bytes(bytes).unwrap()).is_ok());
         let mut bad = bytes.clone();
         match &c {
             Corruption::Flip(bits) => {
@@ -709,7 +719,7 @@ proptest! {
             Corruption::Truncate(i) => bad.truncate(i.index(bad.len())),
             Corruption::Extend(extra) => bad.extend_from_slice(extra),
         }
-        let unchanged = bad == bytes;
+        let unchanged = &bad == bytes;
         match Saved::from_bytes(&bad) {
             Ok(s) => {
                 prop_assert!(unchanged, "corrupted bytes were accepted: {c:?}");
@@ -718,7 +728,12 @@ proptest! {
             Err(e) => prop_assert!(!e.is_empty()),
         }
         let t = inst.last_successful_time();
-        prop_assert!(steps_on(&mut inst, t).is_ok());
+        let r = steps_on(inst, t);
+        prop_assert!(r.is_ok(), "{}", r.unwrap_err());
+        Ok(())
+    });
+    if let Err(e) = r {
+        panic!("{e}");
     }
 }
 
