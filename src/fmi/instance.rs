@@ -610,17 +610,7 @@ mod tests {
     #[test]
     fn state_masks_follow_the_fmi2_cosimulation_state_machine() {
         use FmiState::*;
-        let all = [
-            Instantiated,
-            InitializationMode,
-            StepComplete,
-            StepFailed,
-            StepCanceled,
-            Terminated,
-            Error,
-            Fatal,
-        ];
-        // Every state but fatal, and every state where values can be read.
+        // Every state but fatal, every state where values can be read, and all of them.
         const NONFATAL: &[FmiState] = &[
             Instantiated,
             InitializationMode,
@@ -630,14 +620,8 @@ mod tests {
             Terminated,
             Error,
         ];
-        const READABLE: &[FmiState] = &[
-            InitializationMode,
-            StepComplete,
-            StepFailed,
-            StepCanceled,
-            Terminated,
-            Error,
-        ];
+        const READABLE: &[FmiState] = NONFATAL.split_at(1).1;
+        let all: Vec<FmiState> = NONFATAL.iter().copied().chain([Fatal]).collect();
         let table: &[(Func, &[FmiState])] = &[
             (Func::SetupExperiment, &[Instantiated]),
             (Func::EnterInitializationMode, &[Instantiated]),
@@ -669,7 +653,7 @@ mod tests {
             (Func::Reset, NONFATAL),
         ];
         for (f, ok) in table {
-            for s in all {
+            for &s in &all {
                 let allowed = allowed_states(*f) & (s as u32) != 0;
                 assert_eq!(allowed, ok.contains(&s), "{f:?} in {s:?}");
             }
