@@ -60,60 +60,8 @@ fn miura_form_finding_moves_the_rigid_rest_state() {
     assert!(o.e_strain > 0.0 && vm > 0.0);
 }
 
-/// Issue 5 check: with stiff facets the flexible Miura-ori follows the rigid Eq. 37 force F1(θ1)
-/// along the whole ramp to 12.69 N. The flexible θ1 is the crease's length-weighted mean. The
-/// facets' flexibility shows as a force error that falls like 1/E (4×4, worst over the path where
-/// θ1 < 170°: 1.7% at E × 1e4, 0.18% at E × 1e5, 0.018% at E × 1e6); with E × 1e6 the force at
-/// the flexible θ1 is within 1% of the applied one everywhere, including the steep end near flat.
-/// The test runs the 2×2 unit (stiff facets need no mesh; 34 s against 66 s for 4×4 in the suite):
-/// worst |Δθ1| 0.015°, force error 0.015% (θ1 < 170°) and 0.20% (θ1 ≥ 170°) at E × 1e6.
-#[test]
-fn stiff_flexible_miura_follows_the_rigid_force_law() {
-    use membrane::rigid::RigidModel;
-    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
-    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
-    sc.mesh.n = 2;
-    let stiff: f64 = std::env::var("MEMBRANE_STIFF")
-        .ok()
-        .and_then(|s| s.parse().ok())
-        .unwrap_or(1e6);
-    sc.material.young *= stiff;
-    let law = CreaseLaw::default_law();
-    let mut flex = FlexibleModel::new(&sc, law.clone()).unwrap();
-    sc.simulation.fidelity = membrane::scene::Fidelity::Rigid;
-    let mut rigid = RigidModel::new(&sc, law).unwrap();
-    let (mut worst_theta, mut worst_force, mut worst_steep) = (0.0f64, 0.0f64, 0.0f64);
-    let n = 40;
-    for k in 1..=n {
-        let f = 12.69 * k as f64 / n as f64;
-        flex.step(&[f], 0.25).unwrap();
-        rigid.step(&[f], 0.25).unwrap();
-        let (tf, tr) = (flex.outputs().theta[0], rigid.outputs().theta[0]);
-        worst_theta = worst_theta.max((tf - tr).abs());
-        let f_eq37 = rigid.sys.equilibrium_load(tf).unwrap();
-        let err = (f_eq37 - f).abs() / f;
-        if tf.to_degrees() < 170.0 {
-            worst_force = worst_force.max(err);
-        } else {
-            worst_steep = worst_steep.max(err);
-        }
-        if k % 8 == 0 {
-            println!(
-                "F1 = {f:6.3} N: theta1 flexible {:.4} deg, rigid {:.4} deg; Eq. 37 at the flexible theta1 {f_eq37:.4} N",
-                tf.to_degrees(),
-                tr.to_degrees()
-            );
-        }
-    }
-    println!(
-        "E x {stiff:e}: worst |dtheta1| = {:.4} deg; worst force error {:.3}% (theta1 < 170 deg), {:.3}% (theta1 >= 170 deg)",
-        worst_theta.to_degrees(),
-        100.0 * worst_force,
-        100.0 * worst_steep
-    );
-    assert!(worst_theta.to_degrees() < 1.0);
-    assert!(worst_force < 0.01 && worst_steep < 0.01);
-}
+// The stiff-facet check against the rigid Eq. 37 force law is the hard case `stiff_facets`
+// (`tests/hard_cases.rs`).
 
 #[test]
 fn mismatched_meshes_along_a_crease_are_refused_with_a_clear_error() {
@@ -248,4 +196,37 @@ fn crease_grading_resolves_the_bending_layer_of_the_zfold() {
     let (uniform, graded, fine) = (phi(8, 1.0), phi(8, 2.5), phi(32, 1.0));
     println!("phi at 0.3 N/mm: uniform 8x4 {uniform:.3} deg, graded (p = 2.5) 8x4 {graded:.3} deg, uniform 32x4 {fine:.3} deg");
     assert!((graded - fine).abs() < 0.5 * (uniform - fine).abs());
+}
+
+/// On a mesh graded along its creases (the Miura-ori unit refines towards the vertex o, where
+/// all four creases start) the couples' tributary lengths are the trapezoid weights of the
+/// graded nodes: they sum to the crease length and integrate a linear function of the distance
+/// from o exactly, Σ L_k s_k = ℓ²/2. Uniform lengths (ℓ/n per couple) would weight the couples
+/// near o by their count, not their length, and the crease moment would not converge to its
+/// integral.
+#[test]
+fn graded_crease_couples_carry_their_tributary_length() {
+    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
+    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
+    sc.mesh.n = 6;
+    for p in [1.0, 2.0, 3.0] {
+        sc.mesh.crease_grading = p;
+        let m = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
+        let profile = m.crease_profile(&m.state().q);
+        let l = 0.05;
+        for c in 0..4 {
+            let couples: Vec<_> = profile.iter().filter(|s| s.crease == c).collect();
+            assert_eq!(couples.len(), 7);
+            let total: f64 = couples.iter().map(|s| s.length).sum();
+            let first: f64 = couples.iter().map(|s| s.length * s.distance).sum();
+            println!("p = {p}, crease {}: sum L = {total:.12} m, sum L s = {first:.12e} m^2 (l^2/2 = {:.12e})", c + 1, l * l / 2.0);
+            assert!((total - l).abs() < 1e-12, "{total}");
+            assert!((first - l * l / 2.0).abs() < 1e-12, "{first}");
+            let nearest = couples
+                .iter()
+                .map(|s| s.distance)
+                .fold(f64::INFINITY, f64::min);
+            assert!(nearest < 1e-12, "the profile starts at o: {nearest}");
+        }
+    }
 }

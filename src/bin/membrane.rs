@@ -150,7 +150,7 @@ enum Cmd {
         mesh: Option<u32>,
     },
     /// Mesh study of the flexible quasi-static path (Fig. 12): for each mesh every converged
-    /// increment to DIR/flexible_<n>x<n>.csv, the rigid path to DIR/rigid.csv, and the table of
+    /// increment to DIR/flexible_<n>x<n>.csv and the fold angle along every crease at the ends of the load steps to DIR/profile_<n>x<n>.csv, the rigid path to DIR/rigid.csv, and the table of
     /// rho at the load factors 0.05, 0.1, 0.15, 0.5, 1 with wall time and iterations to stdout.
     Study {
         scene: PathBuf,
@@ -165,6 +165,14 @@ enum Cmd {
         /// Grading exponent of the facet meshes towards the creases (1 = uniform).
         #[arg(long, default_value_t = 1.0)]
         crease_grading: f64,
+    },
+    /// Run the hard cases of numerical stability (creases near flat, limit points, steps,
+    /// extreme parameters) and print the table: case, expected outcome, what happened, Newton
+    /// iterations, wall time; non-zero exit status when a case fails.
+    HardCases {
+        /// Only the cases whose name contains this.
+        #[arg(long)]
+        filter: Option<String>,
     },
     /// Print the rigid model's reference figures (rest state, Eq. 37 force at given gamma1).
     Rigid {
@@ -600,6 +608,7 @@ fn run(cli: Cli) -> Result<(), String> {
             sc.validate().map_err(|e| e.to_string())?;
             study(&sc, &scene, &meshes, steps, &out)?
         }
+        Cmd::HardCases { filter } => hard_cases(filter.as_deref())?,
         Cmd::Rigid { scene, gamma1_deg } => {
             let sc = load_scene(&scene)?;
             let dir = scene.parent().unwrap_or(Path::new("."));
@@ -683,6 +692,11 @@ fn study(
                 std::fs::write(
                     out.join(format!("flexible_{n}x{n}.csv")),
                     miura::to_csv(&r.points, full),
+                )
+                .map_err(|e| e.to_string())?;
+                std::fs::write(
+                    out.join(format!("profile_{n}x{n}.csv")),
+                    miura::profiles_csv(&r, full),
                 )
                 .map_err(|e| e.to_string())?;
                 runs.push(r);
@@ -928,6 +942,37 @@ fn run_plate_dynamic(
         clock.elapsed().as_secs_f64()
     );
     Ok(())
+}
+
+fn hard_cases(filter: Option<&str>) -> Result<(), String> {
+    use membrane::verify::hard;
+    println!("| case | family | expected | outcome | what happened | Newton its | wall [s] |");
+    println!("|---|---|---|---|---|---|---|");
+    let mut failed = Vec::new();
+    for c in hard::cases() {
+        if filter.is_some_and(|f| !c.name.contains(f)) {
+            continue;
+        }
+        let o = hard::run_case(&c);
+        println!(
+            "| `{}` | {} | {} | {} | {} | {} | {:.2} |",
+            c.name,
+            c.family,
+            c.expected,
+            if o.passed { "pass" } else { "FAIL" },
+            o.detail,
+            o.iterations,
+            o.seconds
+        );
+        if !o.passed {
+            failed.push(c.name);
+        }
+    }
+    if failed.is_empty() {
+        Ok(())
+    } else {
+        Err(format!("hard cases failed: {}", failed.join(", ")))
+    }
 }
 
 fn main() -> ExitCode {

@@ -111,6 +111,19 @@ impl Default for PathParameters {
     }
 }
 
+/// The fold angle at one crease couple ([`FlexibleModel::crease_profile`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CreaseSample {
+    /// Crease index (scene order).
+    pub crease: usize,
+    /// Distance from the crease's end at the vertex (m, reference state).
+    pub distance: f64,
+    /// Fold angle θ (rad).
+    pub theta: f64,
+    /// Tributary crease length of the couple (m).
+    pub length: f64,
+}
+
 /// A flexible model of a scene.
 pub struct FlexibleModel {
     pub sys: StaticModel,
@@ -348,7 +361,21 @@ pub fn plate_problem(
             let flip_i = layout.facets[c.fi].flip;
             // Index of facet i's along-crease gradient in [p1, p2] after the optional swap.
             let tangent = if flip_i { 2 - kti } else { kti - 1 };
-            let end = k == 0 || k + 1 == ni.len();
+            // Tributary length: half of the two crease segments next to the couple (trapezoid
+            // rule along the crease, so that Σ L·M(θ) is the integral of the moment on graded
+            // meshes too; uniform meshes keep the exact len/ne).
+            let length = if scene.mesh.crease_grading == 1.0 {
+                len / ne
+                    * if k == 0 || k + 1 == ni.len() {
+                        0.5
+                    } else {
+                        1.0
+                    }
+            } else {
+                let seg = |u: usize, v: usize| (mi.positions[ni[v]] - mi.positions[ni[u]]).norm();
+                0.5 * (if k > 0 { seg(k - 1, k) } else { 0.0 }
+                    + if k + 1 < ni.len() { seg(k, k + 1) } else { 0.0 })
+            };
             creases.push(CreaseCouple {
                 crease: ci,
                 node_i: (c.fi, a),
@@ -356,7 +383,7 @@ pub fn plate_problem(
                 flip_i,
                 flip_j: layout.facets[c.fj].flip,
                 tangent,
-                length: len / ne * if end { 0.5 } else { 1.0 },
+                length,
             });
         }
     }
@@ -617,6 +644,51 @@ impl FlexibleModel {
             a.3 = a.3.max(th);
         }
         acc.iter().map(|a| (a.0 / a.1, a.2, a.3)).collect()
+    }
+
+    /// Per crease couple, in crease order: the crease, the couple's distance (m, reference state)
+    /// from the crease's end at the vertex `o` (the end nearest to `o`; its first node where the
+    /// layout has no `o`), the fold angle θ (rad) and the couple's tributary length (m).
+    pub fn crease_profile(&self, x: &[f64]) -> Vec<CreaseSample> {
+        let mesh = &self.sys.mesh;
+        let vertex = self.layout.place("o").and_then(|ps| {
+            ps.iter().find_map(|p| match *p {
+                Place::Corner { facet, corner } => {
+                    Some(mesh.reference_position(mesh.corner_node(facet, corner)))
+                }
+                Place::Edge { .. } => None,
+            })
+        });
+        let ends: Vec<Vector3<f64>> = self
+            .layout
+            .creases
+            .iter()
+            .map(|c| {
+                let nodes = mesh.edge_nodes(c.fi, c.ei);
+                let (a, b) = (
+                    mesh.reference_position(nodes[0]),
+                    mesh.reference_position(*nodes.last().unwrap_or(&nodes[0])),
+                );
+                match vertex {
+                    Some(o) if (b - o).norm() < (a - o).norm() => b,
+                    _ => a,
+                }
+            })
+            .collect();
+        self.sys
+            .crease_angles(x)
+            .into_iter()
+            .zip(self.sys.couples())
+            .map(|((crease, theta, length), c)| {
+                let p = mesh.reference_position(mesh.global_node(c.node_i.0, c.node_i.1));
+                CreaseSample {
+                    crease,
+                    distance: (p - ends[crease]).norm(),
+                    theta,
+                    length,
+                }
+            })
+            .collect()
     }
 
     /// Per element, the largest von Mises stress over its Gauss points and where that Gauss

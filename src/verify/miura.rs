@@ -5,7 +5,7 @@
 use std::time::Instant;
 
 use crate::crease::CreaseLaw;
-use crate::flexible::FlexibleModel;
+use crate::flexible::{CreaseSample, FlexibleModel};
 use crate::rigid::RigidModel;
 use crate::scene::{Fidelity, Scene};
 use crate::simulation::{Model, Outputs};
@@ -42,6 +42,8 @@ pub struct MeshRun {
     /// Largest von Mises stress of the form-found state (Pa) and where: (facet, i, j) of the
     /// element, i along the facet's first crease, j along its second (the element at o is (0, 0)).
     pub vm_max: (f64, (usize, usize, usize)),
+    /// The fold angle along every crease at the ends of the load steps: (input, couples).
+    pub profiles: Vec<(f64, Vec<CreaseSample>)>,
 }
 
 /// Quasi-static flexible path of `scene` with n×n elements per facet, under a ramp of its
@@ -65,6 +67,7 @@ pub fn flexible_path(
     let x0 = m.state().q.clone();
     let mut points = vec![point(&mut m, 0.0, &x0)];
     let mut step_points = vec![points[0].clone()];
+    let mut profiles = vec![(0.0, m.crease_profile(&x0))];
     let form_finding = (m.form_finding.iterations, m.form_finding.residual);
     let (vm, el) = m.von_mises_max(&x0);
     let vm_max = (vm, (el / (n * n), el % (n * n) % n, el % (n * n) / n));
@@ -82,6 +85,7 @@ pub fn flexible_path(
         }
         let xs = m.state().q.clone();
         step_points.push(point(&mut m, f, &xs));
+        profiles.push((f, m.crease_profile(&xs)));
     }
     Ok(MeshRun {
         n,
@@ -92,6 +96,7 @@ pub fn flexible_path(
         snaps: m.snaps,
         form_finding,
         vm_max,
+        profiles,
     })
 }
 
@@ -154,6 +159,26 @@ pub fn to_csv(points: &[PathPoint], full: f64) -> String {
             o.sigma_vm_max,
             p.residual
         ));
+    }
+    s
+}
+
+/// CSV of the crease profiles of a run: per load step and couple the input, load factor,
+/// crease (1-based), distance from the vertex (m), fold angle (deg), tributary length (m).
+pub fn profiles_csv(run: &MeshRun, full: f64) -> String {
+    let mut s = String::from("F1_N,load_factor,crease,distance_m,theta_deg,length_m\n");
+    for (f, samples) in &run.profiles {
+        for c in samples {
+            s.push_str(&format!(
+                "{:.9e},{:.9e},{},{:.9e},{:.9},{:.9e}\n",
+                f,
+                f / full,
+                c.crease + 1,
+                c.distance,
+                c.theta.to_degrees(),
+                c.length
+            ));
+        }
     }
     s
 }

@@ -11,6 +11,7 @@
 pub mod bench;
 pub mod crease;
 pub mod falling_plate;
+pub mod hard;
 pub mod kirchhoff;
 pub mod longrun;
 pub mod miura;
