@@ -230,3 +230,59 @@ fn graded_crease_couples_carry_their_tributary_length() {
         }
     }
 }
+
+/// The Z-fold against its one-dimensional reference (`membrane::verify::zfold_strip`): away from
+/// the crease's ends a 50 mm wide facet bends cylindrically (plane strain), so the plate's fold
+/// angle in the middle of the crease is the strip's; towards the free ends the plate bends
+/// anticlastically and is softer, as a plane-stress strip (D = Eh³/12) would be. At 1.46 N/mm on
+/// 16×20 elements graded towards the crease (p = 2.5): the mid-crease φ within 0.3° of the
+/// plane-strain strip's 49.10° (measured: 49.108°; 16×10 gives 50.04° there, 16×30 49.23°), the
+/// ends below it (40.7°), and the crease mean (48.88°) between the plane-stress strip's 47.29° and
+/// the plane-strain one.
+#[test]
+fn zfold_mid_crease_matches_the_plane_strain_strip() {
+    use membrane::verify::zfold_strip::Strip;
+    let law = CreaseLaw::default_law();
+    let mut sc = zfold::scene(16, 20, 1.0);
+    sc.mesh.crease_grading = 2.5;
+    let mut m = FlexibleModel::new(&sc, law.clone()).unwrap();
+    for k in 1..=10 {
+        m.step(&[146.0 * k as f64], 1.0).unwrap();
+    }
+    let profile = m.crease_profile(&m.state().q);
+    let phi: Vec<(f64, f64)> = profile
+        .iter()
+        .map(|s| (s.distance, 0.5 * s.theta.to_degrees()))
+        .collect();
+    let mid = phi
+        .iter()
+        .min_by(|a, b| (a.0 - 0.025).abs().total_cmp(&(b.0 - 0.025).abs()))
+        .unwrap()
+        .1;
+    let ends = [phi[0].1, phi[phi.len() - 1].1];
+    let mean = 0.5 * m.outputs().theta[0].to_degrees();
+    let strip = |nu: f64| {
+        Strip {
+            length: 0.025,
+            young: 4.8e9,
+            nu,
+            h: 100e-6,
+            extensible: true,
+        }
+        .solve_long(&law, 1460.0)
+        .unwrap()
+        .phi
+        .to_degrees()
+    };
+    let (plane_strain, plane_stress) = (strip(0.3), strip(0.0));
+    println!(
+        "phi along the crease [deg]: {:?}",
+        phi.iter()
+            .map(|p| format!("{:.1} mm: {:.3}", 1e3 * p.0, p.1))
+            .collect::<Vec<_>>()
+    );
+    println!("mid {mid:.3}, ends {:.3} / {:.3}, mean {mean:.3}; strip plane strain {plane_strain:.3}, plane stress {plane_stress:.3}", ends[0], ends[1]);
+    assert!((mid - plane_strain).abs() < 0.3, "{mid} vs {plane_strain}");
+    assert!(ends.iter().all(|e| *e < mid));
+    assert!(mean > plane_stress && mean < plane_strain);
+}

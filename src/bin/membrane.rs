@@ -21,6 +21,8 @@ struct Cli {
     cmd: Cmd,
 }
 
+// Parsed once per process: the size of the largest variant (`run`'s options) costs nothing.
+#[allow(clippy::large_enum_variant)]
 #[derive(Subcommand)]
 enum Cmd {
     /// Package scenes as FMUs (target/fmu/<name>.fmu).
@@ -61,6 +63,9 @@ enum Cmd {
         /// Flexible: grading exponent of the facet meshes towards the creases (1 = uniform).
         #[arg(long)]
         crease_grading: Option<f64>,
+        /// Relative residual tolerance of the equilibrium solves (solver.tolerance).
+        #[arg(long)]
+        tolerance: Option<f64>,
         /// Flexible: trace the equilibrium path under displacement control of the load pattern
         /// (through limit points of the input) until the input reaches --load; CSV per step.
         #[arg(long)]
@@ -165,6 +170,15 @@ enum Cmd {
         /// Grading exponent of the facet meshes towards the creases (1 = uniform).
         #[arg(long, default_value_t = 1.0)]
         crease_grading: f64,
+    },
+    /// The Z-fold's one-dimensional reference (each facet a long elastica strip under the edge
+    /// load and the crease moment; `membrane::verify::zfold_strip`): phi (deg), d_e (m) and rho at
+    /// the given loads (N/m; default the full load), as CSV.
+    Strip {
+        scene: PathBuf,
+        /// Edge loads q (N/m), comma-separated.
+        #[arg(long, value_delimiter = ',')]
+        loads: Vec<f64>,
     },
     /// Run the hard cases of numerical stability (creases near flat, limit points, steps,
     /// extreme parameters) and print the table: case, expected outcome, what happened, Newton
@@ -440,6 +454,7 @@ fn run(cli: Cli) -> Result<(), String> {
             mesh,
             young,
             crease_grading,
+            tolerance,
             is_static,
             displacement,
             integrator_tolerance,
@@ -485,6 +500,9 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             if let Some(p) = crease_grading {
                 sc.mesh.crease_grading = p;
+            }
+            if let Some(t) = tolerance {
+                sc.solver.tolerance = t;
             }
             if let Some(t) = integrator_tolerance {
                 sc.solver.integrator_tolerance = t;
@@ -607,6 +625,40 @@ fn run(cli: Cli) -> Result<(), String> {
             sc.mesh.crease_grading = crease_grading;
             sc.validate().map_err(|e| e.to_string())?;
             study(&sc, &scene, &meshes, steps, &out)?
+        }
+        Cmd::Strip { scene, loads } => {
+            let sc = load_scene(&scene)?;
+            let dir = scene.parent().unwrap_or(Path::new("."));
+            let law = membrane::crease::CreaseLaw::from_csv_file(&sc.crease_law_path(dir))
+                .map_err(|e| e.to_string())?;
+            let membrane::scene::Geometry::Zfold { facet_length, .. } = sc.geometry else {
+                return Err("the strip reference is for Z-fold scenes".into());
+            };
+            let strip = membrane::verify::zfold_strip::Strip {
+                length: facet_length,
+                young: sc.material.young,
+                nu: sc.material.nu,
+                h: sc.material.h,
+                extensible: true,
+            };
+            let loads = if loads.is_empty() {
+                vec![sc.actuators[0].full_load]
+            } else {
+                loads
+            };
+            println!("q_N_per_m,phi_deg,d_e_m,rho,layer_width_m");
+            for q in loads {
+                let s = strip
+                    .solve_long(&law, q)
+                    .ok_or(format!("no strip equilibrium at q = {q}"))?;
+                println!(
+                    "{q},{:.9},{:.9e},{:.9},{:.6e}",
+                    s.phi.to_degrees(),
+                    s.d_e,
+                    s.rho,
+                    (strip.bending_stiffness() / q).sqrt()
+                );
+            }
         }
         Cmd::HardCases { filter } => hard_cases(filter.as_deref())?,
         Cmd::Rigid { scene, gamma1_deg } => {

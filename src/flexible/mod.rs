@@ -955,7 +955,17 @@ impl FlexibleModel {
                 }
                 Err(e) => {
                     if debug {
-                        eprintln!("follow {s:.6} -> {st:.6}: failed {e:?}");
+                        let th: Vec<String> = self
+                            .crease_angle_stats(&trial)
+                            .iter()
+                            .map(|(_, lo, hi)| {
+                                format!("{:.2}..{:.2}", lo.to_degrees(), hi.to_degrees())
+                            })
+                            .collect();
+                        eprintln!(
+                            "follow {s:.6} -> {st:.6}: failed {e:?}; theta range of the last iterate {} deg",
+                            th.join(", ")
+                        );
                     }
                     ds = 0.5 * (st - s).abs();
                     if ds < 0.5 * steps.min {
@@ -970,6 +980,12 @@ impl FlexibleModel {
                                 "no stable equilibrium found from input {s} towards {to}: {e:?}"
                             )
                         };
+                        let detail = match self.closed_crease(&trial) {
+                            Some(c) => format!(
+                                "{detail}; crease {c} closes completely (fold angle 0) in the last iterate: its facets would pass through each other, and the model has no self-contact"
+                            ),
+                            None => detail,
+                        };
                         return Err(StepError::NotConverged { detail });
                     }
                 }
@@ -980,6 +996,18 @@ impl FlexibleModel {
             self.prior = history;
         }
         Ok((iterations, work, f))
+    }
+
+    /// The first crease (1-based) with a couple closed to within 0.05° of fully folded (θ = 0, or
+    /// past it, θ near 2π) at unknowns `x`: a state the crease potential cannot pass without the
+    /// facets' contact.
+    fn closed_crease(&self, x: &[f64]) -> Option<usize> {
+        let tol = 0.05_f64.to_radians();
+        self.sys
+            .crease_angles(x)
+            .iter()
+            .find(|(_, th, _)| *th < tol || *th > std::f64::consts::TAU - tol)
+            .map(|(c, _, _)| c + 1)
     }
 
     /// The actuator load that holds state `x` in equilibrium: λ = Qᵀr_int/QᵀQ.

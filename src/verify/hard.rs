@@ -53,7 +53,15 @@ impl Work {
     fn flex(&mut self, m: &mut FlexibleModel, f: f64) -> Result<(), String> {
         let r = m.step(&[f], 1.0);
         self.iterations += m.last_iterations;
-        r.map_err(|e| format!("step to {f:e}: {e}"))
+        r.map_err(|e| {
+            let o = m.outputs();
+            format!(
+                "step to {f:e}: {e}; the last state: input {:.4}, rho {:.4}, theta {} deg",
+                o.actuator_force[0],
+                o.rho,
+                deg(&o.theta)
+            )
+        })
     }
 }
 
@@ -199,7 +207,7 @@ fn zfold_rigid_past_0999(_: &mut Work) -> Result<String, String> {
 
 /// The default law with its zero-moment angle moved to θ0 = 0.01° (φ0 = 0.005°): the rest
 /// state is folded nearly flat.
-fn nearly_flat_law() -> CreaseLaw {
+pub fn nearly_flat_law() -> CreaseLaw {
     let a = AnalyticLaw {
         phi0: 0.005_f64.to_radians(),
         ..AnalyticLaw::default()

@@ -19,6 +19,7 @@ pub mod skew;
 pub mod strip;
 pub mod vibration;
 pub mod zfold;
+pub mod zfold_strip;
 
 /// One printed row of a benchmark.
 #[derive(Clone, Debug)]
