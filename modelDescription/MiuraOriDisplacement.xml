@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MiuraOriDisplacement" guid="{652ffd05-87b4-225b-1eca-d4f8cc9215f0}" description="Miura-ori unit membrane deployed by a position-controlled drive: the work-conjugate displacement U of the corner dragging forces is prescribed, the force F1 is an output (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraOriDisplacement" guid="{cb998c6d-dd4e-ebc3-a713-7c818fd2e209}" description="Miura-ori unit membrane deployed by a position-controlled drive: the work-conjugate displacement U of the corner dragging forces is prescribed, the force F1 is an output (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MiuraOriDisplacement" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -136,10 +136,10 @@
       <Real unit="rad" displayUnit="deg" start="1.8151424220741028e0"/>
     </ScalarVariable>
     <ScalarVariable name="mesh" valueReference="27" description="flexible model: elements along each facet edge" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="8"/>
+      <Integer start="6"/>
     </ScalarVariable>
     <ScalarVariable name="mesh_crease_grading" valueReference="28" description="flexible model: power grading p &gt;= 1 of the facet meshes towards the creases (node fractions t^p from a crease; 1 = uniform)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.0"/>
+      <Real start="3.0"/>
     </ScalarVariable>
     <ScalarVariable name="crease_law_file" valueReference="29" description="crease law CSV in the FMU resources (phi in deg, M in N*m/m)" causality="parameter" variability="fixed" initial="exact">
       <String start="crease_law.csv"/>

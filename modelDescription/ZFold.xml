@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{6b346bff-013f-9e9f-e88f-026f11f68b04}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{5cf99744-40fe-7845-d510-3d4e0b101b3e}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ZFold" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -124,13 +124,13 @@
       <Real unit="m" start="5e-2"/>
     </ScalarVariable>
     <ScalarVariable name="mesh_x" valueReference="23" description="flexible model: elements per facet along the deployment direction" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="20"/>
+      <Integer start="10"/>
     </ScalarVariable>
     <ScalarVariable name="mesh_y" valueReference="24" description="flexible model: elements per facet along the crease" causality="parameter" variability="fixed" initial="exact">
       <Integer start="10"/>
     </ScalarVariable>
     <ScalarVariable name="mesh_crease_grading" valueReference="25" description="flexible model: power grading p &gt;= 1 of the facet meshes towards the creases (node fractions t^p from a crease; 1 = uniform)" causality="parameter" variability="fixed" initial="exact">
-      <Real start="1.0"/>
+      <Real start="2.5e0"/>
     </ScalarVariable>
     <ScalarVariable name="crease_law_file" valueReference="26" description="crease law CSV in the FMU resources (phi in deg, M in N*m/m)" causality="parameter" variability="fixed" initial="exact">
       <String start="crease_law.csv"/>

@@ -32,15 +32,15 @@ SETTINGS = {
         "scene": "fmu/scenes/zfold.toml",
         "settings": [
             ("rigid", "rigid", ["--fidelity", "rigid"]),
-            *[("uniform", f"{nx}x10", ["--mesh", f"{nx}x10"]) for nx in (10, 20, 32)],
-            *[("graded p=2.5", f"{nx}x10 p2.5", ["--mesh", f"{nx}x10", "--crease-grading", "2.5"])
-              for nx in (6, 8, 10, 12, 16, 20)],
-            *[("graded p=2.5, ny", f"{m} p2.5", ["--mesh", m, "--crease-grading", "2.5"])
-              for m in ("10x2", "10x4", "10x6", "12x4", "16x4")],
-            *[("graded p=2.5, tolerance", f"10x10 p2.5 tol {t}",
-               ["--mesh", "10x10", "--crease-grading", "2.5", "--tolerance", t]) for t in ("1e-6", "1e-8")],
+            *[("uniform", m, ["--mesh", m, "--crease-grading", "1"]) for m in ("10x10", "20x10", "20x20")],
+            *[("graded p=2.5, ny=10", f"{nx}x10 p2.5", ["--mesh", f"{nx}x10", "--crease-grading", "2.5"])
+              for nx in (8, 10, 16, 20)],
+            *[("graded p=2.5, ny=20", f"{nx}x20 p2.5", ["--mesh", f"{nx}x20", "--crease-grading", "2.5"])
+              for nx in (10, 16)],
+            *[("graded p=2.5, tolerance", f"16x10 p2.5 tol {t}",
+               ["--mesh", "16x10", "--crease-grading", "2.5", "--tolerance", t]) for t in ("1e-6", "1e-8")],
         ],
-        "reference": ("reference", "48x10 p2.5", ["--mesh", "48x10", "--crease-grading", "2.5"]),
+        "reference": ("reference", "16x30 p2.5", ["--mesh", "16x30", "--crease-grading", "2.5"]),
         "angles": lambda row: [0.5 * float(row["theta1_deg"])],
         "angle_names": ["phi"],
     },
@@ -48,7 +48,7 @@ SETTINGS = {
         "scene": "fmu/scenes/miura.toml",
         "settings": [
             ("rigid", "rigid", ["--fidelity", "rigid"]),
-            *[("uniform", f"{n}x{n}", ["--mesh", str(n)]) for n in (4, 6, 8)],
+            *[("uniform", f"{n}x{n}", ["--mesh", str(n), "--crease-grading", "1"]) for n in (4, 6, 8)],
             *[("graded p=2", f"{n}x{n} p2", ["--mesh", str(n), "--crease-grading", "2"]) for n in (4, 6, 8, 10)],
             *[("graded p=3", f"{n}x{n} p3", ["--mesh", str(n), "--crease-grading", "3"]) for n in (6, 8)],
             ("graded p=2, tolerance", "6x6 p2 tol 1e-6", ["--mesh", "6", "--crease-grading", "2", "--tolerance", "1e-6"]),

@@ -38,6 +38,9 @@ fn miura_form_finding_moves_the_rigid_rest_state() {
     let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
     sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
     sc.mesh.n = 4;
+    // Uniform, as measured when written (the default mesh is graded since issue 11; on 4×4 with
+    // p = 3 the form-finding residual ends at 2.1e-8).
+    sc.mesh.crease_grading = 1.0;
     let mut m = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
     let o = m.outputs();
     let (vm, el) = m.von_mises_max(&m.state().q);
@@ -147,6 +150,9 @@ fn planned_force_from_the_flexible_path_gives_a_linear_rise_of_rho() {
     let law = CreaseLaw::default_law();
     let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
     sc.mesh.n = 4;
+    // Uniform, as measured when written: on the graded default (p = 3) the path rises faster at
+    // the start and the same plan replays within 9.5e-3 instead (issue 11 note).
+    sc.mesh.crease_grading = 1.0;
     // 200 output steps, as `membrane plan` takes: the solver's increments are sized by its
     // convergence, and the plan interpolates the path between the recorded points.
     let run = miura::flexible_path(&sc, &law, 4, 200).unwrap();

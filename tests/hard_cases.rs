@@ -93,6 +93,7 @@ fn a_crease_closing_completely_is_named_and_the_state_kept() {
     let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
     sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
     sc.mesh.n = 2;
+    sc.mesh.crease_grading = 1.0;
     let law: CreaseLaw = hard::nearly_flat_law();
     let mut m = FlexibleModel::new(&sc, law).unwrap();
     let before = m.state().q.clone();

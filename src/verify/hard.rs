@@ -3,8 +3,8 @@
 //! runs a model and checks its expected outcome; [`run`] returns what happened, so that the same
 //! code is the named test (`tests/hard_cases.rs`) and the table of `membrane hard-cases`.
 //!
-//! The flexible cases run small meshes (2×2 elements per Miura-ori facet, 10×5 on the Z-fold) so
-//! that they fit the test suite; the outcome they check does not depend on the mesh.
+//! The flexible cases run small uniform meshes (2×2 elements per Miura-ori facet, 10×5 on the
+//! Z-fold) so that they fit the test suite.
 
 use std::time::Instant;
 
@@ -69,6 +69,8 @@ fn miura(fidelity: Fidelity, n: u32) -> Scene {
     let mut s = Scene::from_toml_str(MIURA).expect("built-in scene");
     s.simulation.fidelity = fidelity;
     s.mesh.n = n;
+    // The cases are defined on uniform meshes, whatever the scene's default grading.
+    s.mesh.crease_grading = 1.0;
     s
 }
 
@@ -77,6 +79,7 @@ fn zfold(fidelity: Fidelity, nx: u32, ny: u32) -> Scene {
     s.simulation.fidelity = fidelity;
     s.mesh.nx = nx;
     s.mesh.ny = ny;
+    s.mesh.crease_grading = 1.0;
     s
 }
 
@@ -550,6 +553,7 @@ fn with_sector(deg: f64, fidelity: Fidelity) -> Result<Scene, String> {
     let mut sc = Scene::from_toml_str(&text).map_err(|e| e.to_string())?;
     sc.simulation.fidelity = fidelity;
     sc.mesh.n = 2;
+    sc.mesh.crease_grading = 1.0;
     Ok(sc)
 }
 
