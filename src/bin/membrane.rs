@@ -153,6 +153,9 @@ enum Cmd {
         /// Flexible: elements per facet edge (default: the scene's).
         #[arg(long)]
         mesh: Option<u32>,
+        /// Flexible: grading exponent towards the creases (default: the scene's; 1 = uniform).
+        #[arg(long)]
+        crease_grading: Option<f64>,
     },
     /// Mesh study of the flexible quasi-static path (Fig. 12): for each mesh every converged
     /// increment to DIR/flexible_<n>x<n>.csv and the fold angle along every crease at the ends of the load steps to DIR/profile_<n>x<n>.csv, the rigid path to DIR/rigid.csv, and the table of
@@ -361,8 +364,12 @@ fn run(cli: Cli) -> Result<(), String> {
             samples,
             path_steps,
             mesh,
+            crease_grading,
         } => {
             let mut sc = load_scene(&scene)?;
+            if let Some(p) = crease_grading {
+                sc.mesh.crease_grading = p;
+            }
             if let Some(f) = fidelity {
                 sc.simulation.fidelity = if f == "rigid" {
                     Fidelity::Rigid

@@ -30,6 +30,25 @@
 
 use crate::crease::CreaseLaw;
 
+/// The root of `g` in [lo, hi] by bisection to 1e-14 (None without a sign change).
+fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> Option<f64> {
+    if g(lo) * g(hi) > 0.0 {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        if g(lo) * g(mid) <= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+        }
+        if hi - lo < 1e-14 {
+            break;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
 /// The strip's answer at one load.
 #[derive(Clone, Copy, Debug)]
 pub struct StripSolution {
@@ -99,22 +118,7 @@ impl Strip {
     /// the zero-moment angle and flat.
     pub fn solve(&self, law: &CreaseLaw, q: f64, steps: usize) -> Option<StripSolution> {
         let g = |phi: f64| self.shoot(law, q, phi, steps).1;
-        let (mut lo, mut hi) = (law.zero_moment_phi() + 1e-9, std::f64::consts::FRAC_PI_2);
-        if g(lo) * g(hi) > 0.0 {
-            return None;
-        }
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if g(lo) * g(mid) <= 0.0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-            if hi - lo < 1e-14 {
-                break;
-            }
-        }
-        let phi = 0.5 * (lo + hi);
+        let phi = bisect(g, law.zero_moment_phi() + 1e-9, std::f64::consts::FRAC_PI_2)?;
         let (x, _, z0) = self.shoot(law, q, phi, steps);
         Some(StripSolution {
             phi,
@@ -132,19 +136,7 @@ impl Strip {
             let m = law.eval(phi).0;
             m * m - 2.0 * d * q * (1.0 - phi.sin())
         };
-        let (mut lo, mut hi) = (law.zero_moment_phi(), std::f64::consts::FRAC_PI_2);
-        if g(lo) * g(hi) > 0.0 {
-            return None;
-        }
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if g(lo) * g(mid) <= 0.0 {
-                hi = mid;
-            } else {
-                lo = mid;
-            }
-        }
-        let phi = 0.5 * (lo + hi);
+        let phi = bisect(g, law.zero_moment_phi(), std::f64::consts::FRAC_PI_2)?;
         let eps = if self.extensible {
             q * (1.0 - self.nu * self.nu) / (self.young * self.h)
         } else {

@@ -11,7 +11,8 @@ from fmpy.fmi2 import fmi2LastSuccessfulTime
 
 from conftest import DYNAMIC, FLEXIBLE, QUASISTATIC, ROOT
 
-PARAMS = {"fidelity": FLEXIBLE, "mode": DYNAMIC, "mesh": 2}
+# Uniform 2x2 meshes, as the figures below were measured (the scene's default mesh is graded).
+PARAMS = {"fidelity": FLEXIBLE, "mode": DYNAMIC, "mesh": 2, "mesh_crease_grading": 1.0}
 
 
 RATE = 150.0  # N/s: F1 rises to 3 N in 20 ms
@@ -158,7 +159,7 @@ def test_planned_force_ends_at_the_quasi_static_deployment(miura, make_slave):
     plan = list(csv.DictReader(io.StringIO(subprocess.run(
         [str(ROOT / "target" / "release" / "membrane"), "plan",
          str(ROOT / "fmu" / "scenes" / "miura.toml"), "--fidelity", "flexible", "--mesh", "2",
-         "--rho-end", "0.99", "--samples", "200"],
+         "--crease-grading", "1", "--rho-end", "0.99", "--samples", "200"],
         check=True, capture_output=True, text=True).stdout)))
     ts = [float(r["time"]) for r in plan]
     fs = [float(r["F1"]) for r in plan]
@@ -178,7 +179,8 @@ def test_planned_force_ends_at_the_quasi_static_deployment(miura, make_slave):
         s.fmu.setRealInputDerivatives([miura.vr["F1"]], [1], [(force(t1) - force(t0)) / comm])
         s.step(comm)
         rho.append(s.get("rho"))
-    q = make_slave(miura, "qs").init({"fidelity": FLEXIBLE, "mode": QUASISTATIC, "mesh": 2})
+    q = make_slave(miura, "qs").init({"fidelity": FLEXIBLE, "mode": QUASISTATIC, "mesh": 2,
+                                      "mesh_crease_grading": 1.0})
     for k in range(1, 21):
         q.step(0.5, F1=fs[-1] * k / 20)
     rho_qs = q.get("rho")

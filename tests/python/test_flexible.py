@@ -100,7 +100,7 @@ def test_miura_flexible_discard_leaves_the_state_unchanged(miura, make_slave):
     those before it, and the host can restore the last state and continue."""
     from fmpy.fmi1 import FMICallException
 
-    s = make_slave(miura).init({"fidelity": FLEXIBLE, "mesh": 2})
+    s = make_slave(miura).init({"fidelity": FLEXIBLE, "mesh": 2, "mesh_crease_grading": 1.0})
     s.step(0.01, F1=0.05)
     before = s.outputs()
     saved = s.fmu.getFMUstate()
@@ -126,9 +126,9 @@ def test_displacement_driven_miura_fmu(miura_u, make_slave):
     steps, u_end = 8, 0.2
     rows = list(csv.DictReader(io.StringIO(subprocess.run(
         [str(MEMBRANE), "run", str(ROOT / "fmu" / "scenes" / "miura_displacement.toml"),
-         "--mesh", "4", "--load", str(u_end), "--time", str(steps), "--step", "1"],
+         "--mesh", "4", "--crease-grading", "1", "--load", str(u_end), "--time", str(steps), "--step", "1"],
         check=True, capture_output=True, text=True).stdout)))
-    s = make_slave(miura_u).init({"mesh": 4})
+    s = make_slave(miura_u).init({"mesh": 4, "mesh_crease_grading": 1.0})
     names = ["F1", "rho", "u1", "u4", "W_ext", "E_dissipated"]
     assert s.get("F1") == pytest.approx(0.0, abs=1e-9)
     f = [0.0]
@@ -150,7 +150,7 @@ def test_displacement_driven_miura_fmu(miura_u, make_slave):
 
 
 def test_displacement_driven_state_save_restore_is_bit_identical(miura_u, make_slave):
-    s = make_slave(miura_u).init({"mesh": 4})
+    s = make_slave(miura_u).init({"mesh": 4, "mesh_crease_grading": 1.0})
     s.step(1.0, U=0.05)
     saved = s.fmu.getFMUstate()
     first = []
