@@ -40,6 +40,30 @@ impl fmt::Display for LawError {
 }
 impl std::error::Error for LawError {}
 
+/// The root of `g` in [lo, hi] by bisection, until the bracket is narrower than `tol` (at most
+/// 200 halvings), evaluating `g` once per halving; None when g(lo) and g(hi) have the same sign.
+/// (The crease law's zero-moment angle; the Z-fold strip reference.)
+pub fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64, tol: f64) -> Option<f64> {
+    let mut g_lo = g(lo);
+    if g_lo * g(hi) > 0.0 {
+        return None;
+    }
+    for _ in 0..200 {
+        let mid = 0.5 * (lo + hi);
+        let g_mid = g(mid);
+        if g_lo * g_mid <= 0.0 {
+            hi = mid;
+        } else {
+            lo = mid;
+            g_lo = g_mid;
+        }
+        if hi - lo < tol {
+            break;
+        }
+    }
+    Some(0.5 * (lo + hi))
+}
+
 /// The default law, calibrated to the two numbers the paper gives (see README): zero-moment angle
 /// θ0 = 9.4° (φ0 = 4.7°), linear elastic stiffness k_e up to φy = φ0 + 5°, then an exponential
 /// approach to a plastic plateau Mp with hardening slope k_h:
@@ -249,7 +273,7 @@ impl CreaseLaw {
         let n = self.phi.len();
         // The first sign change from negative to non-negative, or an extrapolated root.
         let k = (0..n - 1).find(|&k| self.m[k] < 0.0 && self.m[k + 1] >= 0.0);
-        let (mut lo, mut hi) = match k {
+        let (lo, hi) = match k {
             Some(k) => (self.phi[k], self.phi[k + 1]),
             None if self.m[0] >= 0.0 && self.slope[0] > 0.0 => {
                 let r = self.phi[0] - self.m[0] / self.slope[0];
@@ -260,18 +284,7 @@ impl CreaseLaw {
             }
             None => return None,
         };
-        for _ in 0..200 {
-            let mid = 0.5 * (lo + hi);
-            if self.eval(mid).0 < 0.0 {
-                lo = mid;
-            } else {
-                hi = mid;
-            }
-            if hi - lo < 1e-15 {
-                break;
-            }
-        }
-        Some(0.5 * (lo + hi))
+        bisect(|phi| self.eval(phi).0, lo, hi, 1e-15)
     }
 
     /// Zero-moment unilateral angle φ0 (rad).

@@ -28,26 +28,8 @@
 //! crease (the plate bends anticlastically there and the crease bows along its length), and the
 //! discretization of the crease into node couples.
 
+use crate::crease::law::bisect;
 use crate::crease::CreaseLaw;
-
-/// The root of `g` in [lo, hi] by bisection to 1e-14 (None without a sign change).
-fn bisect(g: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> Option<f64> {
-    if g(lo) * g(hi) > 0.0 {
-        return None;
-    }
-    for _ in 0..200 {
-        let mid = 0.5 * (lo + hi);
-        if g(lo) * g(mid) <= 0.0 {
-            hi = mid;
-        } else {
-            lo = mid;
-        }
-        if hi - lo < 1e-14 {
-            break;
-        }
-    }
-    Some(0.5 * (lo + hi))
-}
 
 /// The strip's answer at one load.
 #[derive(Clone, Copy, Debug)]
@@ -78,14 +60,21 @@ impl Strip {
         self.young * self.h.powi(3) / (12.0 * (1.0 - self.nu * self.nu))
     }
 
-    /// (x(a), z(a)) of the strip leaving the crease at φ under q, with `steps` RK4 steps.
+    /// The membrane stretch ε = q(1 − ν²)/(Eh) under q (0 for an inextensible strip).
+    fn strain(&self, q: f64) -> f64 {
+        if self.extensible {
+            q * (1.0 - self.nu * self.nu) / (self.young * self.h)
+        } else {
+            0.0
+        }
+    }
+
+    /// (x(a), the shooting residual, z0) of the strip leaving the crease at φ under q, with
+    /// `steps` RK4 steps: the residual is z(a), or the signed length left where the strip
+    /// crossed Σ0 (negative) or turned up above it (positive) before its end.
     fn shoot(&self, law: &CreaseLaw, q: f64, phi: f64, steps: usize) -> (f64, f64, f64) {
         let d = self.bending_stiffness();
-        let stretch = if self.extensible {
-            1.0 + q * (1.0 - self.nu * self.nu) / (self.young * self.h)
-        } else {
-            1.0
-        };
+        let stretch = 1.0 + self.strain(q);
         let z0 = law.eval(phi).0 / q;
         let f = |y: [f64; 3]| -> [f64; 3] {
             [stretch * y[2].cos(), stretch * y[2].sin(), q * y[1] / d]
@@ -118,7 +107,12 @@ impl Strip {
     /// the zero-moment angle and flat.
     pub fn solve(&self, law: &CreaseLaw, q: f64, steps: usize) -> Option<StripSolution> {
         let g = |phi: f64| self.shoot(law, q, phi, steps).1;
-        let phi = bisect(g, law.zero_moment_phi() + 1e-9, std::f64::consts::FRAC_PI_2)?;
+        let phi = bisect(
+            g,
+            law.zero_moment_phi() + 1e-9,
+            std::f64::consts::FRAC_PI_2,
+            1e-14,
+        )?;
         let (x, _, z0) = self.shoot(law, q, phi, steps);
         Some(StripSolution {
             phi,
@@ -126,9 +120,7 @@ impl Strip {
             rho: x / self.length,
         })
     }
-}
 
-impl Strip {
     /// The long-strip solution (a ≫ √(D/q)): φ from M(φ)² = 2Dq(1 − sin φ) by bisection.
     pub fn solve_long(&self, law: &CreaseLaw, q: f64) -> Option<StripSolution> {
         let d = self.bending_stiffness();
@@ -136,12 +128,8 @@ impl Strip {
             let m = law.eval(phi).0;
             m * m - 2.0 * d * q * (1.0 - phi.sin())
         };
-        let phi = bisect(g, law.zero_moment_phi(), std::f64::consts::FRAC_PI_2)?;
-        let eps = if self.extensible {
-            q * (1.0 - self.nu * self.nu) / (self.young * self.h)
-        } else {
-            0.0
-        };
+        let phi = bisect(g, law.zero_moment_phi(), std::f64::consts::FRAC_PI_2, 1e-14)?;
+        let eps = self.strain(q);
         let ell = (d / q).sqrt();
         let alpha0 = std::f64::consts::FRAC_PI_2 - phi;
         Some(StripSolution {
