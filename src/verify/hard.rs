@@ -128,16 +128,50 @@ fn check(ok: bool, what: impl FnOnce() -> String) -> Result<(), String> {
     }
 }
 
-/// Ramps a flexible model to `f_end` in `steps` equal steps; ρ after each step.
+/// Ramps a flexible model from its load to `f_end` in `steps` equal steps; ρ at the start and
+/// after each step.
 fn ramp(w: &mut Work, m: &mut FlexibleModel, f_end: f64, steps: usize) -> Result<Vec<f64>, String> {
     let f0 = m.outputs().actuator_force[0];
-    let mut rho = Vec::new();
+    let mut rho = vec![m.outputs().rho];
     for k in 1..=steps {
         w.flex(m, f0 + (f_end - f0) * k as f64 / steps as f64)?;
         finite_outputs(m)?;
         rho.push(m.outputs().rho);
     }
     Ok(rho)
+}
+
+/// Ramps a rigid model from rest to `f_end` in `steps` equal steps; ρ at rest and after each
+/// step.
+fn rigid_ramp(m: &mut RigidModel, f_end: f64, steps: usize) -> Result<Vec<f64>, String> {
+    let mut rho = vec![m.outputs().rho];
+    for k in 1..=steps {
+        m.step(&[f_end * k as f64 / steps as f64], 1.0)
+            .map_err(|e| e.to_string())?;
+        finite_outputs(m)?;
+        rho.push(m.outputs().rho);
+    }
+    Ok(rho)
+}
+
+/// ρ rises at every step of a ramp.
+fn rising(rho: &[f64]) -> Result<(), String> {
+    for k in 1..rho.len() {
+        check(rho[k] > rho[k - 1], || {
+            format!("rho fell at step {k}: {} -> {}", rho[k - 1], rho[k])
+        })?;
+    }
+    Ok(())
+}
+
+/// The tangent at the model's state is positive definite: its smallest eigenvalue relative to
+/// the largest.
+fn stable(m: &mut FlexibleModel) -> Result<f64, String> {
+    let pd = tangent_min_eigenvalue(m);
+    check(pd > 0.0, || {
+        format!("tangent not positive definite: {pd:e}")
+    })?;
+    Ok(pd)
 }
 
 fn deg(t: &[f64]) -> String {
@@ -149,13 +183,9 @@ fn deg(t: &[f64]) -> String {
 
 // ---- 1. creases near flat and folded flat ----
 
-fn miura_rigid_past_0999(_: &mut Work) -> Result<String, String> {
-    let mut m = rigid(&miura(Fidelity::Rigid, 0), law())?;
-    for k in 1..=20 {
-        m.step(&[10.0 * F_FULL * k as f64 / 20.0], 1.0)
-            .map_err(|e| e.to_string())?;
-        finite_outputs(&m)?;
-    }
+fn rigid_past_0999(sc: Scene, full: f64) -> Result<String, String> {
+    let mut m = rigid(&sc, law())?;
+    rigid_ramp(&mut m, 10.0 * full, 20)?;
     let o = m.outputs();
     check(o.rho > 0.999, || format!("rho = {}", o.rho))?;
     check(o.theta.iter().all(|t| *t < std::f64::consts::PI), || {
@@ -168,15 +198,20 @@ fn miura_rigid_past_0999(_: &mut Work) -> Result<String, String> {
     ))
 }
 
+fn miura_rigid_past_0999(_: &mut Work) -> Result<String, String> {
+    rigid_past_0999(miura(Fidelity::Rigid, 0), F_FULL)
+}
+
+fn zfold_rigid_past_0999(_: &mut Work) -> Result<String, String> {
+    rigid_past_0999(zfold(Fidelity::Rigid, 0, 0), Q_FULL)
+}
+
 fn flexible_past_0999(w: &mut Work, sc: Scene, full: f64, factor: f64) -> Result<String, String> {
     let mut m = flexible(&sc, law())?;
     ramp(w, &mut m, factor * full, 20)?;
     let o = m.outputs();
     check(o.rho > 0.999, || format!("rho = {}", o.rho))?;
-    let pd = tangent_min_eigenvalue(&mut m);
-    check(pd > 0.0, || {
-        format!("tangent not positive definite: {pd:e}")
-    })?;
+    let pd = stable(&mut m)?;
     Ok(format!(
         "{factor} x full load: rho = {:.5}, theta = {} deg, min eigenvalue / max {pd:.1e}",
         o.rho,
@@ -190,22 +225,6 @@ fn miura_flexible_past_0999(w: &mut Work) -> Result<String, String> {
 
 fn zfold_flexible_past_0999(w: &mut Work) -> Result<String, String> {
     flexible_past_0999(w, zfold(Fidelity::Flexible, 10, 5), Q_FULL, 10.0)
-}
-
-fn zfold_rigid_past_0999(_: &mut Work) -> Result<String, String> {
-    let mut m = rigid(&zfold(Fidelity::Rigid, 0, 0), law())?;
-    for k in 1..=20 {
-        m.step(&[10.0 * Q_FULL * k as f64 / 20.0], 1.0)
-            .map_err(|e| e.to_string())?;
-        finite_outputs(&m)?;
-    }
-    let o = m.outputs();
-    check(o.rho > 0.999, || format!("rho = {}", o.rho))?;
-    Ok(format!(
-        "10 x full load: rho = {:.6}, theta = {} deg",
-        o.rho,
-        deg(&o.theta)
-    ))
 }
 
 /// The default law with its zero-moment angle moved to θ0 = 0.01° (φ0 = 0.005°): the rest
@@ -222,11 +241,7 @@ fn folded_flat_rest_rigid(_: &mut Work) -> Result<String, String> {
     let mut m = rigid(&miura(Fidelity::Rigid, 0), nearly_flat_law())?;
     let rest = m.outputs();
     finite_outputs(&m)?;
-    for k in 1..=20 {
-        m.step(&[F_FULL * k as f64 / 20.0], 1.0)
-            .map_err(|e| e.to_string())?;
-        finite_outputs(&m)?;
-    }
+    rigid_ramp(&mut m, F_FULL, 20)?;
     let o = m.outputs();
     check(rest.theta[0] < 0.1_f64.to_radians(), || {
         format!("rest theta = {}", deg(&rest.theta))
@@ -248,10 +263,7 @@ fn folded_flat_rest_flexible(w: &mut Work) -> Result<String, String> {
     let rest = m.outputs();
     finite_outputs(&m)?;
     let rho = ramp(w, &mut m, F_FULL, 20)?;
-    let pd = tangent_min_eigenvalue(&mut m);
-    check(pd > 0.0, || {
-        format!("tangent not positive definite: {pd:e}")
-    })?;
+    let pd = stable(&mut m)?;
     Ok(format!(
         "rest theta = {} deg; full load rho = {:.4}, min eigenvalue / max {pd:.1e}",
         deg(&rest.theta),
@@ -340,15 +352,12 @@ fn stiffening_flexible(w: &mut Work) -> Result<String, String> {
 
 fn stiffening_rigid(_: &mut Work) -> Result<String, String> {
     let mut m = rigid(&miura(Fidelity::Rigid, 0), stiffening_law())?;
-    let mut last = m.outputs().rho;
-    for k in 1..=20 {
-        m.step(&[10.0 * F_FULL * k as f64 / 20.0], 1.0)
-            .map_err(|e| e.to_string())?;
-        let rho = m.outputs().rho;
-        check(rho > last, || format!("rho fell: {last} -> {rho}"))?;
-        last = rho;
-    }
-    Ok(format!("10 x full load: rho = {last:.5}, monotone"))
+    let rho = rigid_ramp(&mut m, 10.0 * F_FULL, 20)?;
+    rising(&rho)?;
+    Ok(format!(
+        "10 x full load: rho = {:.5}, monotone",
+        rho[rho.len() - 1]
+    ))
 }
 
 fn force_against_displacement(w: &mut Work) -> Result<String, String> {
@@ -468,17 +477,17 @@ fn controller_rate(w: &mut Work) -> Result<String, String> {
 fn load_and_unload(w: &mut Work) -> Result<String, String> {
     let mut m = flexible(&miura(Fidelity::Flexible, 2), law())?;
     let rest = m.state().q.clone();
-    let rho0 = m.outputs().rho;
-    ramp(w, &mut m, F_FULL, 20)?;
-    let top = m.outputs().rho;
-    ramp(w, &mut m, 0.0, 20)?;
+    let up = ramp(w, &mut m, F_FULL, 20)?;
+    let down = ramp(w, &mut m, 0.0, 20)?;
     let dx = max_diff(&m.state().q, &rest);
     check(dx < 1e-6, || {
         format!("back at zero load {dx:e} m from the rest state")
     })?;
     Ok(format!(
-        "rho {rho0:.4} -> {top:.4} -> {:.4}; max abs(q - q_rest) = {dx:.1e} m",
-        m.outputs().rho
+        "rho {:.4} -> {:.4} -> {:.4}; max abs(q - q_rest) = {dx:.1e} m",
+        up[0],
+        up[up.len() - 1],
+        down[down.len() - 1]
     ))
 }
 
@@ -487,11 +496,7 @@ fn load_and_unload(w: &mut Work) -> Result<String, String> {
 fn monotone_flexible(w: &mut Work, sc: Scene) -> Result<String, String> {
     let mut m = flexible(&sc, law())?;
     let rho = ramp(w, &mut m, F_FULL, 20)?;
-    for k in 1..rho.len() {
-        check(rho[k] > rho[k - 1], || {
-            format!("rho fell at step {}: {} -> {}", k + 1, rho[k - 1], rho[k])
-        })?;
-    }
+    rising(&rho)?;
     let o = m.outputs();
     Ok(format!(
         "full load: rho = {:.4}, theta = {} deg, rising at every step",
@@ -621,14 +626,7 @@ fn aspect_ratio_20(w: &mut Work) -> Result<String, String> {
     // Z-fold facets 25 × 50 mm on 40 × 4 elements: 0.625 mm across the crease, 12.5 mm along.
     let sc = zfold(Fidelity::Flexible, 40, 4);
     let mut m = flexible(&sc, law())?;
-    let mut last = m.outputs().rho;
-    for k in 1..=10 {
-        w.flex(&mut m, Q_FULL * k as f64 / 10.0)?;
-        finite_outputs(&m)?;
-        let rho = m.outputs().rho;
-        check(rho > last, || format!("rho fell: {last} -> {rho}"))?;
-        last = rho;
-    }
+    rising(&ramp(w, &mut m, Q_FULL, 10)?)?;
     let o = m.outputs();
     Ok(format!(
         "Z-fold 40x4 (elements 0.625 x 12.5 mm): full load rho = {:.4}, phi = {:.2} deg",
