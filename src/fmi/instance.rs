@@ -492,22 +492,21 @@ impl Instance {
         }
         let start = model.state().clone();
         let mut result = model.step_ramp(&self.inputs, &self.slopes, h);
+        // The outputs of the new state, computed once: for the check below and for the host.
+        let mut outputs = None;
         if result.is_ok() {
             // A safety net for states no solver produced (a restored state of garbage numbers):
             // a step that ends in non-finite numbers did not happen.
             let o = model.outputs();
-            let what = model.state().non_finite().or_else(|| {
-                let finite = [o.rho, o.d_e, o.e_crease, o.e_strain, o.e_kinetic, o.w_ext]
-                    .iter()
-                    .chain(&o.theta)
-                    .all(|x| x.is_finite());
-                (!finite).then_some("output")
-            });
+            let finite = o.state_outputs_finite();
+            let what = model.state().non_finite().or((!finite).then_some("output"));
             if let Some(what) = what {
                 model.set_state(start).map_err(|e| e.to_string()).ok();
                 result = Err(StepError::NotConverged {
                     detail: format!("the step ended in a non-finite {what}"),
                 });
+            } else {
+                outputs = Some(o);
             }
         }
         match result {
@@ -517,7 +516,7 @@ impl Instance {
                     *u += *d * h;
                     *d = 0.0;
                 }
-                self.outputs = model.outputs();
+                self.outputs = outputs.unwrap_or_else(|| model.outputs());
                 self.last_successful_time = model.state().time;
                 // Numerical energy creation beyond 0.1% of the work flags an unstable
                 // integration (flexible dynamics): say so, the step itself stands.

@@ -172,6 +172,25 @@ pub struct Outputs {
     pub sigma_vm_max: f64,
 }
 
+impl Outputs {
+    /// Whether the outputs of the state are finite: ρ, d_e, the crease angles and the energies
+    /// of the state (crease, strain, kinetic) and W_ext. (σ_vm,max is left out: it is NaN, not a
+    /// failed state, where an element's normal degenerates.)
+    pub fn state_outputs_finite(&self) -> bool {
+        [
+            self.rho,
+            self.d_e,
+            self.e_crease,
+            self.e_strain,
+            self.e_kinetic,
+            self.w_ext,
+        ]
+        .iter()
+        .chain(&self.theta)
+        .all(|x| x.is_finite())
+    }
+}
+
 /// Why a step could not be taken. The state is unchanged after any of these.
 #[derive(Clone, Debug, PartialEq)]
 pub enum StepError {

@@ -104,8 +104,7 @@ fn rigid(sc: &Scene, law: CreaseLaw) -> Result<RigidModel, String> {
 
 fn finite_outputs(m: &dyn Model) -> Result<(), String> {
     let o = m.outputs();
-    let all = [o.rho, o.d_e, o.e_crease, o.e_strain, o.sigma_vm_max];
-    if all.iter().chain(&o.theta).all(|v| v.is_finite()) {
+    if o.state_outputs_finite() && o.sigma_vm_max.is_finite() {
         Ok(())
     } else {
         Err(format!("non-finite outputs: {o:?}"))
