@@ -1,6 +1,6 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MiuraOri" guid="{92393092-bc92-5bc8-5dbf-1f5704b4ba98}" description="Miura-ori unit membrane deployed by dragging forces at its corners (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
-  <CoSimulation modelIdentifier="MiuraOri" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraOri" guid="{58348696-570c-13b0-a9aa-574f295d9247}" description="Miura-ori unit membrane deployed by dragging forces at its corners (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+  <CoSimulation modelIdentifier="MiuraOri" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
       <BaseUnit m="1"/>
@@ -158,6 +158,15 @@
     </ScalarVariable>
     <ScalarVariable name="rayleigh_beta" valueReference="34" description="flexible dynamics: stiffness-proportional Rayleigh damping (tangent at the initial state)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="1e-6"/>
+    </ScalarVariable>
+    <ScalarVariable name="vtk_directory" valueReference="35" description="flexible model: directory for a ParaView series of the deformed membrane (&lt;model name&gt;.pvd, a frame per communication point, see vtk_interval); empty: none" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
+    </ScalarVariable>
+    <ScalarVariable name="vtk_interval" valueReference="36" description="least simulated time between two ParaView frames (0: every communication point)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="s" start="0.0"/>
+    </ScalarVariable>
+    <ScalarVariable name="vtk_subdivisions" valueReference="37" description="sample intervals per element edge in the ParaView frames (1 to 16; the ANCF field is cubic)" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="3"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

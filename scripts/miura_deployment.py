@@ -9,8 +9,10 @@ FMU refuses the flexible model or its quasi-static path stops (fmi2Discard), the
 runs the full ramp and the flexible path is kept up to where it stopped
 (miura_deployment_flexible.csv, dashed in the plot).
 
-Writes <out>/miura_deployment.csv (and miura_deployment_rigid.csv) and <out>/miura_deployment.png
-and prints a one-line summary.
+Writes <out>/miura_deployment.csv (and miura_deployment_rigid.csv) and <out>/miura_deployment.png;
+the flexible run also writes the ParaView series <out>/paraview/MiuraOri.pvd (the FMU's
+vtk_directory, a frame every 0.1 s) and renders three of its frames, coloured by von Mises stress,
+to <out>/miura_deployment_membrane.png. Prints its progress and a one-line summary.
 
 Usage: python scripts/miura_deployment.py [--fmu target/fmu/MiuraOri.fmu] [--out results]
                                           [--fidelity best|flexible|rigid] [--mesh N]
@@ -34,6 +36,7 @@ RAMP_TIME = 10.0  # s
 STEP = 0.01  # s
 FIDELITIES = [("flexible", 2), ("rigid", 1)]
 QUASISTATIC = 1
+VTK_INTERVAL = 0.1  # s between the frames of the ParaView series
 OUTPUTS = ["rho", "d_e", "theta[1]", "theta[2]", "theta[3]", "theta[4]"]
 
 
@@ -53,9 +56,11 @@ def load_at(t):
     return FULL_LOAD * np.clip(np.asarray(t) / RAMP_TIME, 0.0, 1.0)
 
 
-def simulate_flexible(unzipdir: str, mesh: int, logger):
+def simulate_flexible(unzipdir: str, mesh: int, logger, vtk_dir: Path | None = None):
     """The flexible quasi-static ramp stepped by hand, so that the path up to an fmi2Discard is
-    kept. Returns (structured array of the completed samples, completed: bool, message)."""
+    kept, printing its progress; with `vtk_dir` the FMU writes the ParaView series there (a frame
+    every VTK_INTERVAL). Returns (structured array of the completed samples, completed: bool,
+    message)."""
     import fmpy
     from fmpy.fmi1 import FMICallException
     from fmpy.fmi2 import FMU2Slave
@@ -70,6 +75,9 @@ def simulate_flexible(unzipdir: str, mesh: int, logger):
         fmu.setupExperiment(startTime=0.0)
         fmu.enterInitializationMode()
         fmu.setInteger([vr["fidelity"], vr["mode"], vr["mesh"]], [2, QUASISTATIC, mesh])
+        if vtk_dir is not None:
+            fmu.setString([vr["vtk_directory"]], [str(vtk_dir)])
+            fmu.setReal([vr["vtk_interval"]], [VTK_INTERVAL])
         fmu.exitInitializationMode()
         n = int(round(RAMP_TIME / STEP))
         t_start = time.perf_counter()
@@ -82,9 +90,15 @@ def simulate_flexible(unzipdir: str, mesh: int, logger):
                 why = f"stopped at F1 = {FULL_LOAD * (k + 1) / n:.3f} N: {e}"
                 break
             rows.append(((k + 1) * STEP, *fmu.getReal([vr[o] for o in OUTPUTS])))
-            if (k + 1) % 100 == 0:
-                print(f"  [flexible {mesh}x{mesh}] step {k + 1}/{n}: F1 = {FULL_LOAD * (k + 1) / n:.3f} N, "
-                      f"rho = {rows[-1][1]:.4f}, {time.perf_counter() - t_start:.1f} s", flush=True)
+            if (k + 1) % 50 == 0 or k == 0:
+                elapsed = time.perf_counter() - t_start
+                # the remaining time from the steps so far (none after the first: it holds
+                # the first factorization)
+                left = (f"about {elapsed * (n - k - 1) / (k + 1):5.1f} s to go" if k > 0
+                        else "estimating the time to go")
+                print(f"  [flexible {mesh}x{mesh}] t = {(k + 1) * STEP:5.2f} s of {RAMP_TIME:g}, "
+                      f"F1 = {FULL_LOAD * (k + 1) / n:6.3f} N, rho = {rows[-1][1]:.4f}; "
+                      f"{elapsed:5.1f} s elapsed, {left}", flush=True)
         else:
             done = True
         fmu.terminate()
@@ -108,7 +122,7 @@ def simulate(unzipdir: str, fidelity: int, logger):
     )
 
 
-def run_best_fidelity(fmu: str, choice: str = "best", mesh: int = 4):
+def run_best_fidelity(fmu: str, choice: str = "best", mesh: int = 4, vtk_dir: Path | None = None):
     """Returns (result, fidelity name, wall time, note, partial flexible result or None)."""
     import fmpy
     from fmpy.fmi1 import FMICallException
@@ -125,7 +139,7 @@ def run_best_fidelity(fmu: str, choice: str = "best", mesh: int = 4):
         partial = None
         if choice in ("best", "flexible"):
             t0 = time.perf_counter()
-            res, done, why = simulate_flexible(unzipdir, mesh, logger)
+            res, done, why = simulate_flexible(unzipdir, mesh, logger, vtk_dir)
             wall = time.perf_counter() - t0
             if done:
                 ref = simulate(unzipdir, 1, logger) if choice == "best" else None
@@ -234,8 +248,19 @@ def main(argv=None):
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
 
-    res, fidelity, wall, note, partial = run_best_fidelity(str(fmu), a.fidelity, a.mesh)
+    vtk_dir = (out / "paraview").resolve()
+    if vtk_dir.is_dir():
+        shutil.rmtree(vtk_dir)
+    res, fidelity, wall, note, partial = run_best_fidelity(str(fmu), a.fidelity, a.mesh, vtk_dir)
     print(f"fidelity used: {fidelity} ({note})")
+    pvd = vtk_dir / "MiuraOri.pvd"
+    if pvd.is_file():
+        import render_vtu
+
+        picture = out / "miura_deployment_membrane.png"
+        render_vtu.render(pvd, picture, frames="t=0,0.5,10",
+                          title=f"Miura-ori unit, {fidelity}: the membrane coloured by von Mises stress")
+        print(f"ParaView series {pvd} ({len(render_vtu.read_pvd(pvd))} frames); picture {picture}")
 
     f1 = write_csv(out / "miura_deployment.csv", res)
     if partial is not None and fidelity.startswith("flexible"):

@@ -11,6 +11,7 @@
 pub mod assembly;
 pub mod crease;
 pub mod element;
+pub mod field;
 pub mod flexible;
 pub mod fmi;
 pub mod mesh;
@@ -21,6 +22,7 @@ pub mod scene;
 pub mod simulation;
 pub mod solve;
 pub mod verify;
+pub mod vtk;
 
 pub use scene::Scene;
 pub use simulation::{Model, Outputs, State};

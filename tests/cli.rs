@@ -57,8 +57,36 @@ fn an_input_history_reproduces_the_linear_ramp() {
         .args(["run", &scene, "--input", csv.to_str().unwrap()])
         .output()
         .unwrap();
-    assert!(!out.status.success());
+    assert_eq!(out.status.code(), Some(2), "bad input");
     assert!(String::from_utf8_lossy(&out.stderr).contains("increasing t"));
+}
+
+/// Exit status: 0 success, 1 a solve without a (stable) solution, 2 bad input or usage.
+#[test]
+fn exit_status_tells_failures_apart() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let scene = format!("{root}/fmu/scenes/miura.toml");
+    let status = |args: &[&str]| {
+        let out = Command::new(env!("CARGO_BIN_EXE_membrane"))
+            .args(args)
+            .output()
+            .unwrap();
+        (
+            out.status.code(),
+            String::from_utf8_lossy(&out.stderr).into_owned(),
+        )
+    };
+    assert_eq!(status(&["rigid", &scene]).0, Some(0));
+    let (c, e) = status(&["run", "no/such/scene.toml"]);
+    assert_eq!(c, Some(2), "{e}");
+    let (c, e) = status(&["run", &scene, "--no-such-option"]);
+    assert_eq!(c, Some(2), "{e}");
+    let (c, e) = status(&["run", &scene, "--mesh", "abc"]);
+    assert_eq!(c, Some(2), "{e}");
+    // The quasi-static path to the full load ends at rho = 0.9972: a plan to 0.999 has no path.
+    let (c, e) = status(&["plan", &scene, "--rho-end", "0.999"]);
+    assert_eq!(c, Some(1), "{e}");
+    assert!(e.contains("reaches rho"), "{e}");
 }
 
 /// `membrane run PLATE_SCENE --mode dynamic`: the falling plate's free corner falls freely at

@@ -645,7 +645,12 @@ impl Host<'_> {
                 let (u, k) = (self.rho(), self.pick(Vr::Input, None));
                 let (dk, mut du) = (1.0, 0.0);
                 let s = fmi2GetDirectionalDerivative(c, &u, 1, &k, 1, &dk, &mut du);
-                (Func::GetDirectionalDerivative, s, vec![ERROR], None)
+                if s == OK && !du.is_finite() {
+                    return Err(format!("drho/dF1 = {du}"));
+                }
+                // Quasi-static equilibria give dρ/dF1; dynamic mode and unstable states decline
+                // with fmi2Discard (logged) and the instance goes on.
+                (Func::GetDirectionalDerivative, s, vec![OK, DISCARD], None)
             }
             Call::CancelStep => (Func::CancelStep, fmi2CancelStep(c), vec![ERROR], None),
             Call::GetStatus => {

@@ -27,22 +27,33 @@ struct Cli {
 enum Cmd {
     /// Package scenes as FMUs (target/fmu/<name>.fmu).
     Fmu {
+        /// Scene files (TOML), one FMU each.
         scenes: Vec<PathBuf>,
         /// The compiled FMU library (default: libmembrane.so next to this executable).
         #[arg(long)]
         lib: Option<PathBuf>,
+        /// Directory of the FMUs.
         #[arg(long, default_value = "target/fmu")]
         out: PathBuf,
     },
     /// Print the modelDescription.xml of a scene.
-    ModelDescription { scene: PathBuf },
+    ModelDescription {
+        /// Scene file (TOML).
+        scene: PathBuf,
+    },
     /// Write the default crease law CSV (the analytic law sampled).
-    Law { out: PathBuf },
+    Law {
+        /// CSV file to write (phi in deg, M in N·m/m).
+        out: PathBuf,
+    },
     /// Run a scene directly with a linear ramp of its input to full load; CSV to stdout.
     Run {
+        /// Scene file (TOML, SI units; e.g. fmu/scenes/miura.toml).
         scene: PathBuf,
+        /// Facet model (default: the scene's simulation.fidelity).
         #[arg(long, value_parser = ["rigid", "flexible"])]
         fidelity: Option<String>,
+        /// Equilibrium per step or the equations of motion (default: the scene's).
         #[arg(long, value_parser = ["quasistatic", "dynamic"])]
         mode: Option<String>,
         /// Ramp duration (s).
@@ -51,7 +62,8 @@ enum Cmd {
         /// Communication step (s).
         #[arg(long, default_value_t = 0.01)]
         step: f64,
-        /// Final input (default: the actuator's full_load).
+        /// Final input, in the actuator's unit: N (Miura-ori F1), N/m (Z-fold q), m
+        /// (displacement control); default the actuator's full_load. Negative: --load=-1.
         #[arg(long)]
         load: Option<f64>,
         /// Mesh: elements per facet edge (Miura-ori), or "NXxNY" (Z-fold).
@@ -97,6 +109,19 @@ enum Cmd {
         /// Directory of the --stress-at fields.
         #[arg(long, default_value = "target/stress")]
         stress_dir: PathBuf,
+        /// Flexible: write the deformed facets and the creases as a ParaView time series to
+        /// this directory (membrane.pvd and two .vtu files per frame: facets with displacement
+        /// (m), von Mises stress (Pa, mid-surface and faces) and membrane strain; creases with
+        /// the fold angle (deg) and moment (N·m/m)).
+        #[arg(long)]
+        vtk: Option<PathBuf>,
+        /// With --vtk: a frame every this many output steps (and always the first and last).
+        #[arg(long, default_value_t = 1)]
+        vtk_every: usize,
+        /// With --vtk: sample intervals per element edge (the ANCF field is cubic; 1 draws the
+        /// elements flat between their nodes).
+        #[arg(long, default_value_t = 3)]
+        vtk_subdivisions: usize,
     },
     /// Run the verification benchmarks (plates and shells); non-zero exit status when a case fails.
     Verify {
@@ -109,6 +134,7 @@ enum Cmd {
     },
     /// Timing of assembly, factorization and solve per Newton iteration (release build).
     Bench {
+        /// Repeats of each timing (the table prints their median).
         #[arg(long, default_value_t = 5)]
         repeats: usize,
         /// Instead of the plate benchmarks: the flexible quasi-static paths (Miura-ori ramp on
@@ -136,11 +162,15 @@ enum Cmd {
     /// Plan the driving force: F(t) for a linear rise of rho from its initial value to --rho-end
     /// in --time seconds, from the quasi-static path (CSV in fmpy's input format to stdout).
     Plan {
+        /// Scene file (TOML, SI units; e.g. fmu/scenes/miura.toml).
         scene: PathBuf,
+        /// Facet model (default: the scene's simulation.fidelity).
         #[arg(long, value_parser = ["rigid", "flexible"])]
         fidelity: Option<String>,
+        /// Duration of the linear rise (s).
         #[arg(long, default_value_t = 10.0)]
         time: f64,
+        /// Deployment ratio at the end of the rise (1).
         #[arg(long, default_value_t = 0.997)]
         rho_end: f64,
         /// Samples of the plan.
@@ -161,6 +191,7 @@ enum Cmd {
     /// increment to DIR/flexible_<n>x<n>.csv and the fold angle along every crease at the ends of the load steps to DIR/profile_<n>x<n>.csv, the rigid path to DIR/rigid.csv, and the table of
     /// rho at the load factors 0.05, 0.1, 0.15, 0.5, 1 with wall time and iterations to stdout.
     Study {
+        /// Scene file (TOML, SI units; e.g. fmu/scenes/miura.toml).
         scene: PathBuf,
         /// Elements per facet side, comma-separated.
         #[arg(long, default_value = "4,6,8,10", value_delimiter = ',')]
@@ -168,6 +199,7 @@ enum Cmd {
         /// Load steps of the ramp (their ends are recorded as well as every increment).
         #[arg(long, default_value_t = 20)]
         steps: usize,
+        /// Directory of the CSV files.
         #[arg(long, default_value = "target/study/miura")]
         out: PathBuf,
         /// Grading exponent of the facet meshes towards the creases (1 = uniform).
@@ -178,6 +210,7 @@ enum Cmd {
     /// load and the crease moment; `membrane::verify::zfold_strip`): phi (deg), d_e (m) and rho at
     /// the given loads (N/m; default the full load), as CSV.
     Strip {
+        /// Scene file (TOML, SI units; e.g. fmu/scenes/miura.toml).
         scene: PathBuf,
         /// Edge loads q (N/m), comma-separated.
         #[arg(long, value_delimiter = ',')]
@@ -193,10 +226,54 @@ enum Cmd {
     },
     /// Print the rigid model's reference figures (rest state, Eq. 37 force at given gamma1).
     Rigid {
+        /// Scene file (TOML, SI units; e.g. fmu/scenes/miura.toml).
         scene: PathBuf,
+        /// Sector angle γ1 of the deployed unit (deg) for the Eq. 37 force.
         #[arg(long, default_value_t = 4.14)]
         gamma1_deg: f64,
     },
+}
+
+/// How a command failed, and its exit status: bad input or usage 2 (clap's own status for usage),
+/// a solve that did not converge, found no stable equilibrium or failed its check 1.
+enum Failure {
+    Input(String),
+    Solver(String),
+}
+
+impl From<String> for Failure {
+    fn from(s: String) -> Self {
+        Failure::Input(s)
+    }
+}
+
+impl From<&str> for Failure {
+    fn from(s: &str) -> Self {
+        Failure::Input(s.to_string())
+    }
+}
+
+/// A model that could not be built: a scene or law the model refuses is bad input, an initial
+/// equilibrium that was not found is a solver failure.
+fn build_failure(e: membrane::simulation::BuildError) -> Failure {
+    match e {
+        membrane::simulation::BuildError::Initial(_) => Failure::Solver(e.to_string()),
+        _ => Failure::Input(e.to_string()),
+    }
+}
+
+/// A bar on stderr for `n` steps, drawn only on a terminal (hidden in pipes and CI).
+fn progress(n: u64, what: &str) -> indicatif::ProgressBar {
+    let bar = indicatif::ProgressBar::new(n);
+    bar.set_style(
+        indicatif::ProgressStyle::with_template(
+            "{prefix} [{bar:30}] {pos}/{len} {msg} ({elapsed}, about {eta} to go)",
+        )
+        .expect("a valid template")
+        .progress_chars("=> "),
+    );
+    bar.set_prefix(what.to_string());
+    bar
 }
 
 fn load_scene(p: &Path) -> Result<Scene, String> {
@@ -209,7 +286,7 @@ fn default_lib() -> Result<PathBuf, String> {
     Ok(dir.join("libmembrane.so"))
 }
 
-fn run(cli: Cli) -> Result<(), String> {
+fn run(cli: Cli) -> Result<(), Failure> {
     match cli.cmd {
         Cmd::Fmu { scenes, lib, out } => {
             let lib = match lib {
@@ -353,7 +430,10 @@ fn run(cli: Cli) -> Result<(), String> {
             }
             let failed = rows.iter().filter(|r| !r.pass).count();
             if failed > 0 {
-                return Err(format!("{failed} of {} cases failed", rows.len()));
+                return Err(Failure::Solver(format!(
+                    "{failed} of {} cases failed",
+                    rows.len()
+                )));
             }
         }
         Cmd::Plan {
@@ -390,7 +470,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 let law = membrane::crease::CreaseLaw::from_csv_file(&sc.crease_law_path(dir))
                     .map_err(|e| e.to_string())?;
                 let run =
-                    membrane::verify::miura::flexible_path(&sc, &law, sc.mesh.n as usize, 200)?;
+                    membrane::verify::miura::flexible_path(&sc, &law, sc.mesh.n as usize, 200)
+                        .map_err(Failure::Solver)?;
                 membrane::plan::Path {
                     points: run
                         .points
@@ -399,15 +480,15 @@ fn run(cli: Cli) -> Result<(), String> {
                         .collect(),
                 }
             } else {
-                let mut model = simulation::build(&sc, dir).map_err(|e| e.to_string())?;
+                let mut model = simulation::build(&sc, dir).map_err(build_failure)?;
                 membrane::plan::quasi_static_path(
                     model.as_mut(),
                     sc.actuators[0].full_load,
                     path_steps,
                 )
-                .map_err(|e| e.to_string())?
+                .map_err(|e| Failure::Solver(e.to_string()))?
             };
-            let plan = path.plan(rho_end, time, samples)?;
+            let plan = path.plan(rho_end, time, samples).map_err(Failure::Solver)?;
             print!("{}", membrane::plan::to_csv(&plan, &sc.actuators[0].name));
         }
         Cmd::Bench {
@@ -417,7 +498,8 @@ fn run(cli: Cli) -> Result<(), String> {
         } => membrane::verify::longrun::print_long_runs(
             &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu/scenes"),
             long_scale,
-        )?,
+        )
+        .map_err(Failure::Solver)?,
         Cmd::Bench {
             repeats,
             dynamics: Some(meshes),
@@ -428,7 +510,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 .filter(|m| !m.trim().is_empty())
                 .map(|m| m.trim().parse().map_err(|_| format!("bad mesh {m:?}")))
                 .collect::<Result<_, String>>()?;
-            membrane::verify::bench::print_dynamics_bench(&meshes, repeats)?
+            membrane::verify::bench::print_dynamics_bench(&meshes, repeats)
+                .map_err(Failure::Solver)?
         }
         Cmd::Bench {
             repeats,
@@ -445,7 +528,8 @@ fn run(cli: Cli) -> Result<(), String> {
                 .split(',')
                 .map(|m| m.trim().parse().map_err(|_| format!("bad mesh {m:?}")))
                 .collect::<Result<_, String>>()?;
-            membrane::verify::bench::print_path_bench(&meshes, !no_zfold, repeats)?
+            membrane::verify::bench::print_path_bench(&meshes, !no_zfold, repeats)
+                .map_err(Failure::Solver)?
         }
         Cmd::ModelDescription { scene } => print!("{}", model_description(&load_scene(&scene)?)),
         Cmd::Law { out } => {
@@ -470,6 +554,9 @@ fn run(cli: Cli) -> Result<(), String> {
             input,
             stress_at,
             stress_dir,
+            vtk,
+            vtk_every,
+            vtk_subdivisions,
         } => {
             if is_static || is_plate_scene(&scene) {
                 return match mode.as_deref() {
@@ -483,8 +570,9 @@ fn run(cli: Cli) -> Result<(), String> {
                         integrator_tolerance,
                         spectral_radius,
                         fixed_step,
-                    ),
-                    _ => run_static(&scene),
+                    )
+                    .map_err(Failure::Solver),
+                    _ => run_static(&scene).map_err(Failure::Solver),
                 };
             }
             let mut sc = load_scene(&scene)?;
@@ -499,7 +587,7 @@ fn run(cli: Cli) -> Result<(), String> {
                         sc.mesh.nx = *nx;
                         sc.mesh.ny = *ny
                     }
-                    _ => return Err(format!("bad mesh {m:?}")),
+                    _ => return Err(format!("bad mesh {m:?}").into()),
                 }
             }
             if let Some(e) = young {
@@ -540,7 +628,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 let law = membrane::crease::CreaseLaw::from_csv_file(&sc.crease_law_path(dir))
                     .map_err(|e| e.to_string())?;
                 let mut m =
-                    membrane::flexible::FlexibleModel::new(&sc, law).map_err(|e| e.to_string())?;
+                    membrane::flexible::FlexibleModel::new(&sc, law).map_err(build_failure)?;
                 println!("U,input,rho,d_e,theta_deg...");
                 let du = m.default_du() * step;
                 let r = m.trace_displacement(full, f64::INFINITY, du, |m, u, f| {
@@ -552,9 +640,9 @@ fn run(cli: Cli) -> Result<(), String> {
                         .collect();
                     println!("{u:e},{f:e},{:.9},{:.6e},{}", o.rho, o.d_e, th.join(","));
                 });
-                return r.map_err(|e| e.to_string());
+                return r.map_err(|e| Failure::Solver(e.to_string()));
             }
-            let mut model = simulation::build(&sc, dir).map_err(|e| e.to_string())?;
+            let mut model = simulation::build(&sc, dir).map_err(build_failure)?;
             let n = (time / step).round() as usize;
             let o = model.outputs();
             let head: Vec<String> = (1..=o.theta.len())
@@ -589,6 +677,27 @@ fn run(cli: Cli) -> Result<(), String> {
                 );
             };
             print(0.0, 0.0, model.as_ref());
+            let mut series = match &vtk {
+                Some(d) => {
+                    if model.surface_field(1).is_none() {
+                        return Err(
+                            "--vtk needs a flexible model (rigid panels have no field)".into()
+                        );
+                    }
+                    Some(
+                        membrane::vtk::Series::new(d, "membrane")
+                            .map_err(|e| format!("{}: {e}", d.display()))?,
+                    )
+                }
+                None => None,
+            };
+            let mut frame = |m: &dyn Model, t: f64| -> Result<(), String> {
+                if let (Some(s), Some(f)) = (series.as_mut(), m.surface_field(vtk_subdivisions)) {
+                    s.add(&f, t).map_err(|e| format!("--vtk: {e}"))?;
+                }
+                Ok(())
+            };
+            frame(model.as_ref(), 0.0)?;
             // Quasi-static: the equilibrium at each step's end load. Dynamic: the slope
             // F = full·t/time ramped inside each step (input derivatives).
             let dynamic = sc.simulation.mode == Mode::Dynamic;
@@ -601,6 +710,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 None => full * (k as f64 / n as f64),
             };
             let wall = std::time::Instant::now();
+            let bar = progress(n as u64, "run");
             for k in 1..=n {
                 let f = at(k);
                 let res = if dynamic {
@@ -609,13 +719,26 @@ fn run(cli: Cli) -> Result<(), String> {
                 } else {
                     model.step(&[f], step)
                 };
-                res.map_err(|e| format!("t = {}: {e}", k as f64 * step))?;
+                res.map_err(|e| {
+                    bar.abandon();
+                    Failure::Solver(format!("t = {}: {e}", k as f64 * step))
+                })?;
                 print(k as f64 * step, f, model.as_ref());
+                bar.set_position(k as u64);
+                bar.set_message(format!(
+                    "t = {:.3} s, rho = {:.4}",
+                    k as f64 * step,
+                    model.outputs().rho
+                ));
                 let t = k as f64 * step;
+                if k % vtk_every.max(1) == 0 || k == n {
+                    frame(model.as_ref(), t)?;
+                }
                 if stress_at.iter().any(|&ts| (ts - t).abs() < 0.25 * step) {
                     write_stress_field(model.as_ref(), t, &stress_dir)?;
                 }
             }
+            bar.finish_and_clear();
             eprintln!("wall time {:.3} s", wall.elapsed().as_secs_f64());
             if let Some(r) = model.work_report() {
                 eprintln!("{r}");
@@ -657,7 +780,7 @@ fn run(cli: Cli) -> Result<(), String> {
             for q in loads {
                 let s = strip
                     .solve_long(&law, q)
-                    .ok_or(format!("no strip equilibrium at q = {q}"))?;
+                    .ok_or_else(|| Failure::Solver(format!("no strip equilibrium at q = {q}")))?;
                 println!(
                     "{q},{:.9},{:.9e},{:.9},{:.6e}",
                     s.phi.to_degrees(),
@@ -667,7 +790,7 @@ fn run(cli: Cli) -> Result<(), String> {
                 );
             }
         }
-        Cmd::HardCases { filter } => hard_cases(filter.as_deref())?,
+        Cmd::HardCases { filter } => hard_cases(filter.as_deref()).map_err(Failure::Solver)?,
         Cmd::Rigid { scene, gamma1_deg } => {
             let sc = load_scene(&scene)?;
             let dir = scene.parent().unwrap_or(Path::new("."));
@@ -744,9 +867,16 @@ fn study(
             .map(|p| p.outputs.rho)
     };
     let mut runs = Vec::new();
+    let bar = progress(meshes.len() as u64, "study");
     for &n in meshes {
-        eprintln!("mesh {n}x{n} ...");
-        match miura::flexible_path(&sc, &law, n, steps) {
+        bar.set_message(format!("mesh {n}x{n}"));
+        bar.enable_steady_tick(std::time::Duration::from_millis(500));
+        if bar.is_hidden() {
+            eprintln!("mesh {n}x{n} ...");
+        }
+        let result = miura::flexible_path(&sc, &law, n, steps);
+        bar.inc(1);
+        match result {
             Ok(r) => {
                 std::fs::write(
                     out.join(format!("flexible_{n}x{n}.csv")),
@@ -763,6 +893,7 @@ fn study(
             Err(e) => println!("mesh {n}x{n}: FAILED: {e}"),
         }
     }
+    bar.finish_and_clear();
     let fmt = |v: Option<f64>| v.map_or("-".to_string(), |r| format!("{r:.4}"));
     println!("\nrho at load factor (F1/{full} N):\n");
     println!("| model | 0.05 | 0.1 | 0.15 | 0.5 | 1.0 | theta1..4 at 1.0 [deg] | increments | Newton its | snaps | max residual/bound | wall [s] |");
@@ -1034,12 +1165,18 @@ fn hard_cases(filter: Option<&str>) -> Result<(), String> {
     }
 }
 
+/// Exit status 0 on success, 1 where a solve did not converge, found no stable equilibrium or a
+/// check failed, 2 for bad input or usage.
 fn main() -> ExitCode {
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
-        Err(e) => {
+        Err(Failure::Solver(e)) => {
             eprintln!("membrane: {e}");
-            ExitCode::FAILURE
+            ExitCode::from(1)
+        }
+        Err(Failure::Input(e)) => {
+            eprintln!("membrane: {e}");
+            ExitCode::from(2)
         }
     }
 }

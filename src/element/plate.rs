@@ -1037,14 +1037,33 @@ impl ThinPlate {
         (self.to_voigt * t, self.to_voigt * k)
     }
 
+    /// Plane-stress von Mises stress of `σ = [σ11, σ22, σ12]`.
+    fn von_mises_of(s: Vector3<f64>) -> f64 {
+        (s[0] * s[0] - s[0] * s[1] + s[1] * s[1] + 3.0 * s[2] * s[2]).sqrt()
+    }
+
     /// Von Mises stress of `σ = D(ε + zκ)` maximised over `z = ±h/2`.
     fn von_mises_from(&self, eps: &Vector3<f64>, kap: &Vector3<f64>) -> f64 {
         let hh = 0.5 * self.material.thickness;
-        let vm =
-            |s: Vector3<f64>| (s[0] * s[0] - s[0] * s[1] + s[1] * s[1] + 3.0 * s[2] * s[2]).sqrt();
-        let top = vm(self.d_plane * (eps + kap * hh));
-        let bot = vm(self.d_plane * (eps - kap * hh));
+        let top = Self::von_mises_of(self.d_plane * (eps + kap * hh));
+        let bot = Self::von_mises_of(self.d_plane * (eps - kap * hh));
         top.max(bot)
+    }
+
+    /// At `(ξ, η)`: the membrane strain `[E11, E22, 2E12]` (material frame), the von Mises
+    /// stress of the mid-surface (`z = 0`) and the larger of the two faces `z = ±h/2` (Pa).
+    pub fn strain_and_von_mises_at(
+        &self,
+        e: &Vec36,
+        xi: f64,
+        eta: f64,
+    ) -> (Vector3<f64>, f64, f64) {
+        let (eps, kap) = self.membrane_strain_and_curvature(e, xi, eta);
+        (
+            eps,
+            Self::von_mises_of(self.d_plane * eps),
+            self.von_mises_from(&eps, &kap),
+        )
     }
 
     /// Plane-stress von Mises stress (Pa) at `(ξ, η)`, the larger of the two

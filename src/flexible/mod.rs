@@ -129,6 +129,9 @@ pub struct FlexibleModel {
     pub sys: StaticModel,
     /// The kept iteration matrix (workspace; rebuilt from [`State::lin`] after a restore).
     kept: IterationMatrix,
+    /// A factor of the tangent at the state for output derivatives, where the kept one is not
+    /// (workspace, made on the first request).
+    sensitivity: Option<IterationMatrix>,
     /// Path-following parameters.
     pub path: PathParameters,
     /// Increments of the last step (accepted and rejected).
@@ -519,6 +522,7 @@ impl FlexibleModel {
         let mut m = FlexibleModel {
             sys,
             kept,
+            sensitivity: None,
             path: PathParameters::default(),
             last_increments: 0,
             prior: Vec::new(),
@@ -1272,6 +1276,73 @@ impl Model for FlexibleModel {
 
     fn stress_field(&self) -> Vec<VonMisesSample> {
         self.von_mises_field(&self.state.q)
+    }
+
+    fn output_derivatives(&mut self, du: &[f64]) -> Result<Outputs, String> {
+        crate::simulation::check_direction(du, 1)?;
+        if self.dynamics.is_some() {
+            return Err("output derivatives are provided in quasi-static mode only (in dynamic mode the outputs at a communication point do not depend on the input held over the next step)".into());
+        }
+        if self.displacement {
+            return Err("output derivatives are provided under force control only".into());
+        }
+        let x = self.state.q.clone();
+        // dx/dF = K⁻¹Q: from the kept factor where it is the tangent of this state, else from a
+        // factor of its own (so that the kept one, and the steps after, are as without this call).
+        let aq = if self.kept.point() == Some(&x[..]) {
+            self.kept.load_compliance().map(<[f64]>::to_vec)
+        } else {
+            if self.sensitivity.is_none() {
+                self.sensitivity = Some(
+                    IterationMatrix::new(&self.sys.pattern)
+                        .map_err(|e| format!("symbolic factorization: {e:?}"))?,
+                );
+            }
+            let m = self.sensitivity.as_mut().expect("made above");
+            if m.point() != Some(&x[..]) {
+                let stable = m
+                    .refresh(&mut self.sys, &self.mass, &x, 0.0, false, 0.0)
+                    .map_err(|e| format!("the tangent cannot be factorized: {e}"))?;
+                if !stable {
+                    m.invalidate();
+                    return Err(format!(
+                        "the tangent at input {} is not positive definite (a limit point or an unstable state): no derivative",
+                        self.force
+                    ));
+                }
+            }
+            m.load_compliance().map(<[f64]>::to_vec)
+        };
+        let dx: Vec<f64> = aq
+            .ok_or("no factor of the tangent")?
+            .iter()
+            .map(|a| a * du[0])
+            .collect();
+        let Some(delta) = crate::simulation::difference_step(&dx) else {
+            let o = self.outputs();
+            return Ok(crate::simulation::output_difference(&o, &o, 1.0));
+        };
+        let at = |sign: f64| {
+            let xs: Vec<f64> = x
+                .iter()
+                .zip(&dx)
+                .map(|(a, d)| a + sign * delta * d)
+                .collect();
+            self.outputs_at(&xs, self.force + sign * delta * du[0])
+        };
+        Ok(crate::simulation::output_difference(
+            &at(1.0),
+            &at(-1.0),
+            2.0 * delta,
+        ))
+    }
+
+    fn surface_field(&self, subdivisions: usize) -> Option<crate::field::SurfaceField> {
+        Some(crate::field::surface(
+            &self.sys,
+            &self.state.q,
+            subdivisions,
+        ))
     }
 
     fn work_report(&self) -> Option<String> {

@@ -6,7 +6,7 @@
 //! The host logger is variadic: messages are always passed as the argument of a "%s" format.
 #![allow(non_snake_case, non_camel_case_types, clippy::missing_safety_doc)]
 
-use super::instance::{FmiState, Func, Instance, LogFn, Saved, Status};
+use super::instance::{DerivativeError, FmiState, Func, Instance, LogFn, Saved, Status};
 use super::variables::{Value, VarType};
 use std::ffi::{c_char, c_int, c_uint, c_void, CStr, CString};
 use std::panic::{catch_unwind, AssertUnwindSafe};
@@ -706,21 +706,46 @@ pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
 #[no_mangle]
 pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
     c: fmi2Component,
-    _vUnknown_ref: *const fmi2ValueReference,
-    _nUnknown: usize,
-    _vKnown_ref: *const fmi2ValueReference,
-    _nKnown: usize,
-    _dvKnown: *const fmi2Real,
-    _dvUnknown: *mut fmi2Real,
+    vUnknown_ref: *const fmi2ValueReference,
+    nUnknown: usize,
+    vKnown_ref: *const fmi2ValueReference,
+    nKnown: usize,
+    dvKnown: *const fmi2Real,
+    dvUnknown: *mut fmi2Real,
 ) -> fmi2Status {
     call(
         c,
         Func::GetDirectionalDerivative,
         "fmi2GetDirectionalDerivative",
         |comp| {
-            comp.inst.fail(
-                "fmi2GetDirectionalDerivative: not provided (providesDirectionalDerivative = false)",
-            )
+            let fname = "fmi2GetDirectionalDerivative";
+            let (Some(unknowns), Some(knowns), Some(dv)) = (
+                slice(vUnknown_ref, nUnknown),
+                slice(vKnown_ref, nKnown),
+                slice(dvKnown, nKnown),
+            ) else {
+                return comp.inst.fail(&format!(
+                    "{fname}: vUnknown_ref, vKnown_ref or dvKnown is NULL"
+                ));
+            };
+            let Some(out) = slice_mut(dvUnknown, nUnknown) else {
+                return comp.inst.fail(&format!("{fname}: dvUnknown is NULL"));
+            };
+            match comp.inst.directional_derivative(unknowns, knowns, dv) {
+                Ok(d) => {
+                    out.copy_from_slice(&d);
+                    Status::Ok
+                }
+                Err(DerivativeError::BadArgument(e)) => comp.inst.fail(&format!("{fname}: {e}")),
+                Err(DerivativeError::NotAvailable(e)) => {
+                    comp.inst.log(
+                        Status::Discard,
+                        "logStatusDiscard",
+                        &format!("{fname}: {e}"),
+                    );
+                    Status::Discard
+                }
+            }
         },
     )
 }

@@ -197,6 +197,16 @@ impl Saved {
     }
 }
 
+/// Why fmi2GetDirectionalDerivative gave no derivative.
+#[derive(Clone, Debug, PartialEq)]
+pub enum DerivativeError {
+    /// The arguments (value references, seeds) or the instance's state are wrong: fmi2Error.
+    BadArgument(String),
+    /// The model has no derivative at this state or in this mode: fmi2Discard, the instance
+    /// goes on.
+    NotAvailable(String),
+}
+
 /// One instance of the FMU.
 pub struct Instance {
     pub name: String,
@@ -216,6 +226,8 @@ pub struct Instance {
     outputs: Outputs,
     start_time: f64,
     last_successful_time: f64,
+    /// The ParaView series (parameter `vtk_directory`) and the time of its last frame.
+    vtk: Option<(crate::vtk::Series, f64)>,
 }
 
 impl Instance {
@@ -252,6 +264,7 @@ impl Instance {
             outputs: Outputs::default(),
             start_time: 0.0,
             last_successful_time: 0.0,
+            vtk: None,
         })
     }
 
@@ -288,8 +301,52 @@ impl Instance {
             self.outputs = m.outputs();
             self.last_successful_time = self.start_time;
             self.model = Some(m);
+            self.vtk = None;
+            let dir = self.scene.output.vtk_directory.clone();
+            if !dir.is_empty() {
+                match crate::vtk::Series::new(Path::new(&dir), &self.scene.name) {
+                    Ok(series) => {
+                        self.vtk = Some((series, f64::NEG_INFINITY));
+                        self.write_frame();
+                    }
+                    Err(e) => self.log(
+                        Status::Warning,
+                        "logStatusWarning",
+                        &format!("vtk_directory {dir:?}: {e}; no ParaView series is written"),
+                    ),
+                }
+            }
         }
         Ok(())
+    }
+
+    /// Writes a frame of the ParaView series when one is asked for and `vtk_interval` has
+    /// passed since the last; a model without a field, or a failed write, logs a warning and ends
+    /// the series (the simulation goes on).
+    fn write_frame(&mut self) {
+        let (Some((series, last)), Some(model)) = (self.vtk.as_mut(), self.model.as_ref()) else {
+            return;
+        };
+        let t = model.state().time;
+        let interval = self.scene.output.vtk_interval;
+        if *last > f64::NEG_INFINITY && t - *last < interval * (1.0 - 1e-9) {
+            return;
+        }
+        let result = match model.surface_field(self.scene.output.vtk_subdivisions as usize) {
+            None => Err("this fidelity has no field to write (rigid panels)".to_string()),
+            Some(f) => series.add(&f, t).map_err(|e| e.to_string()),
+        };
+        match result {
+            Ok(()) => *last = t,
+            Err(e) => {
+                self.vtk = None;
+                self.log(
+                    Status::Warning,
+                    "logStatusWarning",
+                    &format!("vtk_directory: {e}; the ParaView series ends here"),
+                );
+            }
+        }
     }
 
     fn variable(&self, vr: u32) -> Option<&Variable> {
@@ -518,6 +575,7 @@ impl Instance {
                 }
                 self.outputs = outputs.unwrap_or_else(|| model.outputs());
                 self.last_successful_time = model.state().time;
+                self.write_frame();
                 // Numerical energy creation beyond 0.1% of the work flags an unstable
                 // integration (flexible dynamics): say so, the step itself stands.
                 let o = &self.outputs;
@@ -547,12 +605,70 @@ impl Instance {
         }
     }
 
+    /// fmi2GetDirectionalDerivative: d(unknowns) = ∂unknowns/∂knowns · dv, the unknowns outputs
+    /// and the knowns inputs, at the present state (quasi-static: the derivatives of the
+    /// equilibrium's outputs with respect to the inputs held; see
+    /// [`Model::output_derivatives`]).
+    pub fn directional_derivative(
+        &mut self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        dv: &[f64],
+    ) -> Result<Vec<f64>, DerivativeError> {
+        use DerivativeError::{BadArgument, NotAvailable};
+        let mut du = vec![0.0; self.scene.actuators.len()];
+        for (&vr, &d) in knowns.iter().zip(dv) {
+            let v = self
+                .variable(vr)
+                .ok_or_else(|| BadArgument(format!("unknown value reference {vr}")))?;
+            let Binding::Input(i) = v.binding else {
+                return Err(BadArgument(format!(
+                    "{} (vr {vr}) is not an input: the knowns must be inputs",
+                    v.name
+                )));
+            };
+            if !d.is_finite() {
+                return Err(BadArgument(format!(
+                    "the seed of {} must be finite, got {d}",
+                    v.name
+                )));
+            }
+            du[i] += d;
+        }
+        let keys = unknowns
+            .iter()
+            .map(|&vr| {
+                let v = self
+                    .variable(vr)
+                    .ok_or_else(|| BadArgument(format!("unknown value reference {vr}")))?;
+                match v.binding {
+                    Binding::Output(k) => Ok(k),
+                    _ => Err(BadArgument(format!(
+                        "{} (vr {vr}) is not an output: the unknowns must be outputs",
+                        v.name
+                    ))),
+                }
+            })
+            .collect::<Result<Vec<_>, _>>()?;
+        self.ensure_model().map_err(BadArgument)?;
+        let d = self
+            .model
+            .as_mut()
+            .expect("built")
+            .output_derivatives(&du)
+            .map_err(NotAvailable)?;
+        Ok(keys.iter().map(|&k| get_output(&d, k)).collect())
+    }
+
     pub fn last_successful_time(&self) -> f64 {
         self.last_successful_time
     }
 
+    /// The parameters a saved state belongs to (the output settings are not among them).
     fn fingerprint(&self) -> String {
-        guid(&self.scene)
+        let mut s = self.scene.clone();
+        s.output = Default::default();
+        guid(&s)
     }
 
     pub fn save(&mut self) -> Result<Saved, String> {
@@ -588,6 +704,16 @@ impl Instance {
         m.set_state(s.model.clone())?;
         self.outputs = m.outputs();
         self.last_successful_time = s.model.time;
+        if let Some((series, last)) = self.vtk.as_mut() {
+            // The series goes on from the restored time: later frames are dropped.
+            if let Err(e) = series.truncate_after(s.model.time) {
+                let msg = format!("vtk_directory: {e}");
+                self.vtk = None;
+                self.log(Status::Warning, "logStatusWarning", &msg);
+            } else {
+                *last = series.last_time().unwrap_or(f64::NEG_INFINITY);
+            }
+        }
         self.inputs = s.inputs.clone();
         // Input derivatives belong to the next step of the state they were set in.
         self.slopes = vec![0.0; self.inputs.len()];

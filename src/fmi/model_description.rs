@@ -89,7 +89,7 @@ fn write(scene: &Scene, guid: &str) -> String {
         ("canNotUseMemoryManagementFunctions", "true"),
         ("canGetAndSetFMUstate", "true"),
         ("canSerializeFMUstate", "true"),
-        ("providesDirectionalDerivative", "false"),
+        ("providesDirectionalDerivative", "true"),
     ] {
         cs.push_attribute((k, v));
     }

@@ -83,6 +83,9 @@ pub enum ParamKey {
     SpectralRadius,
     RayleighAlpha,
     RayleighBeta,
+    VtkDirectory,
+    VtkInterval,
+    VtkSubdivisions,
 }
 
 /// A value as held by a variable.
@@ -523,6 +526,30 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
     ] {
         t.push(name, Real, Parameter, unit, desc, Binding::Param(key));
     }
+    t.push(
+        "vtk_directory",
+        String,
+        Parameter,
+        None,
+        "flexible model: directory for a ParaView series of the deformed membrane (<model name>.pvd, a frame per communication point, see vtk_interval); empty: none",
+        Binding::Param(ParamKey::VtkDirectory),
+    );
+    t.push(
+        "vtk_interval",
+        Real,
+        Parameter,
+        Some("s"),
+        "least simulated time between two ParaView frames (0: every communication point)",
+        Binding::Param(ParamKey::VtkInterval),
+    );
+    t.push(
+        "vtk_subdivisions",
+        Integer,
+        Parameter,
+        None,
+        "sample intervals per element edge in the ParaView frames (1 to 16; the ANCF field is cubic)",
+        Binding::Param(ParamKey::VtkSubdivisions),
+    );
     t.vars
 }
 
@@ -572,6 +599,9 @@ pub fn get_param(scene: &Scene, key: ParamKey) -> Value {
         ParamKey::SpectralRadius => Real(scene.solver.spectral_radius),
         ParamKey::RayleighAlpha => Real(scene.solver.rayleigh_alpha),
         ParamKey::RayleighBeta => Real(scene.solver.rayleigh_beta),
+        ParamKey::VtkDirectory => String(scene.output.vtk_directory.clone()),
+        ParamKey::VtkInterval => Real(scene.output.vtk_interval),
+        ParamKey::VtkSubdivisions => Integer(scene.output.vtk_subdivisions as i32),
     }
 }
 
@@ -654,6 +684,14 @@ pub fn set_param(scene: &mut Scene, name: &str, key: ParamKey, v: &Value) -> Res
         (ParamKey::SpectralRadius, Value::Real(x)) => s.solver.spectral_radius = *x,
         (ParamKey::RayleighAlpha, Value::Real(x)) => s.solver.rayleigh_alpha = *x,
         (ParamKey::RayleighBeta, Value::Real(x)) => s.solver.rayleigh_beta = *x,
+        (ParamKey::VtkDirectory, Value::String(d)) => s.output.vtk_directory = d.clone(),
+        (ParamKey::VtkInterval, Value::Real(x)) => s.output.vtk_interval = *x,
+        (ParamKey::VtkSubdivisions, Value::Integer(i)) => {
+            if !(1..=16).contains(i) {
+                return Err(format!("{name}: {i} must be in 1..=16"));
+            }
+            s.output.vtk_subdivisions = *i as u32
+        }
         _ => return Err(bad()),
     }
     s.validate().map_err(|e| format!("{name}: {}", e.message))?;

@@ -394,6 +394,45 @@ impl Model for RigidModel {
         }
     }
 
+    fn output_derivatives(&mut self, du: &[f64]) -> Result<Outputs, String> {
+        crate::simulation::check_direction(du, self.n_inputs())?;
+        if self.mode != Mode::Quasistatic {
+            return Err("output derivatives are provided in quasi-static mode only (in dynamic mode the outputs at a communication point do not depend on the input held over the next step)".into());
+        }
+        let (q, f) = (self.state.q[0], self.state.inputs[0]);
+        // Q(q, F) = F·U'(q) − R(q) = 0: dq = −U'·dF / (∂Q/∂q), where ∂Q/∂q < 0 (stable).
+        let (_, dqq) = self.sys.generalized_force(q, f);
+        let g = self.sys.mech.pose(Jet::variable(q)).work_conjugate.d;
+        if dqq.is_nan() || dqq >= 0.0 {
+            return Err(format!(
+                "the equilibrium at input {f} is not stable (dQ/dq = {dqq:e} >= 0: a limit point): no derivative"
+            ));
+        }
+        let dq = -g * du[0] / dqq;
+        let Some(delta) = crate::simulation::difference_step(&[dq]) else {
+            return Ok(crate::simulation::output_difference(
+                &self.outputs(),
+                &self.outputs(),
+                1.0,
+            ));
+        };
+        let saved = self.state.clone();
+        let mut at = |sign: f64| {
+            self.state.q[0] = q + sign * delta * dq;
+            for (u, d) in self.state.inputs.iter_mut().zip(du) {
+                *u = f + sign * delta * d;
+            }
+            self.outputs()
+        };
+        let (plus, minus) = (at(1.0), at(-1.0));
+        self.state = saved;
+        Ok(crate::simulation::output_difference(
+            &plus,
+            &minus,
+            2.0 * delta,
+        ))
+    }
+
     fn outputs(&self) -> Outputs {
         let (q, v) = (self.state.q[0], self.state.v[0]);
         let pose = self.sys.mech.pose(Jet::variable(q));

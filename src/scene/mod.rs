@@ -286,6 +286,29 @@ impl Default for SolverSettings {
     }
 }
 
+/// What a run writes besides its outputs: the ParaView series of the deformed membrane.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct OutputSettings {
+    /// Directory of the ParaView series (`<name>.pvd` and its `.vtu` frames, [`crate::vtk`]);
+    /// empty: none is written. Flexible models only.
+    pub vtk_directory: String,
+    /// Least simulated time between two frames (s); 0: a frame at every communication point.
+    pub vtk_interval: f64,
+    /// Sample intervals per element edge in the frames (≥ 1). Default 3.
+    pub vtk_subdivisions: u32,
+}
+
+impl Default for OutputSettings {
+    fn default() -> Self {
+        OutputSettings {
+            vtk_directory: String::new(),
+            vtk_interval: 0.0,
+            vtk_subdivisions: 3,
+        }
+    }
+}
+
 /// A complete scene.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -308,6 +331,8 @@ pub struct Scene {
     pub mesh: Mesh,
     #[serde(default)]
     pub solver: SolverSettings,
+    #[serde(default)]
+    pub output: OutputSettings,
 }
 
 /// A problem with a scene, naming the key.
@@ -656,6 +681,22 @@ impl Scene {
             self.solver.max_iterations as f64,
             1.0,
             1e4,
+            true,
+            true,
+        )?;
+        check_range(
+            "output.vtk_interval",
+            self.output.vtk_interval,
+            0.0,
+            1e9,
+            true,
+            true,
+        )?;
+        check_range(
+            "output.vtk_subdivisions",
+            f64::from(self.output.vtk_subdivisions),
+            1.0,
+            16.0,
             true,
             true,
         )?;

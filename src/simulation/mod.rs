@@ -284,6 +284,21 @@ pub trait Model: Send {
     fn stress_field(&self) -> Vec<VonMisesSample> {
         Vec::new()
     }
+    /// The deformed surface of the state sampled with `subdivisions` intervals per element edge,
+    /// for viewing ([`crate::field`]); `None` for models without one (rigid panels).
+    fn surface_field(&self, _subdivisions: usize) -> Option<crate::field::SurfaceField> {
+        None
+    }
+    /// Quasi-static models: the derivatives of the outputs of the present equilibrium with
+    /// respect to the inputs held, along the input direction `du` (d outputs = J·du, J the
+    /// Jacobian of the equilibrium's outputs). The equilibrium's sensitivity K·dq = ∂Q_e/∂u·du
+    /// is solved exactly; the outputs, functions of the state, are differenced centrally along
+    /// dq. Outputs accumulated along the path (`W_ext`, `E_dissipated`, `E_damping`, `E_num`)
+    /// are not functions of the present state: their entries are 0. Refused where the
+    /// equilibrium is not stable (a limit point), in dynamic mode, and by models without it.
+    fn output_derivatives(&mut self, _du: &[f64]) -> Result<Outputs, String> {
+        Err("this model does not provide output derivatives".into())
+    }
     /// Advances by h with the inputs ramped over the step, u(t) = inputs + slopes·(t − t_n)
     /// (first-order input derivatives from the master). Default, for models that cannot ramp
     /// inside a step: zero slopes are [`Self::step`]; otherwise the input at the end of the
@@ -294,6 +309,46 @@ pub trait Model: Send {
             Some(end) => self.step(&end, h),
         }
     }
+}
+
+/// The central difference (plus − minus)/(2δ) of two sets of outputs, field by field; the
+/// outputs accumulated along the path are taken as they are in neither (0).
+pub fn output_difference(plus: &Outputs, minus: &Outputs, two_delta: f64) -> Outputs {
+    let d = |a: f64, b: f64| (a - b) / two_delta;
+    let dv = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(a, b)| d(*a, *b)).collect();
+    Outputs {
+        rho: d(plus.rho, minus.rho),
+        d_e: d(plus.d_e, minus.d_e),
+        theta: dv(&plus.theta, &minus.theta),
+        actuator_disp: dv(&plus.actuator_disp, &minus.actuator_disp),
+        actuator_force: dv(&plus.actuator_force, &minus.actuator_force),
+        e_crease: d(plus.e_crease, minus.e_crease),
+        e_strain: d(plus.e_strain, minus.e_strain),
+        e_kinetic: d(plus.e_kinetic, minus.e_kinetic),
+        e_dissipated: 0.0,
+        e_damping: 0.0,
+        e_num: 0.0,
+        w_ext: 0.0,
+        sigma_vm_max: d(plus.sigma_vm_max, minus.sigma_vm_max),
+    }
+}
+
+/// The step δ of a central difference along `dq`: its largest entry moves by 1e-6 (m, or rad,
+/// or a unit gradient), where rounding (1e-16/δ relative) and truncation (δ²) are both below
+/// 1e-9 of the outputs' scale; `None` when `dq` is zero.
+pub fn difference_step(dq: &[f64]) -> Option<f64> {
+    let m = dq.iter().fold(0.0f64, |a, x| a.max(x.abs()));
+    (m > 0.0 && m.is_finite()).then(|| 1e-6 / m)
+}
+
+/// Checks the direction of input derivatives: `n` finite numbers.
+pub fn check_direction(du: &[f64], n: usize) -> Result<(), String> {
+    if du.len() != n || du.iter().any(|x| !x.is_finite()) {
+        return Err(format!(
+            "the input direction must be {n} finite numbers, got {du:?}"
+        ));
+    }
+    Ok(())
 }
 
 /// Inputs are validated up to this multiple of each actuator's `full_load`. At 100 times the

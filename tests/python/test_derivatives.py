@@ -1,0 +1,69 @@
+"""fmi2GetDirectionalDerivative (providesDirectionalDerivative = true): in quasi-static mode the
+derivatives of the equilibrium's outputs with respect to the input, checked against central
+finite differences through the FMU itself (steps to F +- dF from a saved state)."""
+
+import pytest
+from fmpy.fmi1 import FMICallException
+
+from conftest import DYNAMIC, FLEXIBLE, QUASISTATIC, RIGID
+
+OUTS = ["rho", "d_e", "theta[1]", "theta[2]", "theta[3]", "theta[4]", "u1", "u4", "E_crease",
+        "E_strain", "sigma_vm_max", "F1_out"]
+
+
+def outputs(miura):
+    return [o for o in OUTS if o in miura.vr]
+
+
+@pytest.mark.parametrize("fidelity,params,force,rel", [
+    (RIGID, {}, 2.0, 1e-6),
+    (RIGID, {}, 11.0, 1e-6),
+    (FLEXIBLE, {"mesh": 3, "mesh_crease_grading": 1.0}, 3.0, 1e-5),
+])
+def test_derivatives_match_finite_differences_through_the_fmu(miura, make_slave, fidelity, params,
+                                                             force, rel):
+    s = make_slave(miura).init({"fidelity": fidelity, "mode": QUASISTATIC, **params})
+    for k in range(1, 11):
+        s.step(0.1, F1=force * k / 10)
+    names = outputs(miura)
+    vrs = [miura.vr[n] for n in names]
+    d = dict(zip(names, s.fmu.getDirectionalDerivative(vrs, [miura.vr["F1"]], [1.0])))
+    # linear in the seed
+    d2 = dict(zip(names, s.fmu.getDirectionalDerivative(vrs, [miura.vr["F1"]], [-2.0])))
+    for n in names:
+        assert d2[n] == pytest.approx(-2.0 * d[n], rel=1e-6, abs=1e-300)
+    saved = s.fmu.getFMUstate()
+    t = s.t
+    df = 3e-4 * force
+    ys = []
+    for f in (force + df, force - df):
+        s.fmu.setFMUstate(saved)
+        s.t = t
+        s.step(0.1, F1=f)
+        ys.append(dict(zip(names, s.get(names))))
+    s.fmu.freeFMUstate(saved)
+    assert d["rho"] > 0.0
+    for n in names:
+        if n == "sigma_vm_max":
+            continue  # a maximum over Gauss points: its element may change within +-dF
+        fd = (ys[0][n] - ys[1][n]) / (2 * df)
+        scale = max(abs(fd), 1e-9 * max(abs(ys[0][n]), 1e-12))
+        assert abs(d[n] - fd) <= rel * scale + 1e-12, (n, d[n], fd)
+
+
+def test_dynamic_mode_declines_with_discard_and_goes_on(miura, make_slave):
+    s = make_slave(miura)
+    s.instantiate(logging_on=True)
+    s.init({"fidelity": RIGID, "mode": DYNAMIC})
+    s.step(0.01, F1=1.0)
+    with pytest.raises(FMICallException):
+        s.fmu.getDirectionalDerivative([miura.vr["rho"]], [miura.vr["F1"]], [1.0])
+    assert any("quasi-static mode only" in m for (st, _, m) in s.log if st == 2), s.log
+    s.step(0.01, F1=1.0)  # the instance goes on
+
+
+def test_knowns_must_be_inputs_and_unknowns_outputs(miura, make_slave):
+    s = make_slave(miura).init({"fidelity": RIGID, "mode": QUASISTATIC})
+    with pytest.raises(FMICallException):
+        s.fmu.getDirectionalDerivative([miura.vr["rho"]], [miura.vr["E"]], [1.0])
+    assert any("not an input" in m for m in s.errors())
