@@ -34,9 +34,7 @@ import argparse
 import csv
 import io
 import math
-import shutil
 import subprocess
-import tempfile
 import time
 from pathlib import Path
 
@@ -63,27 +61,17 @@ def plan(fidelity: str, membrane: Path, mesh: int | None = None):
 
 def run(fmu: str, fidelity: str, mode: str, mesh: int, kp: float, ki: float, feedback: bool,
         plan_t, plan_f, actuator_gain=1.0, progress=True):
-    import fmpy
     from fmpy.fmi1 import FMICallException
-    from fmpy.fmi2 import FMU2Slave
+
+    from fmu_host import slave
 
     h = 1.0 / RATE
     n = int(round(T_END * RATE))
-    unzipdir = tempfile.mkdtemp(prefix="miura_loop_")
-    try:
-        fmpy.extract(fmu, unzipdir=unzipdir)
-        md = fmpy.read_model_description(unzipdir)
-        vr = {v.name: v.valueReference for v in md.modelVariables}
-        s = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
-                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="loop")
-        s.instantiate(loggingOn=False)
-        s.setupExperiment(startTime=0.0)
-        s.enterInitializationMode()
-        s.setInteger([vr["fidelity"], vr["mode"]],
-                     [1 if fidelity == "rigid" else 2, 1 if mode == "quasistatic" else 2])
-        if fidelity == "flexible":
-            s.setInteger([vr["mesh"]], [mesh])
-        s.exitInitializationMode()
+    ints = {"fidelity": 1 if fidelity == "rigid" else 2,
+            "mode": 1 if mode == "quasistatic" else 2}
+    if fidelity == "flexible":
+        ints["mesh"] = mesh
+    with slave(fmu, "loop", integers=ints) as (s, vr):
         rho0 = s.getReal([vr["rho"]])[0]
 
         def rho_ref(t):
@@ -124,10 +112,6 @@ def run(fmu: str, fidelity: str, mode: str, mesh: int, kp: float, ki: float, fee
                 print(f"  t = {t + h:5.2f} s: rho = {rho:.4f} (ref {rho_ref(t + h):.4f}), "
                       f"F1 = {u:.3f} N; {el:.1f} s elapsed, about {el * (n - k - 1) / (k + 1):.1f} s "
                       "to go", flush=True)
-        s.terminate()
-        s.freeInstance()
-    finally:
-        shutil.rmtree(unzipdir, ignore_errors=True)
     return np.array(rows), why, time.perf_counter() - clock
 
 

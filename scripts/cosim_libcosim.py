@@ -26,7 +26,6 @@ import io
 import json
 import shutil
 import subprocess
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -110,29 +109,14 @@ def run_libcosim(out: Path):
 
 
 def run_fmpy(fmu: Path, u):
-    import fmpy
-    from fmpy.fmi2 import FMU2Slave
+    from fmu_host import slave
 
-    d = tempfile.mkdtemp(prefix="miura_osp_")
-    try:
-        fmpy.extract(str(fmu), unzipdir=d)
-        md = fmpy.read_model_description(d)
-        vr = {v.name: v.valueReference for v in md.modelVariables}
-        s = FMU2Slave(guid=md.guid, unzipDirectory=d,
-                      modelIdentifier=md.coSimulation.modelIdentifier, instanceName="miura")
-        s.instantiate()
-        s.setupExperiment(startTime=0.0)
-        s.enterInitializationMode()
-        s.exitInitializationMode()
+    with slave(str(fmu), "miura") as (s, vr):
         rho = [s.getReal([vr["rho"]])[0]]
         for k, f in enumerate(u):
             s.setReal([vr["F1"]], [f])
             s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
             rho.append(s.getReal([vr["rho"]])[0])
-        s.terminate()
-        s.freeInstance()
-    finally:
-        shutil.rmtree(d, ignore_errors=True)
     return np.arange(len(rho)) * H, np.array(rho)
 
 

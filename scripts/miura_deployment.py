@@ -239,6 +239,8 @@ def main(argv=None):
     ap.add_argument("--out", default="results")
     ap.add_argument("--fidelity", choices=["best", "flexible", "rigid"], default="best")
     ap.add_argument("--mesh", type=int, default=8, help="flexible: elements per facet edge")
+    ap.add_argument("--no-paraview", action="store_true",
+                    help="flexible: no ParaView series and no picture of the membrane")
     a = ap.parse_args(argv)
 
     fmu = Path(a.fmu)
@@ -248,13 +250,13 @@ def main(argv=None):
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
 
-    vtk_dir = (out / "paraview").resolve()
-    if vtk_dir.is_dir():
+    vtk_dir = None if a.no_paraview else (out / "paraview").resolve()
+    if vtk_dir is not None and vtk_dir.is_dir():
         shutil.rmtree(vtk_dir)
     res, fidelity, wall, note, partial = run_best_fidelity(str(fmu), a.fidelity, a.mesh, vtk_dir)
     print(f"fidelity used: {fidelity} ({note})")
-    pvd = vtk_dir / "MiuraOri.pvd"
-    if pvd.is_file():
+    pvd = vtk_dir / "MiuraOri.pvd" if vtk_dir is not None else None
+    if pvd is not None and pvd.is_file():
         import render_vtu
 
         picture = out / "miura_deployment_membrane.png"

@@ -40,30 +40,17 @@ trait Scalar: Copy {
     const TYPE: &'static str;
     fn put(self, out: &mut Vec<u8>);
 }
-impl Scalar for f64 {
-    const TYPE: &'static str = "Float64";
-    fn put(self, out: &mut Vec<u8>) {
-        out.extend_from_slice(&self.to_le_bytes());
-    }
+macro_rules! scalar {
+    ($($t:ty => $name:literal),*) => {$(
+        impl Scalar for $t {
+            const TYPE: &'static str = $name;
+            fn put(self, out: &mut Vec<u8>) {
+                out.extend_from_slice(&self.to_le_bytes());
+            }
+        }
+    )*};
 }
-impl Scalar for i64 {
-    const TYPE: &'static str = "Int64";
-    fn put(self, out: &mut Vec<u8>) {
-        out.extend_from_slice(&self.to_le_bytes());
-    }
-}
-impl Scalar for i32 {
-    const TYPE: &'static str = "Int32";
-    fn put(self, out: &mut Vec<u8>) {
-        out.extend_from_slice(&self.to_le_bytes());
-    }
-}
-impl Scalar for u8 {
-    const TYPE: &'static str = "UInt8";
-    fn put(self, out: &mut Vec<u8>) {
-        out.push(self);
-    }
-}
+scalar!(f64 => "Float64", i64 => "Int64", i32 => "Int32", u8 => "UInt8");
 
 /// One `<DataArray>` element: `components` values per tuple, optionally named components.
 fn data_array<T: Scalar>(
