@@ -156,3 +156,15 @@ def test_the_renderer_draws_a_frame_without_vtk(miura, make_slave, tmp_path):
     assert r.returncode == 0, r.stderr
     assert "frames at t = 0, 1 s" in r.stdout
     assert png.stat().st_size > 20_000
+
+
+def test_an_unwritable_directory_warns_and_the_run_goes_on(miura, make_slave, tmp_path):
+    blocker = tmp_path / "a_file"
+    blocker.write_text("not a directory")
+    s = make_slave(miura)
+    s.instantiate(logging_on=True)
+    s.init({"fidelity": FLEXIBLE, "mesh": 1, "vtk_directory": str(blocker / "pv")})
+    s.step(H, F1=0.5)
+    assert any("vtk_directory" in m and "no ParaView series" in m
+               for (st, _, m) in s.log if st == 1), s.log
+    assert s.get("rho") > 0.0 and not s.errors()
