@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MiuraOriDisplacement" guid="{2bc9a7b4-72eb-d3c2-77fe-d94623bdeef7}" description="Miura-ori unit membrane deployed by a position-controlled drive: the work-conjugate displacement U of the corner dragging forces is prescribed, the force F1 is an output (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraOriDisplacement" guid="{4dd03a0b-79fa-98ca-f7d0-0c618b85d2be}" description="Miura-ori unit membrane deployed by a position-controlled drive: the work-conjugate displacement U of the corner dragging forces is prescribed, the force F1 is an output (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MiuraOriDisplacement" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -162,7 +162,7 @@
     <ScalarVariable name="rayleigh_beta" valueReference="35" description="flexible dynamics: stiffness-proportional Rayleigh damping (tangent at the initial state)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="1e-6"/>
     </ScalarVariable>
-    <ScalarVariable name="vtk_directory" valueReference="36" description="flexible model: directory for a ParaView series of the deformed membrane (&lt;model name&gt;.pvd, a frame per communication point, see vtk_interval); empty: none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="vtk_directory" valueReference="36" description="flexible model: directory for a ParaView series of the deformed membrane (&lt;instance name&gt;.pvd, a frame per communication point, see vtk_interval); empty: none" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
     <ScalarVariable name="vtk_interval" valueReference="37" description="least simulated time between two ParaView frames (0: every communication point)" causality="parameter" variability="fixed" initial="exact">

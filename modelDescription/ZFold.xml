@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{8e725d72-20e9-da6f-4d06-d48c2970fd8a}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{4b7f468b-6668-4b51-ec73-66dc9d8d53f4}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ZFold" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -153,7 +153,7 @@
     <ScalarVariable name="rayleigh_beta" valueReference="32" description="flexible dynamics: stiffness-proportional Rayleigh damping (tangent at the initial state)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="s" start="1e-6"/>
     </ScalarVariable>
-    <ScalarVariable name="vtk_directory" valueReference="33" description="flexible model: directory for a ParaView series of the deformed membrane (&lt;model name&gt;.pvd, a frame per communication point, see vtk_interval); empty: none" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="vtk_directory" valueReference="33" description="flexible model: directory for a ParaView series of the deformed membrane (&lt;instance name&gt;.pvd, a frame per communication point, see vtk_interval); empty: none" causality="parameter" variability="fixed" initial="exact">
       <String start=""/>
     </ScalarVariable>
     <ScalarVariable name="vtk_interval" valueReference="34" description="least simulated time between two ParaView frames (0: every communication point)" causality="parameter" variability="fixed" initial="exact">

@@ -10,7 +10,7 @@ runs the full ramp and the flexible path is kept up to where it stopped
 (miura_deployment_flexible.csv, dashed in the plot).
 
 Writes <out>/miura_deployment.csv (and miura_deployment_rigid.csv) and <out>/miura_deployment.png;
-the flexible run also writes the ParaView series <out>/paraview/MiuraOri.pvd (the FMU's
+the flexible run also writes the ParaView series <out>/paraview/MiuraOri.pvd (named after the instance; the FMU's
 vtk_directory, a frame every 0.1 s) and renders three of its frames, coloured by von Mises stress,
 to <out>/miura_deployment_membrane.png. Prints its progress and a one-line summary.
 
@@ -68,7 +68,7 @@ def simulate_flexible(unzipdir: str, mesh: int, logger, vtk_dir: Path | None = N
     md = fmpy.read_model_description(unzipdir)
     vr = {v.name: v.valueReference for v in md.modelVariables}
     fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
-                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="flexible")
+                    modelIdentifier=md.coSimulation.modelIdentifier, instanceName="MiuraOri")
     fmu.instantiate(loggingOn=False)
     rows, done, why = [], False, ""
     try:

@@ -117,7 +117,10 @@ def render(pvd, png, frames="first,last", field="von_mises_faces_Pa", title="", 
         surface = read_vtu(files[0])
         creases = read_vtu(files[1]) if len(files) > 1 else None
         data.append((t, surface, creases))
-    values = np.concatenate([d[1]["point_data"][field] for d in data]).ravel()
+    def scalar(v):
+        return np.linalg.norm(v, axis=1) if v.ndim > 1 else v
+
+    values = np.concatenate([scalar(d[1]["point_data"][field]) for d in data])
     positive = values[values > 0]
     if positive.size == 0:
         positive = np.array([1.0])

@@ -176,6 +176,20 @@ mod tests {
                 }
             }
         }
+        // Inside an element (a point no other element shares) the strain is the element's,
+        // with the tensor shear E12 = ½·(2E12).
+        let (el, e) = (&sys.elements[0], sys.mesh.gather(&q, &sys.element_slots[0]));
+        let k = (3 * s + 1) + 1; // (a, b) = (1, 1) of element 0 of facet 0
+        let (eps, _) = el.membrane_strain_and_curvature(&e, 0.25, 0.25);
+        let want = [eps[0], eps[1], 0.5 * eps[2]];
+        for (got, w) in f.membrane_strain[k].iter().zip(want) {
+            assert!((got - w).abs() <= 1e-15 + 1e-12 * w.abs(), "{got:e} against {w:e}");
+        }
+        assert!(
+            want.iter().any(|w| w.abs() > 1e-9),
+            "a strain to compare: {want:?}"
+        );
+        assert!((f.points[k] - el.position(&e, 0.25, 0.25)).norm() < 1e-15);
         // The face stress bounds the mid-surface stress, and the largest face stress at the
         // sample points is of the order of the Gauss-point maximum.
         for (m, fc) in f.von_mises_mid.iter().zip(&f.von_mises_faces) {

@@ -118,10 +118,10 @@ enum Cmd {
         /// With --vtk: a frame every this many output steps (and always the first and last).
         #[arg(long, default_value_t = 1)]
         vtk_every: usize,
-        /// With --vtk: sample intervals per element edge (the ANCF field is cubic; 1 draws the
-        /// elements flat between their nodes).
-        #[arg(long, default_value_t = 3)]
-        vtk_subdivisions: usize,
+        /// With --vtk: sample intervals per element edge, 1 to 16 (the ANCF field is cubic; 1
+        /// draws the elements flat between their nodes).
+        #[arg(long, default_value_t = 3, value_parser = clap::value_parser!(u16).range(1..=16))]
+        vtk_subdivisions: u16,
     },
     /// Run the verification benchmarks (plates and shells); non-zero exit status when a case fails.
     Verify {
@@ -276,6 +276,19 @@ fn progress(n: u64, what: &str) -> indicatif::ProgressBar {
     bar
 }
 
+/// A spinner on stderr with the elapsed time, for a long stage that reports nothing as it goes;
+/// drawn only on a terminal.
+fn spinner(what: &str) -> indicatif::ProgressBar {
+    let s = indicatif::ProgressBar::new_spinner();
+    s.set_style(
+        indicatif::ProgressStyle::with_template("{spinner} {msg} ({elapsed})")
+            .expect("a valid template"),
+    );
+    s.set_message(what.to_string());
+    s.enable_steady_tick(std::time::Duration::from_millis(200));
+    s
+}
+
 fn load_scene(p: &Path) -> Result<Scene, String> {
     Scene::from_file(p).map_err(|e| e.to_string())
 }
@@ -306,6 +319,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             } else {
                 &[2, 4, 8, 16]
             };
+            let spin = spinner("verify: the benchmark cases");
             let mut rows = Vec::new();
             rows.extend(verify::kirchhoff::cases(
                 EdgeSupport::SimplySupported,
@@ -322,6 +336,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             rows.extend(verify::crease::cases());
             rows.extend(verify::zfold::cases());
             rows.extend(verify::falling_plate::cases());
+            spin.finish_and_clear();
             if full && !json {
                 let meshes = [
                     (8, 10),
@@ -340,7 +355,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     "{:>6} {:>10} {:>10} {:>10} {:>10} {:>12} {:>8} {:>8}",
                     "mesh", "phi[deg]", "min", "max", "d_e[mm]", "balance err", "iters", "time[s]"
                 );
+                let spin = spinner("verify --full: the Z-fold mesh study");
                 let study = verify::zfold::mesh_study(&meshes, 20);
+                spin.finish_and_clear();
                 for r in &study {
                     let s = &r.last;
                     println!(
@@ -388,8 +405,10 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     100.0 * d
                 );
                 // The same meshes graded towards the crease (node fractions t^2.5 from it).
+                let spin = spinner("verify --full: the graded Z-fold meshes");
                 let graded =
                     verify::zfold::mesh_study_graded(&[(10, 10), (16, 10), (20, 10)], 2.5, 20);
+                spin.finish_and_clear();
                 println!("Z-fold meshes graded towards the crease (crease_grading = 2.5):");
                 for r in &graded {
                     println!(
@@ -570,9 +589,8 @@ fn run(cli: Cli) -> Result<(), Failure> {
                         integrator_tolerance,
                         spectral_radius,
                         fixed_step,
-                    )
-                    .map_err(Failure::Solver),
-                    _ => run_static(&scene).map_err(Failure::Solver),
+                    ),
+                    _ => run_static(&scene),
                 };
             }
             let mut sc = load_scene(&scene)?;
@@ -692,7 +710,10 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 None => None,
             };
             let mut frame = |m: &dyn Model, t: f64| -> Result<(), String> {
-                if let (Some(s), Some(f)) = (series.as_mut(), m.surface_field(vtk_subdivisions)) {
+                if let (Some(s), Some(f)) = (
+                    series.as_mut(),
+                    m.surface_field(usize::from(vtk_subdivisions)),
+                ) {
                     s.add(&f, t).map_err(|e| format!("--vtk: {e}"))?;
                 }
                 Ok(())
@@ -725,11 +746,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 })?;
                 print(k as f64 * step, f, model.as_ref());
                 bar.set_position(k as u64);
-                bar.set_message(format!(
-                    "t = {:.3} s, rho = {:.4}",
-                    k as f64 * step,
-                    model.outputs().rho
-                ));
+                if !bar.is_hidden() {
+                    // Outputs again only where the bar is drawn (a terminal).
+                    bar.set_message(format!(
+                        "t = {:.3} s, rho = {:.4}",
+                        k as f64 * step,
+                        model.outputs().rho
+                    ));
+                }
                 let t = k as f64 * step;
                 if k % vtk_every.max(1) == 0 || k == n {
                     frame(model.as_ref(), t)?;
@@ -983,12 +1007,13 @@ fn study(
     Ok(())
 }
 
-fn run_static(path: &Path) -> Result<(), String> {
+fn run_static(path: &Path) -> Result<(), Failure> {
     let sc = membrane::scene::plate::PlateScene::from_file(path).map_err(|e| e.to_string())?;
     eprintln!("lambda,iterations,residual");
     let (model, x, report) = membrane::simulation::plate::solve_plate_scene(&sc, |rec, _| {
         eprintln!("{:.6},{},{:.3e}", rec.lambda, rec.iterations, rec.residual)
-    })?;
+    })
+    .map_err(Failure::Solver)?;
     eprintln!(
         "{} steps, {} cuts, strain energy {:e} J",
         report.steps.len(),
@@ -1064,7 +1089,7 @@ fn run_plate_dynamic(
     tolerance: Option<f64>,
     spectral_radius: Option<f64>,
     fixed_step: Option<f64>,
-) -> Result<(), String> {
+) -> Result<(), Failure> {
     use membrane::scene::plate::PlateScene;
     let mut sc = PlateScene::from_file(path).map_err(|e| e.to_string())?;
     if let Some(t) = tolerance {
@@ -1114,7 +1139,8 @@ fn run_plate_dynamic(
             ));
             println!("{}", row.join(","));
         },
-    )?;
+    )
+    .map_err(Failure::Solver)?;
     let (c, k) = (integ.counters, integ.steps);
     let e_num =
         st.w_ext - model.strain_energy(&st.q) - integ.kinetic_energy(&model, &st.v) - st.e_damping;

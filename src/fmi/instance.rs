@@ -304,7 +304,25 @@ impl Instance {
             self.vtk = None;
             let dir = self.scene.output.vtk_directory.clone();
             if !dir.is_empty() {
-                match crate::vtk::Series::new(Path::new(&dir), &self.scene.name) {
+                // Named after the instance, so that instances sharing a directory keep their
+                // own series.
+                let name: String = self
+                    .name
+                    .chars()
+                    .map(|c| {
+                        if c.is_ascii_alphanumeric() || c == '-' || c == '_' {
+                            c
+                        } else {
+                            '_'
+                        }
+                    })
+                    .collect();
+                let name = if name.is_empty() {
+                    self.scene.name.clone()
+                } else {
+                    name
+                };
+                match crate::vtk::Series::new(Path::new(&dir), &name) {
                     Ok(series) => {
                         self.vtk = Some((series, f64::NEG_INFINITY));
                         self.write_frame();

@@ -531,7 +531,7 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
         String,
         Parameter,
         None,
-        "flexible model: directory for a ParaView series of the deformed membrane (<model name>.pvd, a frame per communication point, see vtk_interval); empty: none",
+        "flexible model: directory for a ParaView series of the deformed membrane (<instance name>.pvd, a frame per communication point, see vtk_interval); empty: none",
         Binding::Param(ParamKey::VtkDirectory),
     );
     t.push(

@@ -400,6 +400,14 @@ impl Model for RigidModel {
             return Err("output derivatives are provided in quasi-static mode only (in dynamic mode the outputs at a communication point do not depend on the input held over the next step)".into());
         }
         let (q, f) = (self.state.q[0], self.state.inputs[0]);
+        let (qmin, qmax) = self.sys.mech.q_range();
+        if q <= qmin || q >= qmax {
+            // Resting on a hard stop (folded flat, or flat), held there by the stop rather than
+            // by the creases: the derivative is one-sided (0 into the stop).
+            return Err(format!(
+                "the panels rest on a hard stop (coordinate {q:e} rad at the end of [{qmin:e}, {qmax:e}]): no derivative"
+            ));
+        }
         // Q(q, F) = F·U'(q) − R(q) = 0: dq = −U'·dF / (∂Q/∂q), where ∂Q/∂q < 0 (stable).
         let (_, dqq) = self.sys.generalized_force(q, f);
         let g = self.sys.mech.pose(Jet::variable(q)).work_conjugate.d;

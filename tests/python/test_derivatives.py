@@ -67,3 +67,35 @@ def test_knowns_must_be_inputs_and_unknowns_outputs(miura, make_slave):
     with pytest.raises(FMICallException):
         s.fmu.getDirectionalDerivative([miura.vr["rho"]], [miura.vr["E"]], [1.0])
     assert any("not an input" in m for m in s.errors())
+
+
+@pytest.mark.parametrize("fidelity,params", [
+    (RIGID, {}), (FLEXIBLE, {"mesh": 3, "mesh_crease_grading": 1.0})])
+def test_steps_after_a_derivative_are_bit_for_bit_as_without(miura, make_slave, fidelity, params):
+    runs = []
+    for ask in (False, True):
+        s = make_slave(miura, f"run{ask}").init({"fidelity": fidelity, "mode": QUASISTATIC,
+                                                 **params})
+        out = []
+        for k in range(12):
+            if ask and k % 3 == 1:
+                s.fmu.getDirectionalDerivative([miura.vr["rho"]], [miura.vr["F1"]], [1.0])
+            s.step(0.1, F1=0.4 * (k + 1))
+            out.append(tuple(s.get(miura.outputs)))
+        runs.append(out)
+    assert runs[0] == runs[1]
+
+
+def test_a_rigid_unit_on_its_hard_stop_declines(miura, make_slave):
+    """Pressed folded flat (F1 < 0) the rigid unit rests on its stop, held by it, not by the
+    creases: no derivative (fmi2Discard)."""
+    s = make_slave(miura)
+    s.instantiate(logging_on=True)
+    s.init({"fidelity": RIGID, "mode": QUASISTATIC})
+    s.step(0.1, F1=-3.0)
+    assert s.get("rho") < 1e-6
+    with pytest.raises(FMICallException):
+        s.fmu.getDirectionalDerivative([miura.vr["rho"]], [miura.vr["F1"]], [1.0])
+    assert any("hard stop" in m for (st, _, m) in s.log if st == 2), s.log
+    s.step(0.1, F1=1.0)
+    assert s.get("rho") > 0.1

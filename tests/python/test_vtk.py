@@ -45,7 +45,8 @@ def pvd_frames(path):
 
 
 def run_fmu(miura, make_slave, out, interval=0.0, steps=10):
-    s = make_slave(miura).init({"fidelity": FLEXIBLE, "mode": QUASISTATIC, "mesh": MESH,
+    # the series is named after the instance: <directory>/MiuraOri.pvd
+    s = make_slave(miura, "MiuraOri").init({"fidelity": FLEXIBLE, "mode": QUASISTATIC, "mesh": MESH,
                                 "mesh_crease_grading": 1.0, "vtk_directory": str(out),
                                 "vtk_interval": interval, "vtk_subdivisions": SUB})
     outputs = [s.outputs()]
@@ -168,3 +169,17 @@ def test_an_unwritable_directory_warns_and_the_run_goes_on(miura, make_slave, tm
     assert any("vtk_directory" in m and "no ParaView series" in m
                for (st, _, m) in s.log if st == 1), s.log
     assert s.get("rho") > 0.0 and not s.errors()
+
+
+def test_instances_sharing_a_directory_keep_their_own_series(miura, make_slave, tmp_path):
+    out = tmp_path / "pv"
+    a = make_slave(miura, "a").init({"fidelity": FLEXIBLE, "mesh": 1, "vtk_directory": str(out)})
+    b = make_slave(miura, "b").init({"fidelity": FLEXIBLE, "mesh": 1, "vtk_directory": str(out)})
+    for k in range(3):
+        a.step(H, F1=0.2 * (k + 1))
+    b.step(H, F1=1.0)
+    assert len(pvd_frames(out / "a.pvd")) == 4 and len(pvd_frames(out / "b.pvd")) == 2
+    last_a = read(list(pvd_frames(out / "a.pvd").values())[-1][0])
+    last_b = read(list(pvd_frames(out / "b.pvd").values())[-1][0])
+    assert not np.array_equal(vtk_to_numpy(last_a.GetPoints().GetData()),
+                              vtk_to_numpy(last_b.GetPoints().GetData()))
