@@ -13,7 +13,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 
 def load(path):
     rows = list(csv.DictReader(open(path)))
-    return [float(r["t"]) for r in rows], [float(r["rho"]) for r in rows]
+    return [float(r["t_s"]) for r in rows], [float(r["rho"]) for r in rows]
 
 
 d, out = sys.argv[1], sys.argv[2]

@@ -44,7 +44,7 @@ def main(src: Path, out: Path):
     fig, ax = plt.subplots(figsize=(7, 4.5), constrained_layout=True)
     for d in sorted((p for p in src.iterdir() if p.is_dir()), key=lambda p: int(p.name.split("x")[0])):
         r = rows(d / "rho.csv")
-        ax.plot([float(x["t"]) for x in r], [float(x["rho"]) for x in r], label=d.name)
+        ax.plot([float(x["t_s"]) for x in r], [float(x["rho"]) for x in r], label=d.name)
     ax.set_xlabel("t [s]")
     ax.set_ylabel("deployment ratio rho")
     ax.legend()

@@ -75,7 +75,7 @@ def run_once(scene, opts):
 
 def at_factor(rows, f):
     for r in rows:
-        if abs(float(r["t"]) / 10.0 - f) < 1e-9:
+        if abs(float(r["t_s"]) / 10.0 - f) < 1e-9:
             return r
     raise KeyError(f)
 
@@ -112,11 +112,11 @@ def main():
         end = at_factor(r["rows"], 1.0)
         e_rho = max(abs(float(at_factor(r["rows"], f)["rho"]) - float(at_factor(ref["rows"], f)["rho"]))
                     for f in FACTORS)
-        e_de = abs(float(end["d_e"]) - float(ref_end["d_e"]))
+        e_de = abs(float(end["d_e_m"]) - float(ref_end["d_e_m"]))
         angles = cfg["angles"](end)
         e_ang = max(abs(x - y) for x, y in zip(angles, ref_angles))
         table.append({**r, "e_rho": e_rho, "e_de": e_de, "e_angle": e_ang, "angles": angles,
-                      "rho": float(end["rho"]), "d_e": float(end["d_e"])})
+                      "rho": float(end["rho"]), "d_e": float(end["d_e_m"])})
     # Pareto front in (wall, error) for the angle error and for the rho error.
     for key in ("e_angle", "e_rho"):
         for t in table:
@@ -129,14 +129,14 @@ def main():
         w.writerow(["family", "setting", "wall_s_median", "repeats", "rho_end", "d_e_end_m",
                     *[f"{n}_end_deg" for n in names], "err_rho_max", "err_d_e_m", "err_angle_max_deg",
                     "pareto_angle", "pareto_rho"])
-        w.writerow(["reference", ref["label"], f"{ref['wall']:.3f}", 1, ref_end["rho"], ref_end["d_e"],
+        w.writerow(["reference", ref["label"], f"{ref['wall']:.3f}", 1, ref_end["rho"], ref_end["d_e_m"],
                     *[f"{x:.4f}" for x in ref_angles], 0, 0, 0, "", ""])
         for t in table:
             w.writerow([t["family"], t["label"], f"{t['wall']:.3f}", t["repeats"], f"{t['rho']:.6f}",
                         f"{t['d_e']:.6e}", *[f"{x:.4f}" for x in t["angles"]], f"{t['e_rho']:.3e}",
                         f"{t['e_de']:.3e}", f"{t['e_angle']:.3f}", t["pareto_e_angle"], t["pareto_e_rho"]])
     print(f"\n{a.scene}: reference {ref['label']} ({ref['wall']:.1f} s): rho = {float(ref_end['rho']):.5f}, "
-          f"d_e = {1e3 * float(ref_end['d_e']):.4f} mm, " +
+          f"d_e = {1e3 * float(ref_end['d_e_m']):.4f} mm, " +
           ", ".join(f"{n} = {x:.3f} deg" for n, x in zip(names, ref_angles)))
     print(f"\n| family | setting | wall [s] (median of {a.repeats}) | max abs drho (0.1-1) | abs dd_e [mm] | "
           f"max abs d{'/'.join(names)} [deg] | Pareto (angle / rho) |")

@@ -183,7 +183,10 @@ mod tests {
         let (eps, _) = el.membrane_strain_and_curvature(&e, 0.25, 0.25);
         let want = [eps[0], eps[1], 0.5 * eps[2]];
         for (got, w) in f.membrane_strain[k].iter().zip(want) {
-            assert!((got - w).abs() <= 1e-15 + 1e-12 * w.abs(), "{got:e} against {w:e}");
+            assert!(
+                (got - w).abs() <= 1e-15 + 1e-12 * w.abs(),
+                "{got:e} against {w:e}"
+            );
         }
         assert!(
             want.iter().any(|w| w.abs() > 1e-9),

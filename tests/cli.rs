@@ -117,3 +117,31 @@ fn a_plate_scene_runs_in_time() {
         "{e_num}"
     );
 }
+
+/// CSV columns carry their units, the input's from the scene's variable table.
+#[test]
+fn run_csv_headers_carry_units() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let head = |scene: &str| {
+        let out = run(&[
+            "run",
+            &format!("{root}/fmu/scenes/{scene}"),
+            "--time",
+            "1",
+            "--step",
+            "1",
+        ]);
+        out.lines().next().unwrap().to_string()
+    };
+    let m = head("miura.toml");
+    assert!(
+        m.starts_with("t_s,input_N,load_N,rho,d_e_m,theta1_deg,"),
+        "{m}"
+    );
+    assert!(m.ends_with(",E_num_J,sigma_vm_max_Pa"), "{m}");
+    let z = head("zfold.toml");
+    assert!(
+        z.starts_with("t_s,input_N_per_m,load_N_per_m,rho,d_e_m,"),
+        "{z}"
+    );
+}

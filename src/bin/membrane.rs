@@ -289,6 +289,23 @@ fn spinner(what: &str) -> indicatif::ProgressBar {
     s
 }
 
+/// The units of a scene's input and of its actuator load, for CSV column names (`N`, `N_per_m`,
+/// `m`), from the variable table: the input's own unit, and that of the force output where the
+/// input is a displacement.
+fn input_units(sc: &Scene) -> (String, String) {
+    use membrane::fmi::variables::{table, Binding, OutputKey};
+    let vars = table(sc);
+    let unit = |b: Binding| {
+        vars.iter()
+            .find(|v| v.binding == b)
+            .and_then(|v| v.unit)
+            .map(|u| u.replace('/', "_per_"))
+    };
+    let input = unit(Binding::Input(0)).unwrap_or_else(|| "1".into());
+    let load = unit(Binding::Output(OutputKey::Force(0))).unwrap_or_else(|| input.clone());
+    (input, load)
+}
+
 fn load_scene(p: &Path) -> Result<Scene, String> {
     Scene::from_file(p).map_err(|e| e.to_string())
 }
@@ -647,7 +664,13 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     .map_err(|e| e.to_string())?;
                 let mut m =
                     membrane::flexible::FlexibleModel::new(&sc, law).map_err(build_failure)?;
-                println!("U,input,rho,d_e,theta_deg...");
+                let (u_in, u_load) = input_units(&sc);
+                let th: Vec<String> = (1..=sc.geometry.n_creases())
+                    .map(|i| format!("theta{i}_deg"))
+                    .collect();
+                // U is work-conjugate to the input: m for a force, m² for a line load.
+                let u_unit = if u_in == "N_per_m" { "m2" } else { "m" };
+                println!("U_{u_unit},input_{u_load},rho,d_e_m,{}", th.join(","));
                 let du = m.default_du() * step;
                 let r = m.trace_displacement(full, f64::INFINITY, du, |m, u, f| {
                     let o = m.outputs();
@@ -666,8 +689,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
             let head: Vec<String> = (1..=o.theta.len())
                 .map(|i| format!("theta{i}_deg"))
                 .collect();
+            let (u_in, u_load) = input_units(&sc);
             println!(
-                "t,input,load,rho,d_e,{},E_crease,E_kinetic,E_dissipated,W_ext,E_strain,E_damping,E_num,sigma_vm_max",
+                "t_s,input_{u_in},load_{u_load},rho,d_e_m,{},E_crease_J,E_kinetic_J,E_dissipated_J,W_ext_J,E_strain_J,E_damping_J,E_num_J,sigma_vm_max_Pa",
                 head.join(",")
             );
             let print = |t: f64, f: f64, m: &dyn Model| {
@@ -1194,6 +1218,12 @@ fn hard_cases(filter: Option<&str>) -> Result<(), String> {
 /// Exit status 0 on success, 1 where a solve did not converge, found no stable equilibrium or a
 /// check failed, 2 for bad input or usage.
 fn main() -> ExitCode {
+    // A closed pipe (`membrane run … | head`) ends the process quietly, as it does other tools,
+    // instead of a panic on the next line written.
+    // SAFETY: called first, before any other thread exists; SIG_DFL is a valid disposition.
+    unsafe {
+        libc::signal(libc::SIGPIPE, libc::SIG_DFL);
+    }
     match run(Cli::parse()) {
         Ok(()) => ExitCode::SUCCESS,
         Err(Failure::Solver(e)) => {

@@ -30,10 +30,10 @@ def test_zfold_fmu_matches_direct_solver(zfold, make_slave):
         s.step(1.0, q=load * k / steps)
         o = s.outputs()
         ref = rows[k]
-        assert float(ref["input"]) == pytest.approx(load * k / steps, rel=1e-15)
+        assert float(ref["input_N_per_m"]) == pytest.approx(load * k / steps, rel=1e-15)
         phi_direct = math.radians(float(ref["theta1_deg"])) / 2
         assert o["phi"] == pytest.approx(phi_direct, rel=1e-9)
-        assert o["d_e"] == pytest.approx(float(ref["d_e"]), rel=1e-9)
+        assert o["d_e"] == pytest.approx(float(ref["d_e_m"]), rel=1e-9)
         assert o["rho"] == pytest.approx(float(ref["rho"]), rel=1e-9)
     # the flexible crease opens less than the rigid panels at full load (bending next to the crease)
     assert math.degrees(o["phi"]) < 85.0
@@ -135,7 +135,7 @@ def test_displacement_driven_miura_fmu(miura_u, make_slave):
     for k in range(1, steps + 1):
         s.step(1.0, U=u_end * k / steps)
         o = dict(zip(names, s.get(names)))
-        assert o["F1"] == pytest.approx(float(rows[k]["load"]), rel=1e-9)
+        assert o["F1"] == pytest.approx(float(rows[k]["load_N"]), rel=1e-9)
         assert o["rho"] == pytest.approx(float(rows[k]["rho"]), rel=1e-9)
         # U = u_F + u_G + tan(gamma0/2) (u_E + u_H) over all four corners; 2 u1 + 2 tan(gamma0/2) u4
         # from the outputs (corners F and E) equals it only for a mirror-symmetric deformation,
