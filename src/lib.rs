@@ -15,6 +15,7 @@ pub mod field;
 pub mod flexible;
 pub mod fmi;
 pub mod mesh;
+pub mod pattern;
 pub mod plan;
 pub mod problem;
 pub mod rigid;

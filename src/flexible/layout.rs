@@ -8,7 +8,7 @@
 //! Facet corners: 0 origin, 1 origin + A, 2 origin + A + B, 3 origin + B; edges 0: corner 0→1,
 //! 1: 1→2, 2: 3→2, 3: 0→3 (see [`crate::mesh::facet`]).
 
-use crate::rigid::jet::Jet;
+use crate::pattern::{CheckedPattern, Pattern, PatternError};
 use crate::rigid::mechanism::Mechanism;
 use crate::rigid::{MiuraUnit, ZFold};
 use crate::scene::{Geometry, LoadPattern, Scene};
@@ -70,7 +70,7 @@ pub struct DispOutput {
 pub struct Layout {
     pub facets: Vec<LayoutFacet>,
     pub creases: Vec<LayoutCrease>,
-    pub places: Vec<(&'static str, Vec<Place>)>,
+    pub places: Vec<(String, Vec<Place>)>,
     /// Boundary chain (facet, edge, reversed) whose nodes form the outline polygon.
     pub outline: Vec<(usize, usize, bool)>,
     /// Per actuator, its loads per unit input.
@@ -118,74 +118,43 @@ impl Layout {
         }
     }
 
+    /// The Miura-ori unit as the sheet of 1 × 1 units ([`Layout::miura_sheet`]).
     fn miura(m: &MiuraUnit, q: f64, n: usize, scene: &Scene) -> Layout {
-        let pose = m.pose(Jet::constant(q));
-        let facets = pose
-            .facets
-            .iter()
-            .map(|f| LayoutFacet {
-                origin: v(f.p0.value()),
-                a: v(f.a.value()),
-                b: v(f.b.value()),
-                nx: n,
-                ny: n,
-                flip: false,
-            })
-            .collect();
-        // Crease x_c is edge 0 of facet c and edge 3 of facet c−1, both running from o.
-        let creases = (0..4)
-            .map(|c| LayoutCrease {
-                fi: (c + 3) % 4,
-                ei: 3,
-                fj: c,
-                ej: 0,
-            })
-            .collect();
-        let corner = |facet, corner| vec![Place::Corner { facet, corner }];
-        let places = vec![
-            (
-                "o",
-                (0..4)
-                    .map(|f| Place::Corner {
-                        facet: f,
-                        corner: 0,
-                    })
-                    .collect(),
-            ),
-            ("A", corner(0, 1)),
-            ("B", corner(1, 1)),
-            ("C", corner(2, 1)),
-            ("D", corner(3, 1)),
-            ("E", corner(0, 2)),
-            ("F", corner(1, 2)),
-            ("G", corner(2, 2)),
-            ("H", corner(3, 2)),
-        ];
-        let outline = (0..4).flat_map(|f| [(f, 1, false), (f, 2, true)]).collect();
+        Layout::miura_sheet(m, q, [1, 1], n, scene).expect("the Miura-ori unit is a valid pattern")
+    }
+
+    /// A Miura-ori sheet of `units` at the unit's rigid coordinate q, dragged at its four corners
+    /// as the unit is at E…H (Eq. 29–32): F1 at corner_F and corner_G, F1·tan(γ0/2) at corner_E
+    /// and corner_H, along the unit's facet diagonals in the deployment plane.
+    pub fn miura_sheet(
+        m: &MiuraUnit,
+        q: f64,
+        units: [usize; 2],
+        n: usize,
+        scene: &Scene,
+    ) -> Result<Layout, PatternError> {
+        let pattern = Pattern::miura_sheet(m, q, units);
+        let checked = pattern.check()?;
         let (f1, f4) = m.force_directions();
         let t = (0.5 * m.gamma0).tan();
         let mirror = |d: [f64; 3]| Vector3::new(d[0], -d[1], d[2]);
+        let at = |name: &str| {
+            let k = pattern.vertex(name).expect("a sheet corner");
+            checked.first_corner(k)
+        };
+        let corner_load = |name: &str, force: Vector3<f64>| {
+            let (facet, corner) = at(name);
+            UnitLoad::Corner {
+                facet,
+                corner,
+                force,
+            }
+        };
         let pattern_loads = vec![
-            UnitLoad::Corner {
-                facet: 1,
-                corner: 2,
-                force: v(f1),
-            },
-            UnitLoad::Corner {
-                facet: 2,
-                corner: 2,
-                force: mirror(f1),
-            },
-            UnitLoad::Corner {
-                facet: 0,
-                corner: 2,
-                force: v(f4) * t,
-            },
-            UnitLoad::Corner {
-                facet: 3,
-                corner: 2,
-                force: mirror(f4) * t,
-            },
+            corner_load("corner_F", v(f1)),
+            corner_load("corner_G", mirror(f1)),
+            corner_load("corner_E", v(f4) * t),
+            corner_load("corner_H", mirror(f4) * t),
         ];
         let loads = scene
             .actuators
@@ -195,26 +164,99 @@ impl Layout {
                 LoadPattern::FreeEdges => unreachable!("validated by the scene"),
             })
             .collect();
+        let corner_place = |name: &str| {
+            let (facet, corner) = at(name);
+            vec![Place::Corner { facet, corner }]
+        };
         let disp_outputs = vec![
             DispOutput {
-                places: corner(1, 2),
+                places: corner_place("corner_F"),
                 direction: v(f1),
             },
             DispOutput {
-                places: corner(0, 2),
+                places: corner_place("corner_E"),
                 direction: v(f4),
             },
         ];
+        let cells = (units[0] * units[1]) as f64;
+        Ok(Layout::from_pattern(
+            &checked,
+            n,
+            loads,
+            disp_outputs,
+            m.flat_area() * cells,
+            m.l,
+        ))
+    }
+
+    /// The layout of a checked pattern with `n` × `n` elements per facet: the facets at the
+    /// folded rest state, the creases, the named vertices (and `v<k>`) as places covering every
+    /// facet corner at the vertex, the boundary loop; Σ0 is z = 0.
+    pub fn from_pattern(
+        p: &CheckedPattern,
+        n: usize,
+        loads: Vec<Vec<UnitLoad>>,
+        disp_outputs: Vec<DispOutput>,
+        flat_area: f64,
+        size: f64,
+    ) -> Layout {
+        let x = &p.pattern.folded;
+        let facets = p
+            .corners
+            .iter()
+            .zip(&p.flip)
+            .map(|(c, &flip)| {
+                let o = v(x[c[0]]);
+                LayoutFacet {
+                    origin: o,
+                    a: v(x[c[1]]) - o,
+                    b: v(x[c[3]]) - o,
+                    nx: n,
+                    ny: n,
+                    flip,
+                }
+            })
+            .collect();
+        let creases = p
+            .creases
+            .iter()
+            .map(|c| LayoutCrease {
+                fi: c.fi,
+                ei: c.ei,
+                fj: c.fj,
+                ej: c.ej,
+            })
+            .collect();
+        let corners_at = |k: usize| -> Vec<Place> {
+            p.corners
+                .iter()
+                .enumerate()
+                .filter_map(|(facet, c)| {
+                    c.iter()
+                        .position(|&w| w == k)
+                        .map(|corner| Place::Corner { facet, corner })
+                })
+                .collect()
+        };
+        let mut places: Vec<(String, Vec<Place>)> = p
+            .pattern
+            .names
+            .iter()
+            .map(|(name, k)| (name.clone(), corners_at(*k)))
+            .collect();
+        for k in 0..x.len() {
+            places.push((format!("v{k}"), corners_at(k)));
+        }
         Layout {
             facets,
             creases,
             places,
-            outline,
+            outline: p.outline.clone(),
             loads,
             disp_outputs,
             plane: (Vector3::zeros(), Vector3::z()),
-            flat_area: m.flat_area(),
-            size: m.l,
+            flat_area,
+            size,
         }
     }
 
@@ -249,18 +291,18 @@ impl Layout {
             ej: 3,
         }];
         let places = vec![
-            ("crease", vec![Place::Edge { facet: 0, edge: 3 }]),
+            ("crease".into(), vec![Place::Edge { facet: 0, edge: 3 }]),
             (
-                "crease_end",
+                "crease_end".into(),
                 vec![Place::Corner {
                     facet: 0,
                     corner: 0,
                 }],
             ),
-            ("edge1", vec![Place::Edge { facet: 0, edge: 1 }]),
-            ("edge2", vec![Place::Edge { facet: 1, edge: 1 }]),
+            ("edge1".into(), vec![Place::Edge { facet: 0, edge: 1 }]),
+            ("edge2".into(), vec![Place::Edge { facet: 1, edge: 1 }]),
             (
-                "edge1_ends",
+                "edge1_ends".into(),
                 vec![
                     Place::Corner {
                         facet: 0,
@@ -273,7 +315,7 @@ impl Layout {
                 ],
             ),
             (
-                "edge2_ends",
+                "edge2_ends".into(),
                 vec![
                     Place::Corner {
                         facet: 1,

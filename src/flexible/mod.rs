@@ -715,7 +715,10 @@ impl FlexibleModel {
                     sigma_vm: vm,
                     current: el.position(&e, xi, eta),
                     reference,
-                    nearest: self.nearest_named_point(&reference),
+                    nearest: {
+                        let (n, d) = self.nearest_named_point(&reference);
+                        (n.to_string(), d)
+                    },
                 }
             })
             .collect()
@@ -723,7 +726,7 @@ impl FlexibleModel {
 
     /// The named point of the layout (a facet corner: "o", "A", … "H") nearest to the
     /// reference position `p`, and its distance (m).
-    pub fn nearest_named_point(&self, p: &Vector3<f64>) -> (&'static str, f64) {
+    pub fn nearest_named_point(&self, p: &Vector3<f64>) -> (&str, f64) {
         let mut best = ("", f64::INFINITY);
         for (name, places) in &self.layout.places {
             for pl in places {

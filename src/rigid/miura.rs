@@ -46,6 +46,17 @@ impl MiuraUnit {
         [true, o[1] == o[0], o[2] == o[0], o[3] == o[0]]
     }
 
+    /// The crease vectors L·i_1 … L·i_4 from o to A, B, C, D.
+    pub fn crease_vectors(&self, q: Jet) -> [JVec3; 4] {
+        let i = self.directions(q);
+        [
+            i[0].scale(self.l),
+            i[1].scale(self.l),
+            i[2].scale(self.l),
+            i[3].scale(self.l),
+        ]
+    }
+
     fn directions(&self, q: Jet) -> [JVec3; 4] {
         let s = self.gamma0.sin();
         let c0 = -self.gamma0.cos();

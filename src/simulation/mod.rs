@@ -250,7 +250,7 @@ impl From<LawError> for BuildError {
 }
 
 /// One element's peak von Mises stress over its Gauss points (flexible models).
-#[derive(Clone, Copy, Debug)]
+#[derive(Clone, Debug)]
 pub struct VonMisesSample {
     pub facet: usize,
     /// Element index inside the facet.
@@ -262,7 +262,7 @@ pub struct VonMisesSample {
     pub reference: nalgebra::Vector3<f64>,
     /// The named point of the scene (e.g. "o", "F") nearest in the reference configuration, and
     /// its distance (m).
-    pub nearest: (&'static str, f64),
+    pub nearest: (String, f64),
 }
 
 /// A model of a scene at one fidelity and mode.

@@ -1,0 +1,1 @@
+//! FOLD import (see the module docs of crate::pattern).
