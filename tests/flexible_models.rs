@@ -75,7 +75,7 @@ fn mismatched_meshes_along_a_crease_are_refused_with_a_clear_error() {
     let rest = RigidModel::new(&sc, CreaseLaw::default_law())
         .unwrap()
         .rest_coordinate();
-    let mut layout = Layout::new(&sc, rest);
+    let mut layout = Layout::new(&sc, rest).unwrap();
     layout.facets[1].ny = 3;
     let Err(e) = plate_problem(&sc, &layout, CreaseLaw::default_law()) else {
         panic!("mismatched meshes must be refused");

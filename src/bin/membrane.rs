@@ -853,7 +853,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 .map(|t| format!("{:.4}", t.v.to_degrees()))
                 .collect();
             println!(
-                "rest state: coordinate {:.6} deg, crease angles [{}] deg",
+                "rest state: coordinate {:.6} deg ({q:.17e} rad), crease angles [{}] deg",
                 q.to_degrees(),
                 th.join(", ")
             );
@@ -944,12 +944,22 @@ fn study(
     bar.finish_and_clear();
     let fmt = |v: Option<f64>| v.map_or("-".to_string(), |r| format!("{r:.4}"));
     println!("\nrho at load factor (F1/{full} N):\n");
-    println!("| model | 0.05 | 0.1 | 0.15 | 0.5 | 1.0 | theta1..4 at 1.0 [deg] | increments | Newton its | snaps | max residual/bound | wall [s] |");
+    println!("| model | 0.05 | 0.1 | 0.15 | 0.5 | 1.0 | crease angles at 1.0 [deg] | increments | Newton its | snaps | max residual/bound | wall [s] |");
     println!("|---|---|---|---|---|---|---|---|---|---|---|---|");
+    // Up to four creases each; a sheet's many as their range.
     let row_theta = |p: &miura::PathPoint| {
-        p.outputs
-            .theta
-            .iter()
+        let th = &p.outputs.theta;
+        if th.len() > 4 {
+            let lo = th.iter().copied().fold(f64::INFINITY, f64::min);
+            let hi = th.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+            return format!(
+                "{:.2} to {:.2} ({} creases)",
+                lo.to_degrees(),
+                hi.to_degrees(),
+                th.len()
+            );
+        }
+        th.iter()
             .map(|t| format!("{:.2}", t.to_degrees()))
             .collect::<Vec<_>>()
             .join(", ")
@@ -975,7 +985,7 @@ fn study(
         );
     }
     println!("\nform-found initial state e0f:\n");
-    println!("| mesh | Newton its | residual | theta1..4 [deg] | rho | sigma_vm,max [MPa] | element (facet, i, j) |");
+    println!("| mesh | Newton its | residual | crease angles [deg] | rho | sigma_vm,max [MPa] | element (facet, i, j) |");
     println!("|---|---|---|---|---|---|---|");
     for r in &runs {
         let p = &r.points[0];

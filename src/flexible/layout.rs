@@ -89,8 +89,8 @@ fn v(a: [f64; 3]) -> Vector3<f64> {
 
 impl Layout {
     /// The layout of a scene at its rigid rest coordinate `q_rest`.
-    pub fn new(scene: &Scene, q_rest: f64) -> Layout {
-        match &scene.geometry {
+    pub fn new(scene: &Scene, q_rest: f64) -> Result<Layout, PatternError> {
+        Ok(match &scene.geometry {
             Geometry::MiuraUnit {
                 crease_length,
                 sector_angle_deg,
@@ -101,6 +101,19 @@ impl Layout {
                 scene.mesh.n as usize,
                 scene,
             ),
+            Geometry::MiuraSheet {
+                crease_length,
+                sector_angle_deg,
+                units,
+                ..
+            } => Layout::miura_sheet(
+                &MiuraUnit::new(*crease_length, sector_angle_deg.to_radians()),
+                q_rest,
+                [units[0] as usize, units[1] as usize],
+                scene.mesh.n as usize,
+                scene,
+            )?,
+            Geometry::Pattern { .. } => Layout::pattern(scene)?,
             Geometry::Zfold {
                 facet_length,
                 facet_width,
@@ -115,7 +128,7 @@ impl Layout {
                 scene.mesh.ny as usize,
                 scene,
             ),
-        }
+        })
     }
 
     /// The Miura-ori unit as the sheet of 1 × 1 units ([`Layout::miura_sheet`]).
@@ -161,7 +174,9 @@ impl Layout {
             .iter()
             .map(|a| match a.pattern {
                 LoadPattern::DiagonalCorners => pattern_loads.clone(),
-                LoadPattern::FreeEdges => unreachable!("validated by the scene"),
+                LoadPattern::FreeEdges | LoadPattern::PointForces => {
+                    unreachable!("validated by the scene")
+                }
             })
             .collect();
         let corner_place = |name: &str| {
@@ -186,6 +201,52 @@ impl Layout {
             disp_outputs,
             m.flat_area() * cells,
             m.l,
+        ))
+    }
+
+    /// A `pattern` scene: its point forces at the vertices' first facet corners; the actuator
+    /// displacement output is that of the first force's vertex along the force.
+    fn pattern(scene: &Scene) -> Result<Layout, PatternError> {
+        let p = scene
+            .geometry
+            .pattern()
+            .ok_or_else(|| PatternError("not a pattern scene".into()))?;
+        let checked = p.check()?;
+        let vertex = |name: &str| {
+            p.vertex(name)
+                .ok_or_else(|| PatternError(format!("{name:?} is not a vertex of the pattern")))
+        };
+        let mut loads = Vec::new();
+        for a in &scene.actuators {
+            let mut l = Vec::new();
+            for f in &a.forces {
+                let (facet, corner) = checked.first_corner(vertex(&f.at)?);
+                l.push(UnitLoad::Corner {
+                    facet,
+                    corner,
+                    force: v(f.force),
+                });
+            }
+            loads.push(l);
+        }
+        let first = scene
+            .actuators
+            .first()
+            .and_then(|a| a.forces.iter().find(|f| f.force != [0.0; 3]))
+            .ok_or_else(|| PatternError("the first actuator has no nonzero force".into()))?;
+        let (facet, corner) = checked.first_corner(vertex(&first.at)?);
+        let disp_outputs = vec![DispOutput {
+            places: vec![Place::Corner { facet, corner }],
+            direction: v(first.force).normalize(),
+        }];
+        let (area, size) = (checked.flat_area(), checked.largest_side());
+        Ok(Layout::from_pattern(
+            &checked,
+            scene.mesh.n as usize,
+            loads,
+            disp_outputs,
+            area,
+            size,
         ))
     }
 

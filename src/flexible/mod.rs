@@ -437,8 +437,13 @@ impl FlexibleModel {
                 "fidelity = flexible with mode = dynamic and control = displacement: a prescribed U(t) of the work-conjugate displacement is a constraint on the motion (an index-3 DAE with the force as its multiplier), which the integrator does not have; drive the dynamic unit by force (MiuraOri.fmu) or use mode = quasistatic".into(),
             ));
         }
-        let rigid = RigidModel::new(scene, law.clone())?;
-        let layout = Layout::new(scene, rigid.rest_coordinate());
+        // The stress-free reference: a pattern's folded rest state, else the rigid rest state.
+        let q_rest = match scene.geometry {
+            crate::scene::Geometry::Pattern { .. } => f64::NAN,
+            _ => RigidModel::new(scene, law.clone())?.rest_coordinate(),
+        };
+        let layout =
+            Layout::new(scene, q_rest).map_err(|e| scene_err("geometry", e.to_string()))?;
         let problem = plate_problem(scene, &layout, law)?;
         let mut sys =
             StaticModel::try_new(&problem).map_err(|e| scene_err("geometry", e.to_string()))?;

@@ -216,11 +216,23 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
                 "N/m",
                 "dragging load per unit length on both free edges, in the deployment plane, perpendicular to the crease",
             ),
+            crate::scene::LoadPattern::PointForces => (
+                "N",
+                "scale of the actuator's point forces (the scene's forces per unit input, fixed in direction)",
+            ),
+        };
+        let desc = if matches!(scene.geometry, Geometry::MiuraSheet { .. })
+            && a.pattern == crate::scene::LoadPattern::DiagonalCorners
+        {
+            "dragging force F1 at the sheet's corners corner_F and corner_G along the unit's facet diagonals in the deployment plane; F4 = F1*tan(gamma0/2) at corner_E and corner_H"
+        } else {
+            desc
         };
         if a.control == crate::scene::ActuatorControl::Displacement {
             let udesc = match a.pattern {
                 crate::scene::LoadPattern::DiagonalCorners => "work-conjugate displacement of the dragging forces from the initial state, U = u_F + u_G + tan(gamma0/2)*(u_E + u_H), = 2*u1 + 2*tan(gamma0/2)*u4 for a mirror-symmetric deformation (prescribed; the force is the output)",
                 crate::scene::LoadPattern::FreeEdges => "work-conjugate displacement of the edge load from the initial state, per unit edge length (prescribed; the load is the output)",
+                crate::scene::LoadPattern::PointForces => "work-conjugate displacement of the point forces from the initial state (prescribed; the force scale is the output)",
             };
             let d = format!("{udesc}; {}", input_range(a.full_load, "m"));
             t.push(&a.name, Real, Input, Some("m"), &d, Binding::Input(i));
@@ -232,7 +244,8 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
     for (i, a) in scene.actuators.iter().enumerate() {
         if let (crate::scene::ActuatorControl::Displacement, Some(r)) = (a.control, &a.reaction) {
             let unit = match a.pattern {
-                crate::scene::LoadPattern::DiagonalCorners => "N",
+                crate::scene::LoadPattern::DiagonalCorners
+                | crate::scene::LoadPattern::PointForces => "N",
                 crate::scene::LoadPattern::FreeEdges => "N/m",
             };
             t.push(
@@ -276,7 +289,7 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
         );
     }
     match &scene.geometry {
-        Geometry::MiuraUnit { .. } => {
+        Geometry::MiuraUnit { .. } | Geometry::MiuraSheet { .. } => {
             t.push(
                 "u1",
                 Real,
@@ -292,6 +305,16 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
                 Some("m"),
                 "displacement of corner E along F4 from the rest state (H moves alike)",
                 Binding::Output(OutputKey::Disp(1)),
+            );
+        }
+        Geometry::Pattern { .. } => {
+            t.push(
+                "u",
+                Real,
+                Output,
+                Some("m"),
+                "displacement of the first actuator's first loaded vertex along its force from the rest state",
+                Binding::Output(OutputKey::Disp(0)),
             );
         }
         Geometry::Zfold { .. } => {
@@ -405,7 +428,7 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
         Binding::Param(ParamKey::Density),
     );
     match &scene.geometry {
-        Geometry::MiuraUnit { .. } => {
+        Geometry::MiuraUnit { .. } | Geometry::MiuraSheet { .. } => {
             t.push(
                 "L",
                 Real,
@@ -422,6 +445,16 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
                 "obtuse sector angle of the facets",
                 Binding::Param(ParamKey::SectorAngle),
             );
+            t.push(
+                "mesh",
+                Integer,
+                Parameter,
+                None,
+                "flexible model: elements along each facet edge",
+                Binding::Param(ParamKey::Mesh),
+            );
+        }
+        Geometry::Pattern { .. } => {
             t.push(
                 "mesh",
                 Integer,
@@ -571,11 +604,15 @@ pub fn get_param(scene: &Scene, key: ParamKey) -> Value {
         ParamKey::Thickness => Real(scene.material.h),
         ParamKey::Density => Real(scene.material.density),
         ParamKey::CreaseLength => match g {
-            Geometry::MiuraUnit { crease_length, .. } => Real(*crease_length),
+            Geometry::MiuraUnit { crease_length, .. }
+            | Geometry::MiuraSheet { crease_length, .. } => Real(*crease_length),
             _ => Real(f64::NAN),
         },
         ParamKey::SectorAngle => match g {
             Geometry::MiuraUnit {
+                sector_angle_deg, ..
+            }
+            | Geometry::MiuraSheet {
                 sector_angle_deg, ..
             } => Real(sector_angle_deg.to_radians()),
             _ => Real(f64::NAN),
@@ -638,11 +675,15 @@ pub fn set_param(scene: &mut Scene, name: &str, key: ParamKey, v: &Value) -> Res
         (ParamKey::Thickness, Value::Real(x)) => s.material.h = *x,
         (ParamKey::Density, Value::Real(x)) => s.material.density = *x,
         (ParamKey::CreaseLength, Value::Real(x)) => match &mut s.geometry {
-            Geometry::MiuraUnit { crease_length, .. } => *crease_length = *x,
+            Geometry::MiuraUnit { crease_length, .. }
+            | Geometry::MiuraSheet { crease_length, .. } => *crease_length = *x,
             _ => return Err(bad()),
         },
         (ParamKey::SectorAngle, Value::Real(x)) => match &mut s.geometry {
             Geometry::MiuraUnit {
+                sector_angle_deg, ..
+            }
+            | Geometry::MiuraSheet {
                 sector_angle_deg, ..
             } => *sector_angle_deg = x.to_degrees(),
             _ => return Err(bad()),

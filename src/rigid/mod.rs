@@ -4,6 +4,7 @@
 pub mod jet;
 pub mod mechanism;
 pub mod miura;
+pub mod sheet;
 pub mod zfold;
 
 use crate::crease::CreaseLaw;
@@ -12,6 +13,7 @@ use crate::simulation::{BuildError, Model, Outputs, State, StepError};
 use jet::Jet;
 use mechanism::{max_distance, projected_area, Mechanism, RigidSystem, StaticError};
 pub use miura::MiuraUnit;
+pub use sheet::MiuraSheet;
 pub use zfold::ZFold;
 
 /// The supports each rigid model's kinematics builds in; a scene must state exactly these.
@@ -46,6 +48,12 @@ pub fn mechanism_of(scene: &Scene) -> Result<Box<dyn Mechanism>, SceneError> {
             crease_length,
             sector_angle_deg,
             assignment,
+        }
+        | Geometry::MiuraSheet {
+            crease_length,
+            sector_angle_deg,
+            assignment,
+            ..
         } => {
             check_supports(
                 scene,
@@ -76,8 +84,20 @@ pub fn mechanism_of(scene: &Scene) -> Result<Box<dyn Mechanism>, SceneError> {
                     ),
                 });
             }
+            if let Geometry::MiuraSheet { units, .. } = &scene.geometry {
+                let units = [units[0] as usize, units[1] as usize];
+                let sheet = MiuraSheet::new(m, units).map_err(|e| SceneError {
+                    key: "geometry".into(),
+                    message: e.to_string(),
+                })?;
+                return Ok(Box::new(sheet));
+            }
             Ok(Box::new(m))
         }
+        Geometry::Pattern { .. } => Err(SceneError {
+            key: "simulation.fidelity".into(),
+            message: "a pattern scene has no rigid model (rigid kinematics are built for miura_unit, miura_sheet and zfold): use fidelity = \"flexible\"".into(),
+        }),
         Geometry::Zfold {
             facet_length,
             facet_width,

@@ -59,6 +59,52 @@ pub enum Geometry {
         /// Assignment of creases x1…x4.
         assignment: [Assignment; 4],
     },
+    /// Miura-ori sheet of `units` = [m, n] units (the unit above repeated m times along the
+    /// straight creases x1–x3 and n times along the zigzag x2–x4; [`crate::pattern::SheetLayout`]),
+    /// rigidly foldable with the unit's one degree of freedom. Named points: the reference unit
+    /// (m/2, n/2) keeps the unit's o, A…H (supports as for the unit); the sheet's corners
+    /// corner_E, corner_F, corner_G, corner_H carry the dragging forces of `diagonal_corners`.
+    MiuraSheet {
+        /// Crease length L (m).
+        crease_length: f64,
+        /// Obtuse sector angle γ0 (deg), in (90, 180).
+        sector_angle_deg: f64,
+        /// Assignment of the unit's creases x1…x4 (the sheet repeats it).
+        assignment: [Assignment; 4],
+        /// Units along x1–x3 and along x2–x4, each 1…MAX_SHEET_UNITS.
+        units: [u32; 2],
+    },
+    /// A crease pattern as data ([`crate::pattern`]): inline (`vertices`, `folded`, `facets`,
+    /// `creases`, `names`) or read from a FOLD file (`fold`, [`crate::pattern::fold`]) when the
+    /// scene is loaded from its file. Flexible fidelity only. Named points: `names` and `v<k>`
+    /// (vertex k, from 0 as in FOLD); supports fix vertices, `point_forces` actuators load them.
+    /// The folded rest state's z = 0 is the deployment plane Σ0.
+    Pattern {
+        /// FOLD file, relative to the scene file; empty: the pattern is inline.
+        #[serde(default, skip_serializing_if = "String::is_empty")]
+        fold: String,
+        /// Length unit of the FOLD file ("m", "cm", "mm", "um", "in") where its frame_unit
+        /// says none; default the file's.
+        #[serde(default, skip_serializing_if = "String::is_empty")]
+        fold_unit: String,
+        /// The FOLD file's folded-form frame (index in file_frames); default the first.
+        #[serde(default, skip_serializing_if = "Option::is_none")]
+        fold_frame: Option<u32>,
+        /// Flat vertex coordinates (m).
+        #[serde(default)]
+        vertices: Vec<[f64; 2]>,
+        /// Folded rest-state coordinates (m): the stress-free reference.
+        #[serde(default)]
+        folded: Vec<[f64; 3]>,
+        /// Parallelogram facets, four vertex indices in order around each.
+        #[serde(default)]
+        facets: Vec<[usize; 4]>,
+        #[serde(default)]
+        creases: Vec<CreaseSpec>,
+        /// Vertex names for supports and actuators (besides `v<k>`).
+        #[serde(default)]
+        names: std::collections::BTreeMap<String, usize>,
+    },
     /// Single-crease Z-fold (§4.1): two rectangular facets joined along one edge, symmetric about
     /// the plane through the crease; the loaded free edges lie in Σ0.
     /// Named places: crease (the crease line), crease_end (its end at y = 0), edge1, edge2 (the
@@ -77,6 +123,11 @@ impl Geometry {
     pub fn point_names(&self) -> &'static [&'static str] {
         match self {
             Geometry::MiuraUnit { .. } => &["o", "A", "B", "C", "D", "E", "F", "G", "H"],
+            Geometry::MiuraSheet { .. } => &[
+                "o", "A", "B", "C", "D", "E", "F", "G", "H", "corner_E", "corner_F", "corner_G",
+                "corner_H",
+            ],
+            Geometry::Pattern { .. } => &[],
             Geometry::Zfold { .. } => &[
                 "crease",
                 "crease_end",
@@ -90,7 +141,59 @@ impl Geometry {
     pub fn n_creases(&self) -> usize {
         match self {
             Geometry::MiuraUnit { .. } => 4,
+            Geometry::MiuraSheet { units, .. } => {
+                let (m, n) = (units[0] as usize, units[1] as usize);
+                8 * m * n - 2 * m - 2 * n
+            }
+            Geometry::Pattern { creases, .. } => creases.len(),
             Geometry::Zfold { .. } => 1,
+        }
+    }
+}
+
+/// A crease of a pattern: the side between two vertices and its assignment.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CreaseSpec {
+    pub vertices: [usize; 2],
+    pub assignment: Assignment,
+}
+
+impl Geometry {
+    /// The pattern of a `pattern` geometry (inline data; a FOLD file is read by
+    /// [`Scene::from_file`]).
+    pub fn pattern(&self) -> Option<crate::pattern::Pattern> {
+        let Geometry::Pattern {
+            vertices,
+            folded,
+            facets,
+            creases,
+            names,
+            ..
+        } = self
+        else {
+            return None;
+        };
+        Some(crate::pattern::Pattern {
+            flat: vertices.clone(),
+            folded: folded.clone(),
+            facets: facets.clone(),
+            creases: creases
+                .iter()
+                .map(|c| crate::pattern::PatternCrease {
+                    vertices: c.vertices,
+                    assignment: c.assignment,
+                })
+                .collect(),
+            names: names.iter().map(|(k, v)| (k.clone(), *v)).collect(),
+        })
+    }
+
+    /// Whether supports and loads can refer to the point `name`.
+    pub fn has_point(&self, name: &str) -> bool {
+        match self {
+            Geometry::Pattern { .. } => self.pattern().is_some_and(|p| p.vertex(name).is_some()),
+            _ => self.point_names().contains(&name),
         }
     }
 }
@@ -157,6 +260,17 @@ pub enum LoadPattern {
     /// Z-fold dragging load: the input q (N/m) per unit length on both free edges, in Σ0,
     /// perpendicular to the crease, outward.
     FreeEdges,
+    /// Pattern scenes: the forces of the actuator's `forces` list (N per unit input) at named
+    /// vertices, fixed in direction.
+    PointForces,
+}
+
+/// A point force of a `point_forces` actuator: `force` (N per unit input) at vertex `at`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct PointForce {
+    pub at: String,
+    pub force: [f64; 3],
 }
 
 /// What the input of an actuator prescribes.
@@ -188,6 +302,9 @@ pub struct Actuator {
     /// Under displacement control: the name of the output holding the load (the reaction).
     #[serde(default)]
     pub reaction: Option<String>,
+    /// `point_forces`: the forces per unit input.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub forces: Vec<PointForce>,
 }
 
 /// Default fidelity, mode and experiment.
@@ -366,6 +483,8 @@ pub const MIN_LENGTH: f64 = 1e-6;
 
 /// Largest `mesh.n` (elements per facet edge of the Miura-ori unit) a scene may ask for.
 pub const MAX_MESH_N: u32 = 32;
+/// Largest number of units along either direction of a Miura-ori sheet.
+pub const MAX_SHEET_UNITS: u32 = 8;
 /// Largest `mesh.nx`, `mesh.ny` (elements per Z-fold facet, across and along the crease).
 pub const MAX_MESH_XY: u32 = 64;
 
@@ -444,17 +563,73 @@ pub(crate) fn key_at(text: &str, offset: usize) -> Option<String> {
 }
 
 impl Scene {
-    /// Parses and validates a scene.
+    /// Parses and validates a scene (a pattern's FOLD file needs [`Scene::from_file`]).
     pub fn from_toml_str(text: &str) -> Result<Scene, SceneError> {
         let scene: Scene = toml::from_str(text).map_err(|e| toml_error(text, &e))?;
         scene.validate()?;
         Ok(scene)
     }
 
+    /// Reads, resolves (a pattern's FOLD file, relative to the scene file: the scene then holds
+    /// the pattern inline) and validates a scene file.
     pub fn from_file(path: &Path) -> Result<Scene, SceneError> {
         let text = std::fs::read_to_string(path)
             .map_err(|e| err("", format!("cannot read {}: {e}", path.display())))?;
-        Scene::from_toml_str(&text)
+        let mut scene: Scene = toml::from_str(&text).map_err(|e| toml_error(&text, &e))?;
+        scene.resolve_fold(path.parent().unwrap_or(Path::new(".")))?;
+        scene.validate()?;
+        Ok(scene)
+    }
+
+    /// Reads a pattern's FOLD file into the scene (relative to `dir`); other scenes unchanged.
+    pub fn resolve_fold(&mut self, dir: &Path) -> Result<(), SceneError> {
+        let Geometry::Pattern {
+            fold,
+            fold_unit,
+            fold_frame,
+            vertices,
+            folded,
+            facets,
+            creases,
+            ..
+        } = &mut self.geometry
+        else {
+            return Ok(());
+        };
+        if fold.is_empty() {
+            return Ok(());
+        }
+        if !(vertices.is_empty() && folded.is_empty() && facets.is_empty() && creases.is_empty()) {
+            return Err(err(
+                "geometry.fold",
+                "give the pattern inline or as a FOLD file, not both",
+            ));
+        }
+        let path = dir.join(&*fold);
+        let text = std::fs::read_to_string(&path).map_err(|e| {
+            err(
+                "geometry.fold",
+                format!("cannot read {}: {e}", path.display()),
+            )
+        })?;
+        let unit = (!fold_unit.is_empty()).then_some(fold_unit.as_str());
+        let (p, _) = crate::pattern::fold::import(&text, unit, fold_frame.map(|f| f as usize))
+            .map_err(|e| err("geometry.fold", format!("{}: {e}", path.display())))?;
+        *vertices = p.flat;
+        *folded = p.folded;
+        *facets = p.facets;
+        *creases = p
+            .creases
+            .iter()
+            .map(|c| CreaseSpec {
+                vertices: c.vertices,
+                assignment: c.assignment,
+            })
+            .collect();
+        fold.clear();
+        fold_unit.clear();
+        *fold_frame = None;
+        Ok(())
     }
 
     pub fn to_toml_string(&self) -> String {
@@ -488,6 +663,11 @@ impl Scene {
                 crease_length,
                 sector_angle_deg,
                 ..
+            }
+            | Geometry::MiuraSheet {
+                crease_length,
+                sector_angle_deg,
+                ..
             } => {
                 check_range(
                     "geometry.crease_length",
@@ -505,6 +685,43 @@ impl Scene {
                     false,
                     false,
                 )?;
+                if let Geometry::MiuraSheet { units, .. } = &self.geometry {
+                    for (k, u) in units.iter().enumerate() {
+                        check_range(
+                            &format!("geometry.units[{k}]"),
+                            f64::from(*u),
+                            1.0,
+                            f64::from(MAX_SHEET_UNITS),
+                            true,
+                            true,
+                        )?;
+                    }
+                }
+            }
+            Geometry::Pattern { fold, .. } => {
+                if !fold.is_empty() {
+                    return Err(err(
+                        "geometry.fold",
+                        "a FOLD file is read relative to its scene file: load the scene from its file",
+                    ));
+                }
+                let p = self.geometry.pattern().expect("a pattern geometry");
+                let c = p.check().map_err(|e| err("geometry", e.to_string()))?;
+                let size = c.largest_side();
+                check_range(
+                    "geometry (largest facet side, m)",
+                    size,
+                    MIN_LENGTH,
+                    1e3,
+                    true,
+                    true,
+                )?;
+                if self.simulation.fidelity == Fidelity::Rigid {
+                    return Err(err(
+                        "simulation.fidelity",
+                        "a pattern scene has no rigid model (rigid kinematics are built for miura_unit, miura_sheet and zfold): use fidelity = \"flexible\"",
+                    ));
+                }
             }
             Geometry::Zfold {
                 facet_length,
@@ -539,10 +756,14 @@ impl Scene {
         }
         let names = self.geometry.point_names();
         for (i, s) in self.supports.iter().enumerate() {
-            if !names.contains(&s.at.as_str()) {
+            if !self.geometry.has_point(&s.at) {
                 return Err(err(
                     &format!("supports[{i}].at"),
-                    format!("{:?} is not a point of this geometry ({names:?})", s.at),
+                    if matches!(self.geometry, Geometry::Pattern { .. }) {
+                        format!("{:?} is not a vertex of the pattern (a name of geometry.names or v<k>)", s.at)
+                    } else {
+                        format!("{:?} is not a point of this geometry ({names:?})", s.at)
+                    },
                 ));
             }
             for c in &s.fix {
@@ -571,13 +792,53 @@ impl Scene {
             }
             let fits = matches!(
                 (&self.geometry, a.pattern),
-                (Geometry::MiuraUnit { .. }, LoadPattern::DiagonalCorners)
-                    | (Geometry::Zfold { .. }, LoadPattern::FreeEdges)
+                (
+                    Geometry::MiuraUnit { .. } | Geometry::MiuraSheet { .. },
+                    LoadPattern::DiagonalCorners
+                ) | (Geometry::Zfold { .. }, LoadPattern::FreeEdges)
+                    | (Geometry::Pattern { .. }, LoadPattern::PointForces)
             );
             if !fits {
                 return Err(err(
                     &format!("actuators[{i}].pattern"),
                     format!("{:?} does not apply to this geometry", a.pattern),
+                ));
+            }
+            if a.pattern == LoadPattern::PointForces {
+                if a.forces.is_empty() {
+                    return Err(err(
+                        &format!("actuators[{i}].forces"),
+                        "point_forces needs at least one force ({ at = \"v3\", force = [fx, fy, fz] })",
+                    ));
+                }
+                for (k, f) in a.forces.iter().enumerate() {
+                    if !self.geometry.has_point(&f.at) {
+                        return Err(err(
+                            &format!("actuators[{i}].forces[{k}].at"),
+                            format!("{:?} is not a vertex of the pattern", f.at),
+                        ));
+                    }
+                    for (c, x) in ["x", "y", "z"].iter().zip(f.force) {
+                        check_range(
+                            &format!("actuators[{i}].forces[{k}].force.{c}"),
+                            x,
+                            -1e6,
+                            1e6,
+                            true,
+                            true,
+                        )?;
+                    }
+                }
+                if a.forces.iter().all(|f| f.force == [0.0; 3]) {
+                    return Err(err(
+                        &format!("actuators[{i}].forces"),
+                        "every force is zero",
+                    ));
+                }
+            } else if !a.forces.is_empty() {
+                return Err(err(
+                    &format!("actuators[{i}].forces"),
+                    "forces belong to point_forces actuators",
                 ));
             }
             if a.control == ActuatorControl::Displacement {

@@ -1,0 +1,119 @@
+//! Crease patterns as data (issue 14): the FOLD import reproduces the built-in Miura-ori unit,
+//! the Miura-ori sheet's rigid and flexible models.
+
+mod common;
+use common::root;
+use membrane::crease::CreaseLaw;
+use membrane::flexible::FlexibleModel;
+use membrane::pattern::fold;
+use membrane::scene::{Fidelity, Scene};
+use membrane::Model;
+
+fn law() -> CreaseLaw {
+    CreaseLaw::from_csv_file(&root().join("fmu/scenes/crease_law.csv")).unwrap()
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(1e-300)
+}
+
+#[test]
+fn fold_file_of_the_unit_is_imported_with_its_triangles_merged() {
+    let text = std::fs::read_to_string(root().join("tests/data/miura_unit.fold")).unwrap();
+    let (p, report) = fold::import(&text, None, None).unwrap();
+    println!("{report:?}");
+    assert_eq!((report.faces, report.facets, report.merged), (8, 4, 4));
+    assert_eq!((report.mountains, report.valleys), (1, 3));
+    assert_eq!(report.metres_per_unit, 1e-3);
+    // The file's edges_foldAngle agree with the folded form it carries.
+    assert!(report.fold_angle_gap_deg.unwrap() < 1e-9, "{report:?}");
+    let c = p.check().unwrap();
+    assert_eq!(c.creases.len(), 4);
+    // θ1 of the built-in rest state, to the digits the file was written with.
+    let theta1 = c.rest_angles[p.creases.iter().position(|k| k.vertices == [0, 1]).unwrap()];
+    assert!(
+        (theta1 - 1.926_899_305_708_794_6e-1).abs() < 1e-12,
+        "{theta1}"
+    );
+}
+
+#[test]
+fn the_unit_from_fold_reproduces_the_built_in_unit() {
+    let fold_scene = Scene::from_file(&root().join("tests/data/miura_unit_fold.toml")).unwrap();
+    let mut built_in = Scene::from_file(&root().join("fmu/scenes/miura.toml")).unwrap();
+    built_in.simulation.fidelity = Fidelity::Flexible;
+    built_in.mesh.n = 4;
+    built_in.mesh.crease_grading = 1.0;
+    let mut a = FlexibleModel::new(&built_in, law()).unwrap();
+    let mut b = FlexibleModel::new(&fold_scene, law()).unwrap();
+    // The FOLD facets come in another order (merged triangles first): the creases are matched
+    // by their rest angles, x1..x4 = the creases from o to A, B, C, D.
+    let p = fold_scene.geometry.pattern().unwrap();
+    let order: Vec<usize> = [1, 2, 3, 4]
+        .iter()
+        .map(|&v| p.creases.iter().position(|c| c.vertices == [0, v]).unwrap())
+        .collect();
+    let compare = |a: &FlexibleModel, b: &FlexibleModel, what: &str| {
+        let (x, y) = (a.outputs(), b.outputs());
+        println!(
+            "{what}: rho {:.15} / {:.15}, theta1 {:.12} / {:.12} deg",
+            x.rho,
+            y.rho,
+            x.theta[0].to_degrees(),
+            y.theta[order[0]].to_degrees()
+        );
+        assert!(rel(y.rho, x.rho) < 1e-9, "{what}: rho");
+        assert!(rel(y.d_e, x.d_e) < 1e-9, "{what}: d_e");
+        assert!(rel(y.e_strain, x.e_strain) < 1e-8, "{what}: E_strain");
+        for (k, &j) in order.iter().enumerate() {
+            assert!(rel(y.theta[j], x.theta[k]) < 1e-9, "{what}: theta{}", k + 1);
+        }
+        assert!(rel(y.actuator_disp[0], x.actuator_disp[0]) < 1e-8 || x.actuator_disp[0] == 0.0);
+    };
+    compare(&a, &b, "form-found");
+    for f in [2.0, 6.345, 12.69] {
+        a.step(&[f], 1.0).unwrap();
+        b.step(&[f], 1.0).unwrap();
+        compare(&a, &b, &format!("F1 = {f} N"));
+    }
+}
+
+#[test]
+fn fold_files_that_cannot_be_modelled_are_refused_naming_the_cause() {
+    let text = std::fs::read_to_string(root().join("tests/data/miura_unit.fold")).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&text).unwrap();
+    let with = |f: &dyn Fn(&mut serde_json::Value)| {
+        let mut w = v.clone();
+        f(&mut w);
+        fold::import(&w.to_string(), None, None).unwrap_err().0
+    };
+    let e = with(&|w| w["edges_assignment"][9] = "U".into());
+    assert!(e.contains("edge 9 (U)"), "{e}");
+    let e = with(&|w| {
+        w["file_frames"] = serde_json::json!([]);
+    });
+    assert!(e.contains("no folded form"), "{e}");
+    let e = with(&|w| w["frame_unit"] = "unit".into());
+    assert!(e.contains("\"unit\""), "{e}");
+    // A flat edge turned into a crease leaves two triangles: not parallelograms.
+    let e = with(&|w| w["edges_assignment"][0] = "V".into());
+    assert!(e.contains("face 0 (3 vertices)"), "{e}");
+    // A unit given in the scene overrides the file's.
+    let (p, r) = fold::import(&text, Some("m"), None).unwrap();
+    assert_eq!(r.metres_per_unit, 1.0);
+    assert!((p.flat[1][0] - 50.0).abs() < 1e-12);
+}
+
+#[test]
+fn a_pattern_scene_round_trips_through_its_toml_and_fold_export() {
+    let sc = Scene::from_file(&root().join("tests/data/miura_unit_fold.toml")).unwrap();
+    let text = sc.to_toml_string();
+    let again = Scene::from_toml_str(&text).unwrap();
+    assert_eq!(again, sc);
+    let p = sc.geometry.pattern().unwrap();
+    let (q, _) = fold::import(&fold::export(&p, "unit"), None, None).unwrap();
+    assert_eq!(q.facets, p.facets);
+    assert_eq!(q.creases, p.creases);
+    assert_eq!(q.flat, p.flat);
+    assert_eq!(q.folded, p.folded);
+}
