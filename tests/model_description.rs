@@ -101,6 +101,11 @@ fn miura_displacement_model_description_is_current() {
 }
 
 #[test]
+fn miura_sheet_model_description_is_current() {
+    check("miura_sheet.toml");
+}
+
+#[test]
 fn zfold_model_description_is_current() {
     check("zfold.toml");
 }

@@ -117,3 +117,81 @@ fn a_pattern_scene_round_trips_through_its_toml_and_fold_export() {
     assert_eq!(q.flat, p.flat);
     assert_eq!(q.folded, p.folded);
 }
+
+/// The sheet of 2 × 2 units written as FOLD and read back as a pattern scene (point forces at
+/// its corners) is the miura_sheet scene: the generic pattern path against the generator's.
+#[test]
+fn a_sheet_through_fold_is_the_built_in_sheet() {
+    use membrane::pattern::Pattern;
+    use membrane::rigid::{MiuraUnit, RigidModel};
+    use membrane::scene::{
+        Actuator, ActuatorControl, CreaseSpec, Geometry, LoadPattern, PointForce,
+    };
+    let mut sheet = Scene::from_file(&root().join("fmu/scenes/miura_sheet.toml")).unwrap();
+    let Geometry::MiuraSheet { units, .. } = &mut sheet.geometry else {
+        panic!()
+    };
+    *units = [2, 2];
+    sheet.actuators[0].full_load = 3.0 * 12.69;
+    sheet.mesh.n = 2;
+    sheet.mesh.crease_grading = 1.0;
+    let q = RigidModel::new(&sheet, law()).unwrap().rest_coordinate();
+    sheet.simulation.fidelity = Fidelity::Flexible;
+    let unit = MiuraUnit::new(0.05, 104f64.to_radians());
+    let generated = Pattern::miura_sheet(&unit, q, [2, 2]);
+    let (p, _) = fold::import(&fold::export(&generated, "sheet"), None, None).unwrap();
+    let (f1, f4) = unit.force_directions();
+    let t = (52f64).to_radians().tan();
+    let mut pattern_scene = sheet.clone();
+    pattern_scene.geometry = Geometry::Pattern {
+        fold: String::new(),
+        fold_unit: String::new(),
+        fold_frame: None,
+        vertices: p.flat,
+        folded: p.folded,
+        facets: p.facets,
+        creases: p
+            .creases
+            .iter()
+            .map(|c| CreaseSpec {
+                vertices: c.vertices,
+                assignment: c.assignment,
+            })
+            .collect(),
+        names: generated.names.iter().cloned().collect(),
+    };
+    let force = |at: &str, f: [f64; 3]| PointForce {
+        at: at.into(),
+        force: f,
+    };
+    pattern_scene.actuators = vec![Actuator {
+        name: "F1".into(),
+        pattern: LoadPattern::PointForces,
+        full_load: sheet.actuators[0].full_load,
+        control: ActuatorControl::Force,
+        reaction: None,
+        forces: vec![
+            force("corner_F", f1),
+            force("corner_G", [f1[0], -f1[1], f1[2]]),
+            force("corner_E", [f4[0] * t, f4[1] * t, 0.0]),
+            force("corner_H", [f4[0] * t, -f4[1] * t, 0.0]),
+        ],
+    }];
+    pattern_scene.validate().unwrap();
+    let mut a = FlexibleModel::new(&sheet, law()).unwrap();
+    let mut b = FlexibleModel::new(&pattern_scene, law()).unwrap();
+    for f in [0.0, 10.0, 38.07] {
+        if f > 0.0 {
+            a.step(&[f], 1.0).unwrap();
+            b.step(&[f], 1.0).unwrap();
+        }
+        let (x, y) = (a.outputs(), b.outputs());
+        println!("F1 = {f} N: rho {:.15} / {:.15}", x.rho, y.rho);
+        assert!(rel(y.rho, x.rho) < 1e-9, "F1 = {f}: rho");
+        assert!(rel(y.e_strain, x.e_strain) < 1e-8, "F1 = {f}: E_strain");
+        // Same crease order (the export keeps the pattern's).
+        for (s, u) in x.theta.iter().zip(&y.theta) {
+            assert!(rel(*u, *s) < 1e-9, "F1 = {f}: theta");
+        }
+    }
+}

@@ -145,6 +145,10 @@ enum Cmd {
         /// With --paths: leave out the Z-fold.
         #[arg(long)]
         no_zfold: bool,
+        /// With --paths: also the Miura-ori sheet of 3 x 3 units at 4 x 4 elements per facet
+        /// (fmu/scenes/miura_sheet.toml) and its time against the unit meshes' fit.
+        #[arg(long)]
+        sheet: bool,
         /// Instead: the dynamics (falling plate 8x8 for 1 s, the Miura-ori 10 s slope on these
         /// meshes, comma-separated): time steps, rejected steps, Newton iterations,
         /// factorizations, the time split and the real-time factor.
@@ -231,6 +235,25 @@ enum Cmd {
         /// Sector angle γ1 of the deployed unit (deg) for the Eq. 37 force.
         #[arg(long, default_value_t = 4.14)]
         gamma1_deg: f64,
+    },
+    /// Write a scene's crease pattern as a FOLD file (flat pattern and the folded rest state, in
+    /// metres) to stdout: Miura-ori units and sheets (at their rigid rest state) and pattern
+    /// scenes; e.g. to view it in Origami Simulator or to start a new pattern.
+    ExportFold {
+        /// Scene file (TOML).
+        scene: PathBuf,
+    },
+    /// Read a FOLD file and print what it holds (facets, creases, the folded form) and the
+    /// scene's `[geometry]` table with the pattern inline (TOML) to stdout.
+    ImportFold {
+        /// FOLD file (JSON).
+        file: PathBuf,
+        /// Length unit of the file where its frame_unit says none: m, cm, mm, um, in.
+        #[arg(long)]
+        unit: Option<String>,
+        /// The folded-form frame (index in file_frames); default the first.
+        #[arg(long)]
+        frame: Option<usize>,
     },
 }
 
@@ -558,13 +581,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
             repeats,
             paths: Some(meshes),
             no_zfold,
+            sheet,
             ..
         } => {
             let meshes: Vec<u32> = meshes
                 .split(',')
                 .map(|m| m.trim().parse().map_err(|_| format!("bad mesh {m:?}")))
                 .collect::<Result<_, String>>()?;
-            membrane::verify::bench::print_path_bench(&meshes, !no_zfold, repeats)
+            membrane::verify::bench::print_path_bench(&meshes, !no_zfold, sheet, repeats)
                 .map_err(Failure::Solver)?
         }
         Cmd::ModelDescription { scene } => print!("{}", model_description(&load_scene(&scene)?)),
@@ -839,6 +863,103 @@ fn run(cli: Cli) -> Result<(), Failure> {
             }
         }
         Cmd::HardCases { filter } => hard_cases(filter.as_deref()).map_err(Failure::Solver)?,
+        Cmd::ExportFold { scene } => {
+            let sc = load_scene(&scene)?;
+            let pattern = match &sc.geometry {
+                membrane::scene::Geometry::Pattern { .. } => sc.geometry.pattern().unwrap(),
+                membrane::scene::Geometry::MiuraUnit {
+                    crease_length,
+                    sector_angle_deg,
+                    ..
+                }
+                | membrane::scene::Geometry::MiuraSheet {
+                    crease_length,
+                    sector_angle_deg,
+                    ..
+                } => {
+                    let dir = scene.parent().unwrap_or(Path::new("."));
+                    let law = membrane::crease::CreaseLaw::from_csv_file(&sc.crease_law_path(dir))
+                        .map_err(|e| e.to_string())?;
+                    let mut rigid = sc.clone();
+                    rigid.simulation.fidelity = membrane::scene::Fidelity::Rigid;
+                    let q = RigidModel::new(&rigid, law)
+                        .map_err(|e| e.to_string())?
+                        .rest_coordinate();
+                    let units = match sc.geometry {
+                        membrane::scene::Geometry::MiuraSheet { units, .. } => {
+                            [units[0] as usize, units[1] as usize]
+                        }
+                        _ => [1, 1],
+                    };
+                    membrane::pattern::Pattern::miura_sheet(
+                        &membrane::rigid::MiuraUnit::new(
+                            *crease_length,
+                            sector_angle_deg.to_radians(),
+                        ),
+                        q,
+                        units,
+                    )
+                }
+                membrane::scene::Geometry::Zfold { .. } => {
+                    return Err(Failure::Input(
+                        "the Z-fold is not a pattern scene yet: no FOLD export".into(),
+                    ))
+                }
+            };
+            println!(
+                "{}",
+                membrane::pattern::fold::export(&pattern, &sc.description)
+            );
+        }
+        Cmd::ImportFold { file, unit, frame } => {
+            let text = std::fs::read_to_string(&file)
+                .map_err(|e| format!("cannot read {}: {e}", file.display()))?;
+            let (p, r) = membrane::pattern::fold::import(&text, unit.as_deref(), frame)
+                .map_err(|e| Failure::Input(e.to_string()))?;
+            let checked = p.check().map_err(|e| Failure::Input(e.to_string()))?;
+            eprintln!(
+                "{}: {} faces -> {} facets ({} triangle pairs merged across F edges), {} creases ({} M, {} V), folded form file_frames[{}], {} m per file unit; flat area {:.6e} m2, largest facet side {:.6e} m{}",
+                file.display(),
+                r.faces,
+                r.facets,
+                r.merged,
+                r.mountains + r.valleys,
+                r.mountains,
+                r.valleys,
+                r.frame,
+                r.metres_per_unit,
+                checked.flat_area(),
+                checked.largest_side(),
+                r.fold_angle_gap_deg
+                    .map(|g| format!("; the folded form's angles are within {g:.3e} deg of edges_foldAngle"))
+                    .unwrap_or_default()
+            );
+            let geometry = membrane::scene::Geometry::Pattern {
+                fold: String::new(),
+                fold_unit: String::new(),
+                fold_frame: None,
+                vertices: p.flat.clone(),
+                folded: p.folded.clone(),
+                facets: p.facets.clone(),
+                creases: p
+                    .creases
+                    .iter()
+                    .map(|c| membrane::scene::CreaseSpec {
+                        vertices: c.vertices,
+                        assignment: c.assignment,
+                    })
+                    .collect(),
+                names: Default::default(),
+            };
+            #[derive(serde::Serialize)]
+            struct G {
+                geometry: membrane::scene::Geometry,
+            }
+            print!(
+                "{}",
+                toml::to_string(&G { geometry }).map_err(|e| e.to_string())?
+            );
+        }
         Cmd::Rigid { scene, gamma1_deg } => {
             let sc = load_scene(&scene)?;
             let dir = scene.parent().unwrap_or(Path::new("."));

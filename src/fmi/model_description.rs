@@ -245,9 +245,17 @@ fn write(scene: &Scene, guid: &str) -> String {
     s
 }
 
-/// The GUID of a scene's model description.
+/// The GUID of a scene's model description; for sheets and patterns also of their geometry
+/// (two patterns with as many creases have the same variables).
 pub fn guid(scene: &Scene) -> String {
-    guid_of(write(scene, "").as_bytes())
+    let mut text = write(scene, "");
+    if matches!(
+        scene.geometry,
+        crate::scene::Geometry::MiuraSheet { .. } | crate::scene::Geometry::Pattern { .. }
+    ) {
+        text.push_str(&format!("{:?}", scene.geometry));
+    }
+    guid_of(text.as_bytes())
 }
 
 /// The complete modelDescription.xml of a scene.

@@ -51,9 +51,24 @@ a corrupted or truncated byte image is refused, as is a state of another model o
 pub fn build_fmu(scene_path: &Path, library: &Path, out_dir: &Path) -> Result<PathBuf, String> {
     let text = std::fs::read_to_string(scene_path)
         .map_err(|e| format!("cannot read {}: {e}", scene_path.display()))?;
-    let scene = Scene::from_toml_str(&text).map_err(|e| e.to_string())?;
+    let mut scene = Scene::from_file(scene_path).map_err(|e| e.to_string())?;
     let dir = scene_path.parent().unwrap_or(Path::new("."));
     let law_path = scene.crease_law_path(dir);
+    // The crease law goes to resources/ by its file name. The scene ships as written, unless it
+    // names its law by a path or reads a FOLD file: then as resolved (the pattern inline).
+    let law_name = law_path
+        .file_name()
+        .and_then(|n| n.to_str())
+        .ok_or_else(|| format!("crease law {} has no file name", law_path.display()))?
+        .to_string();
+    let text = if law_name != scene.crease_law.file
+        || matches!(scene.geometry, crate::scene::Geometry::Pattern { .. })
+    {
+        scene.crease_law.file = law_name;
+        scene.to_toml_string()
+    } else {
+        text
+    };
     // Check the law loads before shipping it.
     crate::crease::CreaseLaw::from_csv_file(&law_path).map_err(|e| e.to_string())?;
     let law =

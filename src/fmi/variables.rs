@@ -275,14 +275,44 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
         Binding::Output(OutputKey::De),
     );
     let nc = scene.geometry.n_creases();
+    // A pattern's creases by their vertices and where they lie on the flat sheet.
+    let pattern = match &scene.geometry {
+        Geometry::MiuraSheet {
+            crease_length,
+            sector_angle_deg,
+            units,
+            ..
+        } => Some(crate::pattern::Pattern::miura_sheet(
+            &crate::rigid::MiuraUnit::new(*crease_length, sector_angle_deg.to_radians()),
+            1.0,
+            [units[0] as usize, units[1] as usize],
+        )),
+        Geometry::Pattern { .. } => scene.geometry.pattern(),
+        _ => None,
+    };
     for c in 0..nc {
+        let place = pattern
+            .as_ref()
+            .and_then(|p| p.creases.get(c).map(|k| (p, k)))
+            .map(|(p, k)| {
+                let [u, w] = k.vertices;
+                let (a, b) = (p.flat[u], p.flat[w]);
+                format!(
+                    ", {:?} from v{u} to v{w}, flat midpoint ({:.1}, {:.1}) mm",
+                    k.assignment,
+                    500.0 * (a[0] + b[0]),
+                    500.0 * (a[1] + b[1])
+                )
+                .to_lowercase()
+            })
+            .unwrap_or_default();
         t.push(
             &format!("theta[{}]", c + 1),
             Real,
             Output,
             Some("rad"),
             &format!(
-                "bilateral fold angle of crease {} (pi = flat; length-weighted mean along the crease)",
+                "bilateral fold angle of crease {}{place} (pi = flat; length-weighted mean along the crease)",
                 c + 1
             ),
             Binding::Output(OutputKey::Theta(c)),

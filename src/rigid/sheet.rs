@@ -194,4 +194,32 @@ mod tests {
             }
         }
     }
+
+    #[test]
+    fn a_square_sheet_needs_2m_minus_1_times_the_units_force() {
+        // m × m units: 2m(2m − 1) creases of each family where the unit has 2, every one at the
+        // unit's angle, so the crease resistance is m(2m − 1) times the unit's; the corners'
+        // work-conjugate rate is m times the unit's: the equilibrium force is (2m − 1) times.
+        use crate::crease::CreaseLaw;
+        use crate::rigid::mechanism::RigidSystem;
+        let u = RigidSystem::new(Box::new(unit()), CreaseLaw::default_law(), 0.142);
+        for m in [2usize, 3, 4] {
+            let s = RigidSystem::new(
+                Box::new(MiuraSheet::new(unit(), [m, m]).unwrap()),
+                CreaseLaw::default_law(),
+                0.142,
+            );
+            for q in [0.5, 1.5, 2.8] {
+                let (fu, fs) = (
+                    u.equilibrium_load(q).unwrap(),
+                    s.equilibrium_load(q).unwrap(),
+                );
+                let r = fs / fu;
+                assert!(
+                    (r - (2 * m - 1) as f64).abs() < 1e-10,
+                    "{m} x {m} at q {q}: F ratio {r}"
+                );
+            }
+        }
+    }
 }

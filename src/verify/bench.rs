@@ -208,7 +208,15 @@ pub fn path_bench(
 /// The flexible-path benchmark: the Miura-ori ramp to 12.69 N in 20 steps on the given meshes
 /// and the Z-fold 20×10 ramp to 1.46 N/mm in 20 steps, median of `repeats`; prints the table and
 /// the fitted exponent of time against unknowns over the Miura-ori meshes.
-pub fn print_path_bench(meshes: &[u32], zfold: bool, repeats: usize) -> Result<(), String> {
+///
+/// With `sheet`: also the Miura-ori sheet of 3 × 3 units (fmu/scenes/miura_sheet.toml, 4 × 4
+/// elements per facet) to its full load in 20 steps, and its time against the unit meshes' fit.
+pub fn print_path_bench(
+    meshes: &[u32],
+    zfold: bool,
+    sheet: bool,
+    repeats: usize,
+) -> Result<(), String> {
     let miura = crate::Scene::from_toml_str(include_str!("../../fmu/scenes/miura.toml"))
         .map_err(|e| e.to_string())?;
     let mut rows = Vec::new();
@@ -224,6 +232,14 @@ pub fn print_path_bench(meshes: &[u32], zfold: bool, repeats: usize) -> Result<(
         rows.push(path_bench("zfold 20x10", &sc, 20, repeats)?);
         print_path_rows(&rows[rows.len() - 1..], rows.len() == 1);
     }
+    if sheet {
+        let mut sc = crate::Scene::from_toml_str(include_str!("../../fmu/scenes/miura_sheet.toml"))
+            .map_err(|e| e.to_string())?;
+        sc.simulation.fidelity = crate::scene::Fidelity::Flexible;
+        sc.mesh.n = 4;
+        rows.push(path_bench("sheet 3x3 units, 4x4", &sc, 20, repeats)?);
+        print_path_rows(&rows[rows.len() - 1..], rows.len() == 1);
+    }
     let pts: Vec<(f64, f64)> = rows
         .iter()
         .filter(|r| r.name.starts_with("miura"))
@@ -237,10 +253,19 @@ pub fn print_path_bench(meshes: &[u32], zfold: bool, repeats: usize) -> Result<(
         );
         let sxy: f64 = pts.iter().map(|p| (p.0 - mx) * (p.1 - my)).sum();
         let sxx: f64 = pts.iter().map(|p| (p.0 - mx) * (p.0 - mx)).sum();
+        let slope = sxy / sxx;
         println!(
-            "\nfitted exponent of wall time against unknowns (Miura-ori meshes {meshes:?}): {:.2}",
-            sxy / sxx
+            "\nfitted exponent of wall time against unknowns (Miura-ori meshes {meshes:?}): {slope:.2}"
         );
+        if let Some(r) = rows.iter().find(|r| r.name.starts_with("sheet")) {
+            let predicted = (my + slope * ((r.unknowns as f64).ln() - mx)).exp();
+            println!(
+                "sheet: {} unknowns in {:.2} s; the unit meshes' fit predicts {predicted:.2} s at that size (measured/predicted {:.2})",
+                r.unknowns,
+                r.total,
+                r.total / predicted
+            );
+        }
     }
     Ok(())
 }

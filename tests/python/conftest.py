@@ -26,6 +26,7 @@ FMU_DIR = ROOT / "target" / "fmu"
 MIURA_FMU = FMU_DIR / "MiuraOri.fmu"
 ZFOLD_FMU = FMU_DIR / "ZFold.fmu"
 MIURA_U_FMU = FMU_DIR / "MiuraOriDisplacement.fmu"
+SHEET_FMU = FMU_DIR / "MiuraSheet.fmu"
 
 RIGID, FLEXIBLE = 1, 2
 QUASISTATIC, DYNAMIC = 1, 2
@@ -88,6 +89,13 @@ def miura(miura_path, tmp_path_factory) -> Extracted:
 def miura_u(tmp_path_factory) -> Extracted:
     path = _require(MIURA_U_FMU)
     d = tmp_path_factory.mktemp("MiuraOriDisplacement")
+    return Extracted(path, fmpy.extract(path, unzipdir=str(d)))
+
+
+@pytest.fixture(scope="session")
+def sheet(tmp_path_factory) -> Extracted:
+    path = _require(SHEET_FMU)
+    d = tmp_path_factory.mktemp("MiuraSheet")
     return Extracted(path, fmpy.extract(path, unzipdir=str(d)))
 
 
