@@ -127,7 +127,7 @@ impl Layout {
                 scene.mesh.nx as usize,
                 scene.mesh.ny as usize,
                 scene,
-            ),
+            )?,
         })
     }
 
@@ -321,36 +321,41 @@ impl Layout {
         }
     }
 
-    fn zfold(z: &ZFold, phi: f64, nx: usize, ny: usize, scene: &Scene) -> Layout {
+    /// The Z-fold as a two-facet pattern folded at φ: vertices 0 and 3 are the crease ends,
+    /// 1–2 the free edge of facet 0 (+x), 4–5 that of facet 1; both facets start at vertex 0 so
+    /// that the crease edges run the same way, and facet 1's A × B points down in the flat
+    /// state (`flip`).
+    fn zfold(
+        z: &ZFold,
+        phi: f64,
+        nx: usize,
+        ny: usize,
+        scene: &Scene,
+    ) -> Result<Layout, PatternError> {
         let (s, c) = phi.sin_cos();
-        let top = Vector3::new(0.0, 0.0, z.a * c);
-        let along = Vector3::new(0.0, z.b, 0.0);
-        // Both facets start at the same crease end so that the crease edges run the same way;
-        // facet 1's A × B then points down in the flat state, hence `flip`.
-        let facets = vec![
-            LayoutFacet {
-                origin: top,
-                a: Vector3::new(z.a * s, 0.0, -z.a * c),
-                b: along,
-                nx,
-                ny,
-                flip: false,
-            },
-            LayoutFacet {
-                origin: top,
-                a: Vector3::new(-z.a * s, 0.0, -z.a * c),
-                b: along,
-                nx,
-                ny,
-                flip: true,
-            },
-        ];
-        let creases = vec![LayoutCrease {
-            fi: 0,
-            ei: 3,
-            fj: 1,
-            ej: 3,
-        }];
+        let (a, b) = (z.a, z.b);
+        let assignment = match scene.geometry {
+            Geometry::Zfold { assignment, .. } => assignment,
+            _ => crate::scene::Assignment::Valley,
+        };
+        let pattern = Pattern {
+            flat: vec![[0.0, 0.0], [a, 0.0], [a, b], [0.0, b], [-a, 0.0], [-a, b]],
+            folded: vec![
+                [0.0, 0.0, a * c],
+                [a * s, 0.0, 0.0],
+                [a * s, b, 0.0],
+                [0.0, b, a * c],
+                [-a * s, 0.0, 0.0],
+                [-a * s, b, 0.0],
+            ],
+            facets: vec![[0, 1, 2, 3], [0, 4, 5, 3]],
+            creases: vec![crate::pattern::PatternCrease {
+                vertices: [0, 3],
+                assignment,
+            }],
+            names: vec![],
+        };
+        let checked = pattern.check()?;
         let places = vec![
             ("crease".into(), vec![Place::Edge { facet: 0, edge: 3 }]),
             (
@@ -389,14 +394,6 @@ impl Layout {
                 ],
             ),
         ];
-        let outline = vec![
-            (0, 1, false),
-            (0, 2, true),
-            (1, 2, false),
-            (1, 1, true),
-            (1, 0, true),
-            (0, 0, false),
-        ];
         let loads = scene
             .actuators
             .iter()
@@ -419,17 +416,19 @@ impl Layout {
             places: vec![Place::Edge { facet: 0, edge: 1 }],
             direction: Vector3::x(),
         }];
-        Layout {
-            facets,
-            creases,
-            places,
-            outline,
+        let mut layout = Layout::from_pattern(
+            &checked,
+            nx,
             loads,
             disp_outputs,
-            plane: (Vector3::zeros(), Vector3::z()),
-            flat_area: z.flat_area(),
-            size: z.a.max(z.b),
+            z.flat_area(),
+            z.a.max(z.b),
+        );
+        for f in &mut layout.facets {
+            f.ny = ny;
         }
+        layout.places = places;
+        Ok(layout)
     }
 
     pub fn place(&self, name: &str) -> Option<&[Place]> {
