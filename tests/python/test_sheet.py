@@ -53,3 +53,35 @@ def test_flexible_sheet_deploys_through_the_fmu(sheet, make_slave):
     assert all(b > a for a, b in zip(rho, rho[1:]))
     assert rho[-1] > 0.95
     assert s.outputs()["E_strain"] > 0.0
+
+
+def test_an_fmu_built_from_a_fold_scene_is_the_unit(miura, make_slave, tmp_path):
+    """tests/data/miura_unit_fold.toml reads the unit from a FOLD file: its FMU (the scene packed
+    resolved) steps as MiuraOri.fmu does on the same mesh."""
+    import subprocess
+
+    import fmpy
+
+    from conftest import ROOT, Extracted
+
+    exe = ROOT / "target" / "release" / "membrane"
+    subprocess.run(
+        [str(exe), "fmu", str(ROOT / "tests" / "data" / "miura_unit_fold.toml"), "--out", str(tmp_path)],
+        check=True, capture_output=True,
+    )
+    path = str(tmp_path / "MiuraOriFold.fmu")
+    ex = Extracted(path, fmpy.extract(path, unzipdir=str(tmp_path / "x")))
+    assert ex.inputs == ["F1"] and "u" in ex.outputs
+    a = make_slave(miura, "unit").init(
+        {"fidelity": FLEXIBLE, "mode": QUASISTATIC, "mesh": 4, "mesh_crease_grading": 1.0}
+    )
+    b = make_slave(ex, "fold").init({"mode": QUASISTATIC})
+    # Crease k of the FOLD scene: x1..x4 are its creases from o (vertex 0) to A, B, C, D.
+    for f in [0.0, 4.0, 12.69]:
+        if f > 0:
+            a.step(1.0, F1=f)
+            b.step(1.0, F1=f)
+        oa, ob = a.outputs(), b.outputs()
+        assert ob["rho"] == pytest.approx(oa["rho"], rel=1e-9), f
+        assert ob["u"] == pytest.approx(oa["u1"], rel=1e-8, abs=1e-12), f
+        assert ob["E_strain"] == pytest.approx(oa["E_strain"], rel=1e-8), f
