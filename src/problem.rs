@@ -271,6 +271,10 @@ pub struct StaticModel {
     pub load_full: Vec<f64>,
     /// Reduced external load at λ = 1.
     pub load: Vec<f64>,
+    /// A dead load held while λ scales `load` (reduced; empty: none): r = Q_s − base − λQ_ext,
+    /// and the energy carries −baseᵀx. Set with [`StaticModel::set_loads`].
+    pub load_base: Vec<f64>,
+    base_norm: f64,
     load_norm: f64,
     tangent: SparseMatrix,
     q: Vec<f64>,
@@ -300,6 +304,28 @@ struct Spring {
 }
 
 impl StaticModel {
+    /// The reduced load vector of `loads` at λ = 1 (on this model's mesh and DOF map).
+    pub fn reduced_load(&self, loads: &[Load]) -> Vec<f64> {
+        let full = external_load(loads, &self.mesh, &self.elements, &self.element_slots);
+        let mut out = vec![0.0; self.dofs.num_free];
+        self.dofs.reduce_add(&full, &mut out);
+        out
+    }
+
+    /// Replaces the load λ scales and the dead load held beside it (reduced vectors; `base`
+    /// empty for none). The displacement-control stencil is not rebuilt: force control only.
+    pub fn set_loads(&mut self, load: Vec<f64>, base: Vec<f64>) {
+        assert_eq!(load.len(), self.dofs.num_free, "load length");
+        assert!(
+            base.is_empty() || base.len() == self.dofs.num_free,
+            "base length"
+        );
+        self.load_norm = norm(&load);
+        self.base_norm = norm(&base);
+        self.load = load;
+        self.load_base = base;
+    }
+
     /// Builds everything from a problem known to be valid (the built-in verification problems).
     ///
     /// # Panics
@@ -427,7 +453,7 @@ impl StaticModel {
         }
         // External load at λ = 1 on slots (computed before the pattern: displacement control
         // couples the loaded unknowns through QQᵀ, one more stencil).
-        let load_full = external_load(p, &mesh, &elements, &element_slots);
+        let load_full = external_load(&p.loads, &mesh, &elements, &element_slots);
         let mut load = vec![0.0; dofs.num_free];
         dofs.reduce_add(&load_full, &mut load);
         let loaded: Vec<Option<usize>> = (0..dofs.num_free)
@@ -454,6 +480,8 @@ impl StaticModel {
             pattern,
             load_full,
             load,
+            load_base: Vec::new(),
+            base_norm: 0.0,
             load_norm,
             tangent,
             q: vec![0.0; nslots],
@@ -492,7 +520,7 @@ const MAX_LOAD_STENCIL: usize = 256;
 
 /// Slot-level external load at λ = 1.
 fn external_load(
-    p: &PlateProblem,
+    loads: &[Load],
     mesh: &Mesh,
     elements: &[ThinPlate],
     element_slots: &[[usize; 36]],
@@ -504,7 +532,7 @@ fn external_load(
                 lf[element_slots[ei][k]] += v[k];
             }
         };
-        for l in &p.loads {
+        for l in loads {
             match l {
                 Load::Pressure { facet, traction } => {
                     for loc in 0..mesh.facets[*facet].elements.len() {
@@ -825,13 +853,26 @@ impl StaticModel {
         for (ri, li) in r.iter_mut().zip(&self.load) {
             *ri -= lambda * li;
         }
+        if !self.load_base.is_empty() {
+            for (ri, bi) in r.iter_mut().zip(&self.load_base) {
+                *ri -= bi;
+            }
+            if what == Evaluation::EnergyForce {
+                energy -= self
+                    .load_base
+                    .iter()
+                    .zip(x)
+                    .map(|(b, v)| b * v)
+                    .sum::<f64>();
+            }
+        }
         // Rounding floor: each residual entry sums terms of size ~ K_ii·|q|;
         // ε √n of that is unreachable noise (see `ResidualNorms::floor`).
         let q_max = self.q.iter().fold(0.0f64, |m, v| m.max(v.abs()));
         let floor = f64::EPSILON * (r.len() as f64).sqrt() * self.stiffness_scale * q_max;
         let norms = ResidualNorms {
             residual: norm(r),
-            load: lambda.abs() * self.load_norm,
+            load: lambda.abs() * self.load_norm + self.base_norm,
             reaction: reaction.sqrt(),
             floor,
         };
@@ -863,7 +904,8 @@ fn norm(v: &[f64]) -> f64 {
 
 impl crate::solve::minimize::EnergySystem for StaticModel {
     fn internal_energy(&mut self, x: &[f64]) -> f64 {
-        self.strain_energy(x) + self.crease_energy(x)
+        let base: f64 = self.load_base.iter().zip(x).map(|(b, v)| b * v).sum();
+        self.strain_energy(x) + self.crease_energy(x) - base
     }
     fn energy_and_residual(
         &mut self,

@@ -195,3 +195,66 @@ fn a_sheet_through_fold_is_the_built_in_sheet() {
         }
     }
 }
+
+/// Two actuators (F1 at F and G, F4 at E and H, each its own input): a step moves linearly in
+/// input space. At F4 = F1·tan(γ0/2) the pattern is the one-actuator unit; the equilibrium at
+/// given inputs does not depend on the path through input space (stable, elastic, no snap).
+/// (With F1 alone, pulling F and G towards −x against the support at o, the path following
+/// finds no stable equilibrium beyond about 0.1 N, not investigated: not a path for this check.)
+#[test]
+fn two_actuators_move_linearly_in_input_space() {
+    use membrane::scene::{Actuator, ActuatorControl, LoadPattern, PointForce};
+    let one = Scene::from_file(&root().join("tests/data/miura_unit_fold.toml")).unwrap();
+    let t = (52f64).to_radians().tan();
+    let mut two = one.clone();
+    let forces = &one.actuators[0].forces;
+    let unit = |f: &PointForce, s: f64| PointForce {
+        at: f.at.clone(),
+        force: f.force.map(|c| c * s),
+    };
+    two.actuators = vec![
+        Actuator {
+            name: "F1".into(),
+            pattern: LoadPattern::PointForces,
+            full_load: 12.69,
+            control: ActuatorControl::Force,
+            reaction: None,
+            forces: vec![unit(&forces[0], 1.0), unit(&forces[1], 1.0)],
+        },
+        Actuator {
+            name: "F4".into(),
+            pattern: LoadPattern::PointForces,
+            full_load: 12.69 * t,
+            control: ActuatorControl::Force,
+            reaction: None,
+            forces: vec![unit(&forces[2], 1.0 / t), unit(&forces[3], 1.0 / t)],
+        },
+    ];
+    two.validate().unwrap();
+    let mut a = FlexibleModel::new(&one, law()).unwrap();
+    let mut b = FlexibleModel::new(&two, law()).unwrap();
+    let mut c = FlexibleModel::new(&two, law()).unwrap();
+    assert_eq!(b.state().inputs.len(), 2);
+    assert!(b.step(&[1.0], 1.0).is_err(), "one input for two actuators");
+    for f in [2.0, 6.345] {
+        a.step(&[f], 1.0).unwrap();
+        b.step(&[f, f * t], 1.0).unwrap();
+        // c: through (F1, 0.8·F1·tan(γ0/2)) (its unbalanced x force held by the support at o).
+        c.step(&[f, 0.8 * f * t], 1.0).unwrap();
+        c.step(&[f, f * t], 1.0).unwrap();
+        let (x, y, z) = (a.outputs(), b.outputs(), c.outputs());
+        println!(
+            "F1 = {f} N: rho {:.12} (one input) / {:.12} (two, together) / {:.12} (two, one after the other)",
+            x.rho, y.rho, z.rho
+        );
+        for (p, q) in [(&x, &y), (&x, &z)] {
+            assert!(rel(q.rho, p.rho) < 1e-7, "rho");
+            for (s, u) in p.theta.iter().zip(&q.theta) {
+                assert!(rel(*u, *s) < 1e-6, "theta");
+            }
+        }
+        // The work of the actuators at the step ends covers the stored energy.
+        assert!(y.w_ext >= y.e_strain + y.e_crease - a.outputs().e_crease.min(0.0) - 1e-12);
+        assert!(y.e_dissipated >= -1e-12 && z.e_dissipated >= -1e-12);
+    }
+}

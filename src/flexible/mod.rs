@@ -143,6 +143,8 @@ pub struct FlexibleModel {
     newton: NewtonOptions,
     /// Full-slot load vector per unit input (for the work).
     unit_load: Vec<f64>,
+    /// Reduced load vector of each actuator at unit input (the first is `sys.load`).
+    unit_loads: Vec<Vec<f64>>,
     outline_nodes: Vec<usize>,
     disp_nodes: Vec<(Vec<usize>, Vector3<f64>)>,
     disp_rest: Vec<f64>,
@@ -199,6 +201,32 @@ fn nodes_of(sys_mesh: &crate::mesh::Mesh, p: &Place) -> Vec<(usize, usize)> {
     }
 }
 
+/// The plate loads of an actuator's unit loads.
+fn loads_of(unit: &[UnitLoad], mesh: &crate::mesh::Mesh) -> Vec<Load> {
+    unit.iter()
+        .map(|l| match l {
+            UnitLoad::Corner {
+                facet,
+                corner,
+                force,
+            } => Load::PointForce {
+                facet: *facet,
+                node: mesh.facets[*facet].corner_node(*corner),
+                force: *force,
+            },
+            UnitLoad::Edge {
+                facet,
+                edge,
+                force_per_length,
+            } => Load::EdgeForce {
+                facet: *facet,
+                edge: *edge,
+                force_per_length: *force_per_length,
+            },
+        })
+        .collect()
+}
+
 /// Bounds of the path increments of [`FlexibleModel::trace_path`] (in the path parameter).
 #[derive(Clone, Copy, Debug)]
 struct Increments {
@@ -234,10 +262,10 @@ pub fn plate_problem(
     layout: &Layout,
     law: CreaseLaw,
 ) -> Result<PlateProblem, BuildError> {
-    if scene.actuators.len() != 1 {
+    if scene.actuators.is_empty() || layout.loads.len() != scene.actuators.len() {
         return Err(scene_err(
             "actuators",
-            "the flexible model drives exactly one actuator".into(),
+            "the flexible model needs the loads of every actuator".into(),
         ));
     }
     // Grading towards the crease edges: edge 0 (η = 0) and 2 (η = 1) run along A and are refined
@@ -390,29 +418,7 @@ pub fn plate_problem(
             });
         }
     }
-    let mut loads = Vec::new();
-    for l in &layout.loads[0] {
-        loads.push(match l {
-            UnitLoad::Corner {
-                facet,
-                corner,
-                force,
-            } => Load::PointForce {
-                facet: *facet,
-                node: mesh.facets[*facet].corner_node(*corner),
-                force: *force,
-            },
-            UnitLoad::Edge {
-                facet,
-                edge,
-                force_per_length,
-            } => Load::EdgeForce {
-                facet: *facet,
-                edge: *edge,
-                force_per_length: *force_per_length,
-            },
-        });
-    }
+    let loads = loads_of(&layout.loads[0], &mesh);
     Ok(PlateProblem {
         supports: vec![[EdgeSupport::Free; 4]; facets.len()],
         facets,
@@ -507,6 +513,23 @@ impl FlexibleModel {
             ));
         }
         let unit_load = sys.load_full.clone();
+        let unit_loads: Vec<Vec<f64>> = layout
+            .loads
+            .iter()
+            .map(|l| sys.reduced_load(&loads_of(l, &sys.mesh)))
+            .collect();
+        let n_act = unit_loads.len();
+        if n_act > 1
+            && (scene.simulation.mode == Mode::Dynamic
+                || scene
+                    .actuators
+                    .iter()
+                    .any(|a| a.control == ActuatorControl::Displacement))
+        {
+            return Err(BuildError::NotImplemented(format!(
+                "{n_act} actuators: the flexible model moves several inputs in quasi-static mode under force control only"
+            )));
+        }
         let mass = sys.mass_matrix();
         let input_scale = scene.actuators[0].full_load.abs().max(1e-12);
         let n_creases = layout.creases.len();
@@ -514,7 +537,7 @@ impl FlexibleModel {
             time: 0.0,
             q: x,
             v: Vec::new(),
-            inputs: vec![0.0],
+            inputs: vec![0.0; n_act],
             w_ext: 0.0,
             e_dissipated: 0.0,
             lin: Vec::new(),
@@ -534,6 +557,7 @@ impl FlexibleModel {
             layout,
             newton,
             unit_load,
+            unit_loads,
             outline_nodes,
             disp_nodes,
             disp_rest: Vec::new(),
@@ -1130,6 +1154,73 @@ impl FlexibleModel {
     /// Makes the kept iteration matrix the one of the state: the tangent at `State::lin`, or at
     /// the state itself when it has none. Deterministic, so that a restored state continues
     /// exactly as the original did.
+    /// A quasi-static step of several actuators (force control): the inputs move linearly from
+    /// the last ones u0 to `u1`, the load Q(u0) + λ·(Q(u1) − Q(u0)) with λ from 0 to 1 (the dead
+    /// part held by [`StaticModel::set_loads`]), followed as the one-input path is. The path
+    /// history is not kept across such steps (its parameter is the step's own λ). A failed step
+    /// leaves the state as it was.
+    fn step_inputs(&mut self, u1: &[f64], h: f64) -> Result<(), StepError> {
+        let n = self.state.q.len();
+        let combine = |u: &[f64]| {
+            let mut v = vec![0.0; n];
+            for (uk, l) in u.iter().zip(&self.unit_loads) {
+                for (vi, li) in v.iter_mut().zip(l) {
+                    *vi += uk * li;
+                }
+            }
+            v
+        };
+        let base = combine(&self.state.inputs);
+        let end = combine(u1);
+        let dir: Vec<f64> = end.iter().zip(&base).map(|(e, b)| e - b).collect();
+        let mut x = self.state.q.clone();
+        let e_before = self.sys.strain_energy(&x) + self.sys.crease_energy(&x);
+        let result = if dir.iter().all(|d| *d == 0.0) {
+            Ok(0)
+        } else {
+            let saved = (self.sys.load.clone(), self.load_total, self.input_scale);
+            self.sys.set_loads(dir.clone(), base);
+            self.load_total = dir.iter().map(|v| v.abs()).sum();
+            self.input_scale = 1.0;
+            let r = self
+                .kept
+                .reload(&self.sys)
+                .map_err(|e| StepError::NotConverged {
+                    detail: format!("the kept factor: {e}"),
+                })
+                .and_then(|_| self.ensure_iteration_matrix())
+                .and_then(|_| {
+                    self.last_increments = 0;
+                    self.prior.clear();
+                    self.follow(&mut x, 0.0, 1.0)
+                });
+            self.sys.set_loads(saved.0, Vec::new());
+            self.load_total = saved.1;
+            self.input_scale = saved.2;
+            let _ = self.kept.reload(&self.sys);
+            r
+        };
+        let iterations = result?;
+        self.last_iterations = iterations;
+        let w: f64 = end
+            .iter()
+            .zip(x.iter().zip(&self.state.q))
+            .map(|(e, (a, b))| e * (a - b))
+            .sum();
+        let e_after = self.sys.strain_energy(&x) + self.sys.crease_energy(&x);
+        let s = &mut self.state;
+        s.w_ext += w;
+        s.e_dissipated += w - (e_after - e_before);
+        s.q = x;
+        s.inputs.copy_from_slice(u1);
+        s.time += h;
+        s.lin = self.kept.point().map(<[f64]>::to_vec).unwrap_or_default();
+        s.path.clear();
+        self.prior.clear();
+        self.force = u1[0];
+        Ok(())
+    }
+
     fn ensure_iteration_matrix(&mut self) -> Result<(), StepError> {
         let lin = if self.state.lin.is_empty() {
             self.state.q.clone()
@@ -1221,15 +1312,19 @@ impl Model for FlexibleModel {
     }
 
     fn step(&mut self, inputs: &[f64], h: f64) -> Result<(), StepError> {
-        if inputs.len() != 1 || !inputs[0].is_finite() {
+        let n_act = self.unit_loads.len();
+        if inputs.len() != n_act || inputs.iter().any(|u| !u.is_finite()) {
             return Err(StepError::BadArgument(format!(
-                "inputs must be 1 finite number, got {inputs:?}"
+                "inputs must be {n_act} finite number(s), got {inputs:?}"
             )));
         }
         if !(h > 0.0 && h.is_finite()) {
             return Err(StepError::BadArgument(format!(
                 "step size must be positive and finite, got {h}"
             )));
+        }
+        if n_act > 1 {
+            return self.step_inputs(inputs, h);
         }
         if self.dynamics.is_some() {
             return self.step_dynamic(inputs[0], 0.0, h);

@@ -137,6 +137,15 @@ pub struct RigidModel {
 impl RigidModel {
     pub fn new(scene: &Scene, law: CreaseLaw) -> Result<RigidModel, BuildError> {
         let mech = mechanism_of(scene)?;
+        if scene.actuators.len() > 1 && scene.simulation.fidelity == crate::scene::Fidelity::Rigid {
+            return Err(BuildError::Scene(SceneError {
+                key: "actuators".into(),
+                message: format!(
+                    "{} actuators: the rigid models are driven by one (their one degree of freedom has one work-conjugate load)",
+                    scene.actuators.len()
+                ),
+            }));
+        }
         let areal = scene.material.density * scene.material.h;
         let sys = RigidSystem::new(mech, law, areal);
         let q_rest = sys

@@ -209,6 +209,20 @@ impl IterationMatrix {
         (!self.at.is_empty()).then_some(self.aq.as_slice())
     }
 
+    /// Recomputes the kept A⁻¹Q for the system's (new) load vector, where there is a factor of
+    /// force control (a factor with the displacement block is dropped instead).
+    pub fn reload<S: EnergySystem>(&mut self, system: &S) -> Result<(), SolveError> {
+        if self.at.is_empty() {
+            return Ok(());
+        }
+        if self.displacement {
+            self.invalidate();
+            return Ok(());
+        }
+        self.aq.copy_from_slice(system.load_vector());
+        self.solve(None)
+    }
+
     /// Stored entries of the Cholesky factor.
     pub fn factor_nnz(&self) -> usize {
         self.solver.factor_nnz()
