@@ -475,25 +475,8 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
                 "obtuse sector angle of the facets",
                 Binding::Param(ParamKey::SectorAngle),
             );
-            t.push(
-                "mesh",
-                Integer,
-                Parameter,
-                None,
-                "flexible model: elements along each facet edge",
-                Binding::Param(ParamKey::Mesh),
-            );
         }
-        Geometry::Pattern { .. } => {
-            t.push(
-                "mesh",
-                Integer,
-                Parameter,
-                None,
-                "flexible model: elements along each facet edge",
-                Binding::Param(ParamKey::Mesh),
-            );
-        }
+        Geometry::Pattern { .. } => {}
         Geometry::Zfold { .. } => {
             t.push(
                 "facet_length",
@@ -528,6 +511,16 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
                 Binding::Param(ParamKey::MeshY),
             );
         }
+    }
+    if !matches!(scene.geometry, Geometry::Zfold { .. }) {
+        t.push(
+            "mesh",
+            Integer,
+            Parameter,
+            None,
+            "flexible model: elements along each facet edge",
+            Binding::Param(ParamKey::Mesh),
+        );
     }
     t.push(
         "mesh_crease_grading",

@@ -103,27 +103,25 @@ impl CheckedPattern {
             .expect("every vertex of a checked pattern is a facet corner")
     }
 
-    /// Total facet area of the flat sheet (m²).
-    pub fn flat_area(&self) -> f64 {
+    /// Each facet's sides A, B in the flat sheet.
+    fn flat_sides(&self) -> impl Iterator<Item = (Vector2<f64>, Vector2<f64>)> + '_ {
+        let f = &self.pattern.flat;
         self.corners
             .iter()
-            .map(|c| {
-                let f = &self.pattern.flat;
-                let (a, b) = (v2(f[c[1]]) - v2(f[c[0]]), v2(f[c[3]]) - v2(f[c[0]]));
-                (a.x * b.y - a.y * b.x).abs()
-            })
+            .map(move |c| (v2(f[c[1]]) - v2(f[c[0]]), v2(f[c[3]]) - v2(f[c[0]])))
+    }
+
+    /// Total facet area of the flat sheet (m²).
+    pub fn flat_area(&self) -> f64 {
+        self.flat_sides()
+            .map(|(a, b)| (a.x * b.y - a.y * b.x).abs())
             .sum()
     }
 
     /// The largest facet side (m, flat).
     pub fn largest_side(&self) -> f64 {
-        self.corners
-            .iter()
-            .map(|c| {
-                let f = &self.pattern.flat;
-                let (a, b) = (v2(f[c[1]]) - v2(f[c[0]]), v2(f[c[3]]) - v2(f[c[0]]));
-                a.norm().max(b.norm())
-            })
+        self.flat_sides()
+            .map(|(a, b)| a.norm().max(b.norm()))
             .fold(0.0, f64::max)
     }
 }
