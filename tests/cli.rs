@@ -145,3 +145,46 @@ fn run_csv_headers_carry_units() {
         "{z}"
     );
 }
+
+/// `export-fold` writes a scene's pattern that `import-fold` reads back as a `[geometry]` table
+/// of the same pattern, which a scene then accepts.
+#[test]
+fn fold_export_and_import_round_trip_through_the_command_line() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let dir = std::env::temp_dir().join(format!("membrane-fold-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let fold = run(&[
+        "export-fold",
+        &format!("{root}/fmu/scenes/miura_sheet.toml"),
+    ]);
+    let path = dir.join("sheet.fold");
+    std::fs::write(&path, &fold).unwrap();
+    let v: serde_json::Value = serde_json::from_str(&fold).unwrap();
+    assert_eq!(v["faces_vertices"].as_array().unwrap().len(), 36);
+    let geometry = run(&["import-fold", path.to_str().unwrap()]);
+    assert!(
+        geometry.starts_with("[geometry]\nkind = \"pattern\""),
+        "{geometry}"
+    );
+    assert_eq!(geometry.matches("[[geometry.creases]]").count(), 60);
+    // A scene made of it (supports and forces at vertex indices) validates.
+    let sheet = membrane::pattern::Pattern::miura_sheet(
+        &membrane::rigid::MiuraUnit::new(0.05, 104f64.to_radians()),
+        1.0,
+        [3, 3],
+    );
+    let v = |n: &str| sheet.vertex(n).unwrap();
+    let scene = format!(
+        "name = \"S\"\n{geometry}\n[[supports]]\nat = \"v{}\"\nfix = [\"x\", \"y\", \"z\"]\n\n[[actuators]]\nname = \"F\"\npattern = \"point_forces\"\nfull_load = 1.0\nforces = [{{ at = \"v{}\", force = [0.0, 1.0, 0.0] }}]\n\n[simulation]\nfidelity = \"flexible\"\n",
+        v("o"),
+        v("corner_F")
+    );
+    let s = membrane::Scene::from_toml_str(&scene).unwrap();
+    assert_eq!(s.geometry.n_creases(), 60);
+    // Z-fold: not a pattern scene, exit status 2.
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_membrane"))
+        .args(["export-fold", &format!("{root}/fmu/scenes/zfold.toml")])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(2));
+}

@@ -267,8 +267,14 @@ pub fn import(
             ));
         }
         let (a, b) = (edges[*e][0], edges[*e][1]);
-        let apex = |f: usize| *faces[f].iter().find(|&&x| x != a && x != b).unwrap();
-        let (c, d) = (apex(fs[0]), apex(fs[1]));
+        let apex = |f: usize| {
+            faces[f]
+                .iter()
+                .copied()
+                .find(|&x| x != a && x != b)
+                .ok_or_else(|| PatternError(format!("FOLD: face {f} repeats a vertex")))
+        };
+        let (c, d) = (apex(fs[0])?, apex(fs[1])?);
         facets.push([c, a, d, b]);
         used[fs[0]] = true;
         used[fs[1]] = true;

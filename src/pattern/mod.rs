@@ -237,6 +237,17 @@ impl Pattern {
                 ));
             }
         }
+        let mut used = vec![false; nv];
+        for q in &self.facets {
+            for &k in q {
+                used[k] = true;
+            }
+        }
+        if let Some(k) = used.iter().position(|u| !u) {
+            return perr(format!(
+                "vertex {k} belongs to no facet (remove it, or give it a facet)"
+            ));
+        }
         // Sides → facets.
         let key = |u: usize, v: usize| (u.min(v), u.max(v));
         let mut sides: HashMap<(usize, usize), Vec<(usize, usize)>> = HashMap::new();
@@ -902,6 +913,11 @@ mod tests {
         p.creases[0].vertices = [0, 3];
         let e = p.check().unwrap_err().0;
         assert!(e.contains("boundary"), "{e}");
+        let mut p = two_squares(0.5);
+        p.flat.push([5.0, 5.0]);
+        p.folded.push([5.0, 5.0, 0.0]);
+        let e = p.check().unwrap_err().0;
+        assert!(e.contains("vertex 6 belongs to no facet"), "{e}");
         let mut p = two_squares(0.5);
         p.facets[1] = [1, 2, 5, 5];
         let e = p.check().unwrap_err().0;

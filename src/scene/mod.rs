@@ -483,6 +483,11 @@ pub const MIN_LENGTH: f64 = 1e-6;
 
 /// Largest `mesh.n` (elements per facet edge of the Miura-ori unit) a scene may ask for.
 pub const MAX_MESH_N: u32 = 32;
+/// Largest number of flexible plate elements of a sheet or pattern (facets × mesh.n², checked for
+/// fidelity = flexible): the
+/// Miura-ori unit's largest mesh, 4 × 32². The 3 × 3 sheet's 8 × 8 (2304 elements) ran 487 s.
+pub const MAX_ELEMENTS: u32 = 4096;
+
 /// Largest number of units along either direction of a Miura-ori sheet.
 pub const MAX_SHEET_UNITS: u32 = 8;
 /// Largest `mesh.nx`, `mesh.ny` (elements per Z-fold facet, across and along the crease).
@@ -880,6 +885,23 @@ impl Scene {
         ] {
             check_range(k, v as f64, 1.0, max as f64, true, true)?;
         }
+        let facets = match &self.geometry {
+            Geometry::MiuraSheet { units, .. } => Some(4 * units[0] * units[1]),
+            Geometry::Pattern { facets, .. } => Some(facets.len() as u32),
+            _ => None,
+        };
+        if let (Some(f), Fidelity::Flexible) = (facets, self.simulation.fidelity) {
+            let elements = u64::from(f) * u64::from(me.n) * u64::from(me.n);
+            if elements > u64::from(MAX_ELEMENTS) {
+                return Err(err(
+                    "mesh.n",
+                    format!(
+                        "{f} facets of {0} x {0} elements are {elements} elements, more than the {MAX_ELEMENTS} validated",
+                        me.n
+                    ),
+                ));
+            }
+        }
         check_range(
             "mesh.crease_grading",
             me.crease_grading,
@@ -1002,6 +1024,19 @@ mod tests {
         let bad = MIURA.replace("sector_angle_deg = 104.0", "sector_angle_deg = 80.0");
         let e = Scene::from_toml_str(&bad).unwrap_err();
         assert_eq!(e.key, "geometry.sector_angle_deg", "{e}");
+        let sheet = include_str!("../../fmu/scenes/miura_sheet.toml");
+        let bad = sheet
+            .replace("units = [3, 3]", "units = [8, 8]")
+            .replace("n = 4", "n = 8");
+        // The mesh matters to the flexible model only.
+        assert!(Scene::from_toml_str(&bad).is_ok());
+        let bad = bad.replace("fidelity = \"rigid\"", "fidelity = \"flexible\"");
+        let e = Scene::from_toml_str(&bad).unwrap_err();
+        assert_eq!(e.key, "mesh.n", "{e}");
+        assert!(e.to_string().contains("4096"), "{e}");
+        let bad = sheet.replace("units = [3, 3]", "units = [9, 1]");
+        let e = Scene::from_toml_str(&bad).unwrap_err();
+        assert_eq!(e.key, "geometry.units[0]", "{e}");
         let bad = MIURA.replace("at = \"B\"", "at = \"Q\"");
         let e = Scene::from_toml_str(&bad).unwrap_err();
         assert!(e.key.starts_with("supports["), "{e}");
