@@ -110,8 +110,13 @@ pub fn surface(model: &StaticModel, x: &[f64], subdivisions: usize) -> SurfaceFi
             }
         }
     }
-    let law = model.crease_law();
-    for ((crease, theta, _), c) in model.crease_angles(x).into_iter().zip(model.couples()) {
+    for (k, ((crease, theta, _), c)) in model
+        .crease_angles(x)
+        .into_iter()
+        .zip(model.couples())
+        .enumerate()
+    {
+        let law = model.couple_law(k);
         if out.creases.last().is_none_or(|l| l.crease != crease) {
             out.creases.push(CreaseLine {
                 crease,

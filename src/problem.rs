@@ -146,6 +146,8 @@ pub struct CreaseCouple {
     pub tangent: usize,
     /// Tributary crease length of the couple (m), trapezoid rule along the crease.
     pub length: f64,
+    /// Its crease law: 0 the problem's `crease_law`, k ≥ 1 `extra_laws[k − 1]`.
+    pub law: usize,
 }
 
 /// Plain-data plate problem.
@@ -173,6 +175,8 @@ pub struct PlateProblem {
     pub creases: Vec<CreaseCouple>,
     /// Moment–angle law of every crease (required when `creases` is not empty).
     pub crease_law: Option<CreaseLaw>,
+    /// Further laws that couples name by `law` ≥ 1.
+    pub extra_laws: Vec<CreaseLaw>,
 }
 
 impl PlateProblem {
@@ -190,6 +194,7 @@ impl PlateProblem {
             loads: Vec::new(),
             creases: Vec::new(),
             crease_law: None,
+            extra_laws: Vec::new(),
         }
     }
 }
@@ -289,6 +294,7 @@ pub struct StaticModel {
     /// Crease springs with their 12 slots, orientation and the law.
     springs: Vec<Spring>,
     law: Option<CreaseLaw>,
+    extra_laws: Vec<CreaseLaw>,
     /// Unknowns that are node positions (for step lengths in metres).
     position_unknowns: Vec<[Option<usize>; 3]>,
 }
@@ -446,6 +452,9 @@ impl StaticModel {
         if !springs.is_empty() && p.crease_law.is_none() {
             return Err(ModelError::MissingCreaseLaw);
         }
+        if p.creases.iter().any(|c| c.law > p.extra_laws.len()) {
+            return Err(ModelError::MissingCreaseLaw);
+        }
         let mut stencils: Vec<Vec<Option<usize>>> =
             element_dofs.iter().map(|d| d.to_vec()).collect();
         for s in &springs {
@@ -492,6 +501,7 @@ impl StaticModel {
             stiffness_scale: 0.0,
             springs,
             law: p.crease_law.clone(),
+            extra_laws: p.extra_laws.clone(),
             position_unknowns,
         };
         let x0 = model.initial_state();
@@ -692,16 +702,25 @@ impl StaticModel {
         self.law.as_ref()
     }
 
+    /// The crease law of couple `k` (in the order of [`Self::couples`]).
+    pub fn couple_law(&self, k: usize) -> Option<&CreaseLaw> {
+        let s = self.springs.get(k)?;
+        match s.couple.law {
+            0 => self.law.as_ref(),
+            j => self.extra_laws.get(j - 1),
+        }
+    }
+
     /// Crease energy Σ L ∫_{θ0}^{θ} M dθ over the couples (J).
     pub fn crease_energy(&self, x: &[f64]) -> f64 {
-        match &self.law {
-            None => 0.0,
-            Some(law) => self
-                .crease_angles(x)
-                .iter()
-                .map(|(_, th, l)| l * law.energy_theta(*th))
-                .sum(),
-        }
+        self.crease_angles(x)
+            .iter()
+            .enumerate()
+            .map(|(k, (_, th, l))| {
+                self.couple_law(k)
+                    .map_or(0.0, |law| l * law.energy_theta(*th))
+            })
+            .sum()
     }
 
     /// Slot-level elastic force `Q_s(q)` of the full coordinate vector (allocating; tests/outputs).
@@ -806,7 +825,10 @@ impl StaticModel {
         let mut qc = SVector::<f64, 12>::zeros();
         let mut kc = SMatrix::<f64, 12, 12>::zeros();
         for (si, s) in self.springs.iter().enumerate() {
-            let law = self.law.as_ref().expect("checked in new");
+            let law = match s.couple.law {
+                0 => self.law.as_ref().expect("checked in new"),
+                j => &self.extra_laws[j - 1],
+            };
             let x = SVector::<f64, 12>::from_fn(|k, _| self.q[s.slots[k]]);
             let l = s.couple.length;
             if with_tangent {
@@ -989,6 +1011,7 @@ mod tests {
             flip_j: true,
             tangent: 0,
             length: 0.5,
+            law: 0,
         });
         if law {
             p.crease_law = Some(CreaseLaw::default_law());

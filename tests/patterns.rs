@@ -156,6 +156,7 @@ fn a_sheet_through_fold_is_the_built_in_sheet() {
             .map(|c| CreaseSpec {
                 vertices: c.vertices,
                 assignment: c.assignment,
+                law: None,
             })
             .collect(),
         names: generated.names.iter().cloned().collect(),
@@ -257,4 +258,140 @@ fn two_actuators_move_linearly_in_input_space() {
         assert!(y.w_ext >= y.e_strain + y.e_crease - a.outputs().e_crease.min(0.0) - 1e-12);
         assert!(y.e_dissipated >= -1e-12 && z.e_dissipated >= -1e-12);
     }
+}
+
+/// A crease law per crease (pattern scenes: `crease_law.laws` by name, `creases[k].law`).
+#[test]
+fn creases_take_their_own_laws() {
+    use membrane::scene::Geometry;
+    use membrane::simulation;
+    let dir = std::env::temp_dir().join(format!("membrane-laws-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    // The default law, and one twice as stiff (M × 2).
+    let text = std::fs::read_to_string(root().join("fmu/scenes/crease_law.csv")).unwrap();
+    std::fs::write(dir.join("crease_law.csv"), &text).unwrap();
+    std::fs::write(dir.join("same.csv"), &text).unwrap();
+    let stiff: String = text
+        .lines()
+        .map(|l| match l.split_once(',') {
+            Some((phi, m)) if m.parse::<f64>().is_ok() => {
+                format!("{phi},{}\n", 2.0 * m.parse::<f64>().unwrap())
+            }
+            _ => format!("{l}\n"),
+        })
+        .collect();
+    std::fs::write(dir.join("stiff.csv"), stiff).unwrap();
+    let base = Scene::from_file(&root().join("tests/data/miura_unit_fold.toml")).unwrap();
+    let with = |laws: &[(&str, &str)], on: &[(usize, &str)], main: &str| {
+        let mut s = base.clone();
+        s.crease_law.file = main.into();
+        s.crease_law.laws = laws
+            .iter()
+            .map(|(n, f)| (n.to_string(), f.to_string()))
+            .collect();
+        if let Geometry::Pattern { creases, .. } = &mut s.geometry {
+            for (k, name) in on {
+                creases[*k].law = Some(name.to_string());
+            }
+        }
+        s.validate().unwrap();
+        let mut m = simulation::build(&s, &dir).unwrap();
+        m.step(&[6.345], 1.0).unwrap();
+        m.outputs()
+    };
+    let plain = with(&[], &[], "crease_law.csv");
+    // Crease k of the FOLD scene in x order: x3 = the crease from o (0) to C (3).
+    let p = base.geometry.pattern().unwrap();
+    let x = |v: usize| p.creases.iter().position(|c| c.vertices == [0, v]).unwrap();
+    // The same law under another name: the same numbers, bit for bit.
+    let same = with(&[("same", "same.csv")], &[(x(3), "same")], "crease_law.csv");
+    assert_eq!(same.rho, plain.rho);
+    assert_eq!(same.theta, plain.theta);
+    // Every crease on the stiff law is the scene whose law is the stiff one.
+    let all: Vec<(usize, &str)> = (0..4).map(|k| (k, "stiff")).collect();
+    let a = with(&[("stiff", "stiff.csv")], &all, "crease_law.csv");
+    let b = with(&[], &[], "stiff.csv");
+    assert_eq!(a.rho, b.rho);
+    assert_eq!(a.theta, b.theta);
+    assert_eq!(a.e_crease, b.e_crease);
+    // x3 alone stiffer: it stays more folded than in the plain unit and the unit deploys less.
+    let c = with(
+        &[("stiff", "stiff.csv")],
+        &[(x(3), "stiff")],
+        "crease_law.csv",
+    );
+    println!(
+        "theta3 {:.3} deg (plain) / {:.3} deg (x3 stiff), rho {:.5} / {:.5}",
+        plain.theta[x(3)].to_degrees(),
+        c.theta[x(3)].to_degrees(),
+        plain.rho,
+        c.rho
+    );
+    assert!(c.theta[x(3)] < plain.theta[x(3)] - 1e-3);
+    assert!(c.rho < plain.rho);
+    // A name that is not loaded is refused by the scene, naming the key.
+    let mut bad = base.clone();
+    if let Geometry::Pattern { creases, .. } = &mut bad.geometry {
+        creases[0].law = Some("soft".into());
+    }
+    let e = bad.validate().unwrap_err();
+    assert_eq!(e.key, "geometry.creases[0].law", "{e}");
+}
+
+/// The FMU of a pattern scene with a named law ships that law by its file name, and the
+/// scene it packs builds the same model.
+#[test]
+fn an_fmu_ships_the_named_laws() {
+    use membrane::scene::Geometry;
+    use std::io::Read;
+    let dir = std::env::temp_dir().join(format!("membrane-fmu-laws-{}", std::process::id()));
+    let sub = dir.join("laws");
+    std::fs::create_dir_all(&sub).unwrap();
+    let text = std::fs::read_to_string(root().join("fmu/scenes/crease_law.csv")).unwrap();
+    std::fs::write(dir.join("crease_law.csv"), &text).unwrap();
+    let stiff: String = text
+        .lines()
+        .map(|l| match l.split_once(',') {
+            Some((phi, m)) if m.parse::<f64>().is_ok() => {
+                format!("{phi},{}\n", 3.0 * m.parse::<f64>().unwrap())
+            }
+            _ => format!("{l}\n"),
+        })
+        .collect();
+    std::fs::write(sub.join("stiff.csv"), stiff).unwrap();
+    let mut s = Scene::from_file(&root().join("tests/data/miura_unit_fold.toml")).unwrap();
+    s.name = "FoldLaws".into();
+    s.crease_law.file = "crease_law.csv".into();
+    s.crease_law
+        .laws
+        .insert("stiff".into(), "laws/stiff.csv".into());
+    if let Geometry::Pattern { creases, .. } = &mut s.geometry {
+        creases[2].law = Some("stiff".into());
+    }
+    let scene_path = dir.join("scene.toml");
+    std::fs::write(&scene_path, s.to_toml_string()).unwrap();
+    let lib = root().join("target/release/libmembrane.so");
+    let fmu = membrane::fmi::package::build_fmu(&scene_path, &lib, &dir.join("out")).unwrap();
+    let mut zip = zip::ZipArchive::new(std::fs::File::open(&fmu).unwrap()).unwrap();
+    let unpacked = dir.join("unpacked");
+    std::fs::create_dir_all(&unpacked).unwrap();
+    for name in [
+        "resources/scene.toml",
+        "resources/crease_law.csv",
+        "resources/stiff.csv",
+    ] {
+        let mut f = zip
+            .by_name(name)
+            .unwrap_or_else(|_| panic!("{name} in the FMU"));
+        let mut bytes = Vec::new();
+        f.read_to_end(&mut bytes).unwrap();
+        std::fs::write(unpacked.join(name.trim_start_matches("resources/")), bytes).unwrap();
+    }
+    let packed = Scene::from_file(&unpacked.join("scene.toml")).unwrap();
+    assert_eq!(packed.crease_law.laws["stiff"], "stiff.csv");
+    let mut a = membrane::simulation::build(&s, &dir).unwrap();
+    let mut b = membrane::simulation::build(&packed, &unpacked).unwrap();
+    a.step(&[4.0], 1.0).unwrap();
+    b.step(&[4.0], 1.0).unwrap();
+    assert_eq!(a.outputs().theta, b.outputs().theta);
 }

@@ -947,6 +947,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     .map(|c| membrane::scene::CreaseSpec {
                         vertices: c.vertices,
                         assignment: c.assignment,
+                        law: None,
                     })
                     .collect(),
                 names: Default::default(),

@@ -262,6 +262,34 @@ pub fn plate_problem(
     layout: &Layout,
     law: CreaseLaw,
 ) -> Result<PlateProblem, BuildError> {
+    plate_problem_with_laws(scene, layout, law, &[])
+}
+
+/// [`plate_problem`] with the named laws (`crease_law.laws` of the scene, loaded) that a
+/// pattern's creases may name.
+pub fn plate_problem_with_laws(
+    scene: &Scene,
+    layout: &Layout,
+    law: CreaseLaw,
+    extra: &[(String, CreaseLaw)],
+) -> Result<PlateProblem, BuildError> {
+    // Each crease's law: 0 the scene's, k ≥ 1 the k-th of `extra`.
+    let mut law_index = vec![0; layout.creases.len()];
+    if let crate::scene::Geometry::Pattern { creases, .. } = &scene.geometry {
+        for (ci, c) in creases.iter().enumerate() {
+            if let Some(name) = &c.law {
+                let k = extra.iter().position(|(n, _)| n == name).ok_or_else(|| {
+                    scene_err(
+                        &format!("geometry.creases[{ci}].law"),
+                        format!("the crease law {name:?} is not loaded (crease_law.laws)"),
+                    )
+                })?;
+                if let Some(slot) = law_index.get_mut(ci) {
+                    *slot = k + 1;
+                }
+            }
+        }
+    }
     if scene.actuators.is_empty() || layout.loads.len() != scene.actuators.len() {
         return Err(scene_err(
             "actuators",
@@ -415,6 +443,7 @@ pub fn plate_problem(
                 flip_j: layout.facets[c.fj].flip,
                 tangent,
                 length,
+                law: law_index[ci],
             });
         }
     }
@@ -431,11 +460,21 @@ pub fn plate_problem(
         loads,
         creases,
         crease_law: Some(law),
+        extra_laws: extra.iter().map(|(_, l)| l.clone()).collect(),
     })
 }
 
 impl FlexibleModel {
     pub fn new(scene: &Scene, law: CreaseLaw) -> Result<FlexibleModel, BuildError> {
+        FlexibleModel::with_laws(scene, law, &[])
+    }
+
+    /// [`FlexibleModel::new`] with the scene's named crease laws (`crease_law.laws`), loaded.
+    pub fn with_laws(
+        scene: &Scene,
+        law: CreaseLaw,
+        extra: &[(String, CreaseLaw)],
+    ) -> Result<FlexibleModel, BuildError> {
         if scene.simulation.mode == Mode::Dynamic
             && scene.actuators[0].control == ActuatorControl::Displacement
         {
@@ -450,7 +489,7 @@ impl FlexibleModel {
         };
         let layout =
             Layout::new(scene, q_rest).map_err(|e| scene_err("geometry", e.to_string()))?;
-        let problem = plate_problem(scene, &layout, law)?;
+        let problem = plate_problem_with_laws(scene, &layout, law, extra)?;
         let mut sys =
             StaticModel::try_new(&problem).map_err(|e| scene_err("geometry", e.to_string()))?;
         let mut solver = SparseSolver::new(&sys.pattern)

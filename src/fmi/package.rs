@@ -61,10 +61,37 @@ pub fn build_fmu(scene_path: &Path, library: &Path, out_dir: &Path) -> Result<Pa
         .and_then(|n| n.to_str())
         .ok_or_else(|| format!("crease law {} has no file name", law_path.display()))?
         .to_string();
+    // A pattern's named laws go to resources/ by their file names too.
+    let mut extra_files: Vec<(String, Vec<u8>)> = Vec::new();
+    let mut renamed = scene.crease_law.laws.clone();
+    for (name, file) in &scene.crease_law.laws {
+        let path = dir.join(file);
+        crate::crease::CreaseLaw::from_csv_file(&path).map_err(|e| e.to_string())?;
+        let base = path
+            .file_name()
+            .and_then(|n| n.to_str())
+            .ok_or_else(|| format!("crease law {} has no file name", path.display()))?
+            .to_string();
+        let bytes =
+            std::fs::read(&path).map_err(|e| format!("cannot read {}: {e}", path.display()))?;
+        let clash = (base == law_name && path != law_path)
+            || extra_files.iter().any(|(b, x)| *b == base && *x != bytes);
+        if clash {
+            return Err(format!(
+                "crease law {name:?}: another law file is also named {base:?}; the FMU's resources hold them by file name"
+            ));
+        }
+        if base != law_name && !extra_files.iter().any(|(b, _)| *b == base) {
+            extra_files.push((base.clone(), bytes));
+        }
+        renamed.insert(name.clone(), base);
+    }
     let text = if law_name != scene.crease_law.file
+        || renamed != scene.crease_law.laws
         || matches!(scene.geometry, crate::scene::Geometry::Pattern { .. })
     {
         scene.crease_law.file = law_name;
+        scene.crease_law.laws = renamed;
         scene.to_toml_string()
     } else {
         text
@@ -98,6 +125,10 @@ pub fn build_fmu(scene_path: &Path, library: &Path, out_dir: &Path) -> Result<Pa
             opts,
         ),
     ];
+    let mut entries = entries;
+    for (base, bytes) in extra_files {
+        entries.push((format!("resources/{base}"), bytes, opts));
+    }
     for (name, bytes, o) in entries {
         zip.start_file(name.as_str(), o)
             .map_err(|e| e.to_string())?;

@@ -157,6 +157,9 @@ impl Geometry {
 pub struct CreaseSpec {
     pub vertices: [usize; 2],
     pub assignment: Assignment,
+    /// A law of `crease_law.laws` by name; default the scene's law (`crease_law.file`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub law: Option<String>,
 }
 
 impl Geometry {
@@ -230,12 +233,17 @@ impl Default for Material {
 pub struct CreaseLawSpec {
     /// CSV file (φ in degrees, M in N·m/m), relative to the scene file. Default `crease_law.csv`.
     pub file: String,
+    /// Pattern scenes: further laws by name (name = CSV file, relative to the scene file), for
+    /// creases that name one (`geometry.creases[k].law`). Flexible models only.
+    #[serde(skip_serializing_if = "std::collections::BTreeMap::is_empty")]
+    pub laws: std::collections::BTreeMap<String, String>,
 }
 
 impl Default for CreaseLawSpec {
     fn default() -> Self {
         CreaseLawSpec {
             file: "crease_law.csv".into(),
+            laws: Default::default(),
         }
     }
 }
@@ -629,6 +637,7 @@ impl Scene {
             .map(|c| CreaseSpec {
                 vertices: c.vertices,
                 assignment: c.assignment,
+                law: None,
             })
             .collect();
         fold.clear();
@@ -758,6 +767,35 @@ impl Scene {
         check_range("material.density", m.density, 0.0, 1e5, false, true)?;
         if self.crease_law.file.is_empty() {
             return Err(err("crease_law.file", "must name a CSV file"));
+        }
+        for (name, file) in &self.crease_law.laws {
+            if file.is_empty() {
+                return Err(err(
+                    &format!("crease_law.laws.{name}"),
+                    "must name a CSV file",
+                ));
+            }
+        }
+        match &self.geometry {
+            Geometry::Pattern { creases, .. } => {
+                for (k, c) in creases.iter().enumerate() {
+                    if let Some(name) = &c.law {
+                        if !self.crease_law.laws.contains_key(name) {
+                            return Err(err(
+                                &format!("geometry.creases[{k}].law"),
+                                format!("{name:?} is not a law of crease_law.laws"),
+                            ));
+                        }
+                    }
+                }
+            }
+            _ if !self.crease_law.laws.is_empty() => {
+                return Err(err(
+                    "crease_law.laws",
+                    "named laws are for the creases of pattern scenes",
+                ));
+            }
+            _ => {}
         }
         let names = self.geometry.point_names();
         for (i, s) in self.supports.iter().enumerate() {

@@ -492,6 +492,7 @@ impl PlateScene {
             loads,
             creases: Vec::new(),
             crease_law: None,
+            extra_laws: Vec::new(),
         })
     }
 }

@@ -400,6 +400,13 @@ pub fn ramped_inputs(
 pub fn build(scene: &Scene, scene_dir: &Path) -> Result<Box<dyn Model>, BuildError> {
     scene.validate()?;
     let law = CreaseLaw::from_csv_file(&scene.crease_law_path(scene_dir))?;
+    let mut extra = Vec::new();
+    for (name, file) in &scene.crease_law.laws {
+        extra.push((
+            name.clone(),
+            CreaseLaw::from_csv_file(&scene_dir.join(file))?,
+        ));
+    }
     let displacement = scene
         .actuators
         .iter()
@@ -409,7 +416,9 @@ pub fn build(scene: &Scene, scene_dir: &Path) -> Result<Box<dyn Model>, BuildErr
             "actuators with control = displacement need fidelity = flexible (the rigid models are driven by forces)".into(),
         )),
         Fidelity::Rigid => Ok(Box::new(rigid::RigidModel::new(scene, law)?)),
-        Fidelity::Flexible => Ok(Box::new(crate::flexible::FlexibleModel::new(scene, law)?)),
+        Fidelity::Flexible => Ok(Box::new(crate::flexible::FlexibleModel::with_laws(
+            scene, law, &extra,
+        )?)),
     }
 }
 
