@@ -98,8 +98,13 @@ fn fold_files_that_cannot_be_modelled_are_refused_naming_the_cause() {
     // A flat edge turned into a crease leaves two triangles: not parallelograms.
     let e = with(&|w| w["edges_assignment"][0] = "V".into());
     assert!(e.contains("face 0 (3 vertices)"), "{e}");
-    // A unit given in the scene overrides the file's.
-    let (p, r) = fold::import(&text, Some("m"), None).unwrap();
+    // A unit given serves a file in "unit" and may not contradict the file's.
+    let e = fold::import(&text, Some("m"), None).unwrap_err().0;
+    assert!(e.contains("frame_unit is \"mm\""), "{e}");
+    assert!(fold::import(&text, Some("mm"), None).is_ok());
+    let mut w = v.clone();
+    w["frame_unit"] = "unit".into();
+    let (p, r) = fold::import(&w.to_string(), Some("m"), None).unwrap();
     assert_eq!(r.metres_per_unit, 1.0);
     assert!((p.flat[1][0] - 50.0).abs() < 1e-12);
 }
@@ -236,10 +241,16 @@ fn two_actuators_move_linearly_in_input_space() {
     let mut b = FlexibleModel::new(&two, law()).unwrap();
     let mut c = FlexibleModel::new(&two, law()).unwrap();
     assert_eq!(b.state().inputs.len(), 2);
+    assert_eq!(b.n_inputs(), 2);
     assert!(b.step(&[1.0], 1.0).is_err(), "one input for two actuators");
+    // Its own state is accepted back (as the FMU does at initialization and on a restore).
+    let st = b.state().clone();
+    b.set_state(st).unwrap();
     for f in [2.0, 6.345] {
         a.step(&[f], 1.0).unwrap();
-        b.step(&[f, f * t], 1.0).unwrap();
+        // Input derivatives, one per input (quasi-static: the end of the step counts).
+        let (u0, u1) = (b.state().inputs[0], b.state().inputs[1]);
+        b.step_ramp(&[u0, u1], &[f - u0, f * t - u1], 1.0).unwrap();
         // c: through (F1, 0.8·F1·tan(γ0/2)) (its unbalanced x force held by the support at o).
         c.step(&[f, 0.8 * f * t], 1.0).unwrap();
         c.step(&[f, f * t], 1.0).unwrap();

@@ -778,15 +778,29 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 Some(h) => interpolate(h, k as f64 * step),
                 None => full * (k as f64 / n as f64),
             };
+            // Several actuators: each follows the first's history scaled by its full load.
+            let f_ref = sc.actuators[0].full_load;
+            let ratios: Vec<f64> = sc
+                .actuators
+                .iter()
+                .map(|a| {
+                    if f_ref != 0.0 {
+                        a.full_load / f_ref
+                    } else {
+                        1.0
+                    }
+                })
+                .collect();
+            let all = |f: f64| -> Vec<f64> { ratios.iter().map(|r| r * f).collect() };
             let wall = std::time::Instant::now();
             let bar = progress(n as u64, "run");
             for k in 1..=n {
                 let f = at(k);
                 let res = if dynamic {
                     let f0 = at(k - 1);
-                    model.step_ramp(&[f0], &[(f - f0) / step], step)
+                    model.step_ramp(&all(f0), &all((f - f0) / step), step)
                 } else {
-                    model.step(&[f], step)
+                    model.step(&all(f), step)
                 };
                 res.map_err(|e| {
                     bar.abandon();

@@ -100,7 +100,7 @@ impl Layout {
                 q_rest,
                 scene.mesh.n as usize,
                 scene,
-            ),
+            )?,
             Geometry::MiuraSheet {
                 crease_length,
                 sector_angle_deg,
@@ -132,8 +132,8 @@ impl Layout {
     }
 
     /// The Miura-ori unit as the sheet of 1 × 1 units ([`Layout::miura_sheet`]).
-    fn miura(m: &MiuraUnit, q: f64, n: usize, scene: &Scene) -> Layout {
-        Layout::miura_sheet(m, q, [1, 1], n, scene).expect("the Miura-ori unit is a valid pattern")
+    fn miura(m: &MiuraUnit, q: f64, n: usize, scene: &Scene) -> Result<Layout, PatternError> {
+        Layout::miura_sheet(m, q, [1, 1], n, scene)
     }
 
     /// A Miura-ori sheet of `units` at the unit's rigid coordinate q, dragged at its four corners

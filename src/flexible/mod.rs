@@ -395,7 +395,15 @@ pub fn plate_problem_with_laws(
             if (mi.positions[a] - mj.positions[b]).norm() > 1e-9 * len {
                 return Err(scene_err(
                     "mesh",
-                    format!("crease {}: node couple {k} does not coincide", ci + 1),
+                    format!(
+                        "crease {}: node couple {k} does not coincide{}",
+                        ci + 1,
+                        if scene.mesh.crease_grading != 1.0 {
+                            " (the graded meshes of its two facets space their nodes along it differently: a pattern whose facets across a crease differ in which of their other edges are creases needs crease_grading = 1)"
+                        } else {
+                            ""
+                        }
+                    ),
                 ));
             }
             for coord in (0..3).chain(3 * kti..3 * kti + 3) {
@@ -558,6 +566,12 @@ impl FlexibleModel {
             .map(|l| sys.reduced_load(&loads_of(l, &sys.mesh)))
             .collect();
         let n_act = unit_loads.len();
+        if let Some(k) = unit_loads.iter().position(|l| l.iter().all(|v| *v == 0.0)) {
+            return Err(scene_err(
+                &format!("actuators[{k}]"),
+                "the actuator's load acts on fixed coordinates only".into(),
+            ));
+        }
         if n_act > 1
             && (scene.simulation.mode == Mode::Dynamic
                 || scene
@@ -1330,7 +1344,7 @@ impl Model for FlexibleModel {
         };
         if !shape_ok
             || s.q.len() != n
-            || s.inputs.len() != 1
+            || s.inputs.len() != self.unit_loads.len()
             || !(s.lin.is_empty() || s.lin.len() == s.q.len())
             || !s.path.len().is_multiple_of(s.q.len() + 1)
         {
@@ -1347,7 +1361,7 @@ impl Model for FlexibleModel {
     }
 
     fn n_inputs(&self) -> usize {
-        1
+        self.unit_loads.len()
     }
 
     fn step(&mut self, inputs: &[f64], h: f64) -> Result<(), StepError> {
@@ -1506,9 +1520,10 @@ impl Model for FlexibleModel {
     }
 
     fn step_ramp(&mut self, inputs: &[f64], slopes: &[f64], h: f64) -> Result<(), StepError> {
-        if slopes.len() != 1 || !slopes[0].is_finite() {
+        let n_act = self.unit_loads.len();
+        if slopes.len() != n_act || slopes.iter().any(|s| !s.is_finite()) {
             return Err(StepError::BadArgument(format!(
-                "input derivatives must be 1 finite number, got {slopes:?}"
+                "input derivatives must be {n_act} finite number(s), got {slopes:?}"
             )));
         }
         if self.dynamics.is_some() && inputs.len() == 1 && inputs[0].is_finite() {

@@ -121,7 +121,19 @@ pub fn import(
         .get("frame_unit")
         .and_then(Value::as_str)
         .unwrap_or("unit");
-    let unit_name = unit.unwrap_or(file_unit);
+    // A unit given by the caller serves a file that says none; it may not contradict one.
+    if let Some(u) = unit {
+        if file_unit != "unit" && unit_scale(file_unit) != unit_scale(u) {
+            return err(format!(
+                "the file's frame_unit is {file_unit:?}, the unit given is {u:?}: a unit is given only for files in \"unit\""
+            ));
+        }
+    }
+    let unit_name = if file_unit == "unit" {
+        unit.unwrap_or(file_unit)
+    } else {
+        file_unit
+    };
     let Some(scale) = unit_scale(unit_name) else {
         return err(format!(
             "length unit {unit_name:?} is not one of m, cm, mm, um, nm, in, pt (a file whose frame_unit is \"unit\" needs the unit given: fold_unit in the scene, --unit on the command line)"

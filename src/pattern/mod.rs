@@ -445,16 +445,19 @@ impl Pattern {
         }
         // Connectivity through creases.
         let nf = self.facets.len();
+        let mut next: Vec<Vec<usize>> = vec![Vec::new(); nf];
+        for c in &l.creases {
+            next[c.fi].push(c.fj);
+            next[c.fj].push(c.fi);
+        }
         let mut seen = vec![false; nf];
         let mut stack = vec![0];
         seen[0] = true;
         while let Some(f) = stack.pop() {
-            for c in &l.creases {
-                for (a, b) in [(c.fi, c.fj), (c.fj, c.fi)] {
-                    if a == f && !seen[b] {
-                        seen[b] = true;
-                        stack.push(b);
-                    }
+            for &g in &next[f] {
+                if !seen[g] {
+                    seen[g] = true;
+                    stack.push(g);
                 }
             }
         }
