@@ -85,3 +85,33 @@ def test_an_fmu_built_from_a_fold_scene_is_the_unit(miura, make_slave, tmp_path)
         assert ob["rho"] == pytest.approx(oa["rho"], rel=1e-9), f
         assert ob["u"] == pytest.approx(oa["u1"], rel=1e-8, abs=1e-12), f
         assert ob["E_strain"] == pytest.approx(oa["E_strain"], rel=1e-8), f
+
+
+def test_an_fmu_with_two_actuators_has_two_inputs_and_moves_both(miura, make_slave, tmp_path):
+    """tests/data/miura_unit_fold_two.toml: F1 (at F, G) and F4 (at E, H) are two inputs; with
+    F4 = F1 tan(gamma0/2) the FMU steps as MiuraOri.fmu on the same mesh."""
+    import subprocess
+
+    import fmpy
+
+    from conftest import ROOT, Extracted
+
+    exe = ROOT / "target" / "release" / "membrane"
+    subprocess.run(
+        [str(exe), "fmu", str(ROOT / "tests" / "data" / "miura_unit_fold_two.toml"), "--out", str(tmp_path)],
+        check=True, capture_output=True,
+    )
+    path = str(tmp_path / "MiuraOriFoldTwo.fmu")
+    ex = Extracted(path, fmpy.extract(path, unzipdir=str(tmp_path / "x")))
+    assert ex.inputs == ["F1", "F4"]
+    a = make_slave(miura, "unit").init(
+        {"fidelity": FLEXIBLE, "mode": QUASISTATIC, "mesh": 4, "mesh_crease_grading": 1.0}
+    )
+    b = make_slave(ex, "two").init({"mode": QUASISTATIC})
+    t = math.tan(math.radians(52.0))
+    for f in [3.0, 8.0]:
+        a.step(1.0, F1=f)
+        b.step(1.0, F1=f, F4=f * t)
+        oa, ob = a.outputs(), b.outputs()
+        assert ob["rho"] == pytest.approx(oa["rho"], rel=1e-7), f
+        assert ob["u"] == pytest.approx(oa["u1"], rel=1e-6), f
