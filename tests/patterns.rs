@@ -91,8 +91,9 @@ fn fold_files_that_cannot_be_modelled_are_refused_naming_the_cause() {
     assert!(e.contains("edge 9 (U)"), "{e}");
     let e = with(&|w| {
         w["file_frames"] = serde_json::json!([]);
+        w.as_object_mut().unwrap().remove("edges_foldAngle");
     });
-    assert!(e.contains("no folded form"), "{e}");
+    assert!(e.contains("no folded form and no edges_foldAngle"), "{e}");
     let e = with(&|w| w["frame_unit"] = "unit".into());
     assert!(e.contains("\"unit\""), "{e}");
     // A flat edge turned into a crease leaves two triangles: not parallelograms.
@@ -405,4 +406,56 @@ fn an_fmu_ships_the_named_laws() {
     a.step(&[4.0], 1.0).unwrap();
     b.step(&[4.0], 1.0).unwrap();
     assert_eq!(a.outputs().theta, b.outputs().theta);
+}
+
+/// A FOLD file without a folded form is folded rigidly by its `edges_foldAngle`: the unit and a
+/// 3 × 3 sheet (loops of facets around 25 interior vertices) come out congruent to the folded
+/// forms the angles were read from; angles that do not close are refused naming a vertex.
+#[test]
+fn fold_angles_alone_fold_the_pattern_rigidly() {
+    let unit_text = std::fs::read_to_string(root().join("tests/data/miura_unit.fold")).unwrap();
+    let sheet = membrane::pattern::Pattern::miura_sheet(
+        &membrane::rigid::MiuraUnit::new(0.05, 104f64.to_radians()),
+        0.7,
+        [3, 3],
+    );
+    let sheet_text = fold::export(&sheet, "sheet");
+    for text in [unit_text, sheet_text] {
+        let (framed, _) = fold::import(&text, None, None).unwrap();
+        let mut v: serde_json::Value = serde_json::from_str(&text).unwrap();
+        v.as_object_mut().unwrap().remove("file_frames");
+        let (folded, report) = fold::import(&v.to_string(), None, None).unwrap();
+        assert_eq!(report.frame, None);
+        // Congruent: every pair of vertices at the same distance.
+        let d = |p: &[[f64; 3]], i: usize, j: usize| {
+            ((p[i][0] - p[j][0]).powi(2)
+                + (p[i][1] - p[j][1]).powi(2)
+                + (p[i][2] - p[j][2]).powi(2))
+            .sqrt()
+        };
+        let n = framed.folded.len();
+        let mut worst: f64 = 0.0;
+        for i in 0..n {
+            for j in 0..i {
+                worst = worst.max((d(&framed.folded, i, j) - d(&folded.folded, i, j)).abs());
+            }
+        }
+        println!("{n} vertices: largest distance difference {worst:.2e} m");
+        assert!(worst < 1e-12, "{worst}");
+        let (a, b) = (framed.rest_folds().unwrap(), folded.rest_folds().unwrap());
+        for (x, y) in a.iter().zip(&b) {
+            assert!((x.0 - y.0).abs() < 1e-10 && x.1 == y.1);
+        }
+        // One crease's angle off by a degree: the folding no longer closes.
+        let k = v["edges_assignment"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .position(|a| a == "M" || a == "V")
+            .unwrap();
+        let a0 = v["edges_foldAngle"][k].as_f64().unwrap();
+        v["edges_foldAngle"][k] = (a0 + a0.signum()).into();
+        let e = fold::import(&v.to_string(), None, None).unwrap_err().0;
+        assert!(e.contains("do not close around vertex"), "{e}");
+    }
 }

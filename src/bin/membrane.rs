@@ -932,7 +932,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 .map_err(|e| Failure::Input(e.to_string()))?;
             let checked = p.check().map_err(|e| Failure::Input(e.to_string()))?;
             eprintln!(
-                "{}: {} faces -> {} facets ({} triangle pairs merged across F edges), {} creases ({} M, {} V), folded form file_frames[{}], {} m per file unit; flat area {:.6e} m2, largest facet side {:.6e} m{}",
+                "{}: {} faces -> {} facets ({} triangle pairs merged across F edges), {} creases ({} M, {} V), folded form {}, {} m per file unit; flat area {:.6e} m2, largest facet side {:.6e} m{}",
                 file.display(),
                 r.faces,
                 r.facets,
@@ -940,7 +940,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 r.mountains + r.valleys,
                 r.mountains,
                 r.valleys,
-                r.frame,
+                r.frame.map_or("folded rigidly from edges_foldAngle".to_string(), |k| format!("file_frames[{k}]")),
                 r.metres_per_unit,
                 checked.flat_area(),
                 checked.largest_side(),

@@ -10,7 +10,8 @@
 //! Edges: M and V are creases (mountain, valley); B is boundary; F is flat: two triangles that
 //! meet across an F edge and form a parallelogram are one facet. U (unassigned), C (cut) and J
 //! (join) edges and faces that are not parallelograms (after merging) are refused with a
-//! message that names them. `edges_foldAngle` is in degrees from flat, positive for valleys:
+//! message that names them. A file without a folded form is folded rigidly by its
+//! `edges_foldAngle` ([`super::fold_rigidly`]: facet 0 stays in z = 0, the deployment plane). `edges_foldAngle` is in degrees from flat, positive for valleys:
 //! the paper's bilateral angle is θ = 180° − |fold angle|; the import reports how far the
 //! folded form's angles are from it (Origami Simulator writes the target angles there, not the
 //! folded form's).
@@ -31,8 +32,9 @@ pub struct FoldReport {
     /// M and V creases.
     pub mountains: usize,
     pub valleys: usize,
-    /// The folded-form frame used (index in `file_frames`).
-    pub frame: usize,
+    /// The folded-form frame used (index in `file_frames`); none: folded rigidly from
+    /// `edges_foldAngle` ([`super::fold_rigidly`], facet 0 in z = 0).
+    pub frame: Option<usize>,
     /// Largest |θ_folded − (180° − |edges_foldAngle|)| over the creases (deg), if the file
     /// gives fold angles.
     pub fold_angle_gap_deg: Option<f64>,
@@ -185,6 +187,7 @@ pub fn import(
             .is_some_and(|c| c.iter().any(|x| x.as_str() == Some("foldedForm")))
             && f.get("vertices_coords").is_some()
     };
+    // The folded form: a frame of the file, else the fold angles folded rigidly (below).
     let frame_index = match frame {
         Some(k) => {
             if k >= frames.len() || !is_folded(&frames[k]) {
@@ -193,24 +196,28 @@ pub fn import(
                     frames.len()
                 ));
             }
-            k
+            Some(k)
         }
-        None => match frames.iter().position(is_folded) {
-            Some(k) => k,
-            None => {
-                return err(
-                    "no folded form: the stress-free reference must be folded (a crease flat in the reference has no fold direction); add a file_frames entry with frame_classes [\"foldedForm\"] and its vertices_coords (a rigid-folding solve from edges_foldAngle is not built)",
-                )
-            }
-        },
+        None => frames.iter().position(is_folded),
     };
-    let folded = coords(&frames[frame_index], "vertices_coords")?;
-    if folded.len() != nv {
-        return err(format!(
-            "the folded form has {} vertices, the crease pattern {nv}",
-            folded.len()
-        ));
-    }
+    let folded = match frame_index {
+        Some(k) => {
+            let f = coords(&frames[k], "vertices_coords")?;
+            if f.len() != nv {
+                return err(format!(
+                    "the folded form has {} vertices, the crease pattern {nv}",
+                    f.len()
+                ));
+            }
+            Some(f)
+        }
+        None if fold_angles.is_none() => {
+            return err(
+                "no folded form and no edges_foldAngle: the stress-free reference must be folded (a crease flat in the reference has no fold direction); add a file_frames entry with frame_classes [\"foldedForm\"] and its vertices_coords, or the fold angles",
+            )
+        }
+        None => None,
+    };
     // Edges by vertex pair.
     let key = |u: usize, w: usize| (u.min(w), u.max(w));
     let mut edge_at: HashMap<(usize, usize), usize> = HashMap::new();
@@ -331,9 +338,9 @@ pub fn import(
         });
         crease_edges.push(e);
     }
-    let pattern = Pattern {
-        flat: flat.iter().map(|p| [p[0] * scale, p[1] * scale]).collect(),
-        folded: folded
+    let flat_m: Vec<[f64; 2]> = flat.iter().map(|p| [p[0] * scale, p[1] * scale]).collect();
+    let folded_m: Vec<[f64; 3]> = match &folded {
+        Some(f) => f
             .iter()
             .map(|p| {
                 [
@@ -343,12 +350,21 @@ pub fn import(
                 ]
             })
             .collect(),
+        None => {
+            let fa = fold_angles.as_ref().expect("checked above");
+            let angles: Vec<f64> = crease_edges.iter().map(|&e| fa[e].to_radians()).collect();
+            super::fold_rigidly(&flat_m, &facets, &creases, &angles)?
+        }
+    };
+    let pattern = Pattern {
+        flat: flat_m,
+        folded: folded_m,
         facets,
         creases,
         names: Vec::new(),
     };
     let fold_angle_gap_deg = match &fold_angles {
-        Some(fa) => {
+        Some(fa) if folded.is_some() => {
             let rest = pattern.rest_folds()?;
             Some(
                 crease_edges
@@ -358,7 +374,7 @@ pub fn import(
                     .fold(0.0, f64::max),
             )
         }
-        None => None,
+        _ => None,
     };
     let report = FoldReport {
         faces: faces.len(),

@@ -767,6 +767,120 @@ impl SheetLayout {
     }
 }
 
+/// Folds a flat pattern rigidly by its creases' fold angles: `angles[k]` is crease k's angle from
+/// flat (rad, > 0; valleys turn their facets to the sheet's +z side, mountains to −z). Facet 0
+/// stays in z = 0; every other facet is placed by composing the rotations about the creases of a
+/// spanning tree of the facets from facet 0. The folding must close: every vertex must land on
+/// one point from each of its facets (1e-9 of the facet size), else the angles are no rigid
+/// folding of the pattern and the message names the vertex. Returns the folded coordinates.
+pub fn fold_rigidly(
+    flat: &[[f64; 2]],
+    facets: &[[usize; 4]],
+    creases: &[PatternCrease],
+    angles: &[f64],
+) -> Result<Vec<[f64; 3]>, PatternError> {
+    use nalgebra::{Matrix3, Rotation3, Unit};
+    let nv = flat.len();
+    if facets.is_empty() || angles.len() != creases.len() {
+        return perr("folding needs facets and one angle per crease");
+    }
+    if facets.iter().flatten().any(|&k| k >= nv)
+        || creases.iter().any(|c| c.vertices.iter().any(|&k| k >= nv))
+    {
+        return perr("folding: a vertex index is out of range");
+    }
+    let p3 = |k: usize| Vector3::new(flat[k][0], flat[k][1], 0.0);
+    let key = |u: usize, w: usize| (u.min(w), u.max(w));
+    let mut side_facets: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
+    for (f, q) in facets.iter().enumerate() {
+        for s in 0..4 {
+            side_facets
+                .entry(key(q[s], q[(s + 1) % 4]))
+                .or_default()
+                .push(f);
+        }
+    }
+    // Per facet: x ↦ R x + t.
+    let mut placed: Vec<Option<(Matrix3<f64>, Vector3<f64>)>> = vec![None; facets.len()];
+    placed[0] = Some((Matrix3::identity(), Vector3::zeros()));
+    let mut queue = std::collections::VecDeque::from([0usize]);
+    let centroid = |f: usize| facets[f].iter().map(|&k| p3(k)).sum::<Vector3<f64>>() / 4.0;
+    while let Some(f) = queue.pop_front() {
+        let (rf, tf) = placed[f].expect("queued facets are placed");
+        for (c, cr) in creases.iter().enumerate() {
+            let [u, w] = cr.vertices;
+            let Some(fs) = side_facets.get(&key(u, w)) else {
+                continue;
+            };
+            if fs.len() != 2 || !fs.contains(&f) {
+                continue;
+            }
+            let g = if fs[0] == f { fs[1] } else { fs[0] };
+            if placed[g].is_some() {
+                continue;
+            }
+            let a = angles[c];
+            if !(a.is_finite() && a.abs() < std::f64::consts::PI) {
+                return perr(format!("crease {c}: fold angle {a} rad is not in (−π, π)"));
+            }
+            let axis = p3(w) - p3(u);
+            if axis.norm() == 0.0 {
+                return perr(format!("crease {c}: its two vertices coincide"));
+            }
+            let axis = Unit::new_normalize(axis);
+            // The sense that turns facet g's centroid to +z (valley) or −z (mountain).
+            let up = cr.assignment == Assignment::Valley;
+            let turn = |sign: f64| Rotation3::from_axis_angle(&axis, sign * a.abs()).into_inner();
+            let rg = {
+                let r = turn(1.0);
+                let z = (r * (centroid(g) - p3(u))).z;
+                if (z > 0.0) == up {
+                    r
+                } else {
+                    turn(-1.0)
+                }
+            };
+            // Local: x ↦ u + Rg (x − u); then the parent's transform.
+            let r = rf * rg;
+            let t = rf * (p3(u) - rg * p3(u)) + tf;
+            placed[g] = Some((r, t));
+            queue.push_back(g);
+        }
+    }
+    if let Some(f) = placed.iter().position(Option::is_none) {
+        return perr(format!(
+            "facet {f} is not joined to facet 0 through creases: the pattern must be one piece"
+        ));
+    }
+    let mut out: Vec<Option<Vector3<f64>>> = vec![None; nv];
+    for (f, q) in facets.iter().enumerate() {
+        let (r, t) = placed[f].unwrap();
+        let size = (p3(q[1]) - p3(q[0]))
+            .norm()
+            .max((p3(q[3]) - p3(q[0])).norm());
+        for &k in q {
+            let x = r * p3(k) + t;
+            match out[k] {
+                None => out[k] = Some(x),
+                Some(y) if (x - y).norm() > 1e-9 * size => {
+                    return perr(format!(
+                        "the fold angles do not close around vertex {k} (facet {f} puts it {:.3e} m from where another facet does): they are no rigid folding of the pattern",
+                        (x - y).norm()
+                    ));
+                }
+                _ => {}
+            }
+        }
+    }
+    out.iter()
+        .enumerate()
+        .map(|(k, x)| {
+            x.map(|x| [x.x, x.y, x.z])
+                .ok_or_else(|| PatternError(format!("vertex {k} belongs to no facet")))
+        })
+        .collect()
+}
+
 impl Pattern {
     /// The crease length of each crease (m, flat).
     pub fn crease_lengths(&self) -> Vec<f64> {
