@@ -13,6 +13,18 @@ fn law() -> CreaseLaw {
     CreaseLaw::from_csv_file(&root().join("fmu/scenes/crease_law.csv")).unwrap()
 }
 
+/// A crease law CSV with every moment scaled by `k`.
+fn scaled_law(text: &str, k: f64) -> String {
+    text.lines()
+        .map(|l| match l.split_once(',') {
+            Some((phi, m)) if m.parse::<f64>().is_ok() => {
+                format!("{phi},{}\n", k * m.parse::<f64>().unwrap())
+            }
+            _ => format!("{l}\n"),
+        })
+        .collect()
+}
+
 fn rel(a: f64, b: f64) -> f64 {
     (a - b).abs() / b.abs().max(1e-300)
 }
@@ -130,9 +142,7 @@ fn a_pattern_scene_round_trips_through_its_toml_and_fold_export() {
 fn a_sheet_through_fold_is_the_built_in_sheet() {
     use membrane::pattern::Pattern;
     use membrane::rigid::{MiuraUnit, RigidModel};
-    use membrane::scene::{
-        Actuator, ActuatorControl, CreaseSpec, Geometry, LoadPattern, PointForce,
-    };
+    use membrane::scene::{Actuator, ActuatorControl, Geometry, LoadPattern, PointForce};
     let mut sheet = Scene::from_file(&root().join("fmu/scenes/miura_sheet.toml")).unwrap();
     let Geometry::MiuraSheet { units, .. } = &mut sheet.geometry else {
         panic!()
@@ -149,24 +159,10 @@ fn a_sheet_through_fold_is_the_built_in_sheet() {
     let (f1, f4) = unit.force_directions();
     let t = (52f64).to_radians().tan();
     let mut pattern_scene = sheet.clone();
-    pattern_scene.geometry = Geometry::Pattern {
-        fold: String::new(),
-        fold_unit: String::new(),
-        fold_frame: None,
-        vertices: p.flat,
-        folded: p.folded,
-        facets: p.facets,
-        creases: p
-            .creases
-            .iter()
-            .map(|c| CreaseSpec {
-                vertices: c.vertices,
-                assignment: c.assignment,
-                law: None,
-            })
-            .collect(),
-        names: generated.names.iter().cloned().collect(),
-    };
+    pattern_scene.geometry = Geometry::from_pattern(&membrane::pattern::Pattern {
+        names: generated.names.clone(),
+        ..p
+    });
     let force = |at: &str, f: [f64; 3]| PointForce {
         at: at.into(),
         force: f,
@@ -283,15 +279,7 @@ fn creases_take_their_own_laws() {
     let text = std::fs::read_to_string(root().join("fmu/scenes/crease_law.csv")).unwrap();
     std::fs::write(dir.join("crease_law.csv"), &text).unwrap();
     std::fs::write(dir.join("same.csv"), &text).unwrap();
-    let stiff: String = text
-        .lines()
-        .map(|l| match l.split_once(',') {
-            Some((phi, m)) if m.parse::<f64>().is_ok() => {
-                format!("{phi},{}\n", 2.0 * m.parse::<f64>().unwrap())
-            }
-            _ => format!("{l}\n"),
-        })
-        .collect();
+    let stiff = scaled_law(&text, 2.0);
     std::fs::write(dir.join("stiff.csv"), stiff).unwrap();
     let base = Scene::from_file(&root().join("tests/data/miura_unit_fold.toml")).unwrap();
     let with = |laws: &[(&str, &str)], on: &[(usize, &str)], main: &str| {
@@ -361,15 +349,7 @@ fn an_fmu_ships_the_named_laws() {
     std::fs::create_dir_all(&sub).unwrap();
     let text = std::fs::read_to_string(root().join("fmu/scenes/crease_law.csv")).unwrap();
     std::fs::write(dir.join("crease_law.csv"), &text).unwrap();
-    let stiff: String = text
-        .lines()
-        .map(|l| match l.split_once(',') {
-            Some((phi, m)) if m.parse::<f64>().is_ok() => {
-                format!("{phi},{}\n", 3.0 * m.parse::<f64>().unwrap())
-            }
-            _ => format!("{l}\n"),
-        })
-        .collect();
+    let stiff = scaled_law(&text, 3.0);
     std::fs::write(sub.join("stiff.csv"), stiff).unwrap();
     let mut s = Scene::from_file(&root().join("tests/data/miura_unit_fold.toml")).unwrap();
     s.name = "FoldLaws".into();

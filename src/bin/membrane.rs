@@ -948,24 +948,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     .map(|g| format!("; the folded form's angles are within {g:.3e} deg of edges_foldAngle"))
                     .unwrap_or_default()
             );
-            let geometry = membrane::scene::Geometry::Pattern {
-                fold: String::new(),
-                fold_unit: String::new(),
-                fold_frame: None,
-                vertices: p.flat.clone(),
-                folded: p.folded.clone(),
-                facets: p.facets.clone(),
-                creases: p
-                    .creases
-                    .iter()
-                    .map(|c| membrane::scene::CreaseSpec {
-                        vertices: c.vertices,
-                        assignment: c.assignment,
-                        law: None,
-                    })
-                    .collect(),
-                names: Default::default(),
-            };
+            let geometry = membrane::scene::Geometry::from_pattern(&p);
             #[derive(serde::Serialize)]
             struct G {
                 geometry: membrane::scene::Geometry,

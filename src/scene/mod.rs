@@ -192,6 +192,28 @@ impl Geometry {
         })
     }
 
+    /// A `pattern` geometry holding `p` inline (every crease on the scene's law).
+    pub fn from_pattern(p: &crate::pattern::Pattern) -> Geometry {
+        Geometry::Pattern {
+            fold: String::new(),
+            fold_unit: String::new(),
+            fold_frame: None,
+            vertices: p.flat.clone(),
+            folded: p.folded.clone(),
+            facets: p.facets.clone(),
+            creases: p
+                .creases
+                .iter()
+                .map(|c| CreaseSpec {
+                    vertices: c.vertices,
+                    assignment: c.assignment,
+                    law: None,
+                })
+                .collect(),
+            names: p.names.iter().cloned().collect(),
+        }
+    }
+
     /// Whether supports and loads can refer to the point `name`.
     pub fn has_point(&self, name: &str) -> bool {
         match self {
@@ -628,21 +650,14 @@ impl Scene {
         let unit = (!fold_unit.is_empty()).then_some(fold_unit.as_str());
         let (p, _) = crate::pattern::fold::import(&text, unit, fold_frame.map(|f| f as usize))
             .map_err(|e| err("geometry.fold", format!("{}: {e}", path.display())))?;
-        *vertices = p.flat;
-        *folded = p.folded;
-        *facets = p.facets;
-        *creases = p
-            .creases
-            .iter()
-            .map(|c| CreaseSpec {
-                vertices: c.vertices,
-                assignment: c.assignment,
-                law: None,
-            })
-            .collect();
-        fold.clear();
-        fold_unit.clear();
-        *fold_frame = None;
+        // The pattern inline, the scene's vertex names kept.
+        let mut resolved = Geometry::from_pattern(&p);
+        if let (Geometry::Pattern { names: to, .. }, Geometry::Pattern { names: from, .. }) =
+            (&mut resolved, &self.geometry)
+        {
+            *to = from.clone();
+        }
+        self.geometry = resolved;
         Ok(())
     }
 

@@ -9,6 +9,23 @@ from conftest import FLEXIBLE, QUASISTATIC, RIGID
 SHEET_FULL = 63.45  # N, 5 x the unit's 12.69 N
 
 
+def _fmu_of(scene: str, name: str, tmp_path):
+    """Builds the FMU of tests/data/<scene> with the membrane tool and unpacks it."""
+    import subprocess
+
+    import fmpy
+
+    from conftest import ROOT, Extracted
+
+    exe = ROOT / "target" / "release" / "membrane"
+    subprocess.run(
+        [str(exe), "fmu", str(ROOT / "tests" / "data" / scene), "--out", str(tmp_path)],
+        check=True, capture_output=True,
+    )
+    path = str(tmp_path / f"{name}.fmu")
+    return Extracted(path, fmpy.extract(path, unzipdir=str(tmp_path / "x")))
+
+
 def test_variables_come_from_the_pattern(sheet):
     thetas = [n for n in sheet.outputs if n.startswith("theta[")]
     assert len(thetas) == 60  # 8 m n - 2 m - 2 n creases of 3 x 3 units
@@ -58,19 +75,7 @@ def test_flexible_sheet_deploys_through_the_fmu(sheet, make_slave):
 def test_an_fmu_built_from_a_fold_scene_is_the_unit(miura, make_slave, tmp_path):
     """tests/data/miura_unit_fold.toml reads the unit from a FOLD file: its FMU (the scene packed
     resolved) steps as MiuraOri.fmu does on the same mesh."""
-    import subprocess
-
-    import fmpy
-
-    from conftest import ROOT, Extracted
-
-    exe = ROOT / "target" / "release" / "membrane"
-    subprocess.run(
-        [str(exe), "fmu", str(ROOT / "tests" / "data" / "miura_unit_fold.toml"), "--out", str(tmp_path)],
-        check=True, capture_output=True,
-    )
-    path = str(tmp_path / "MiuraOriFold.fmu")
-    ex = Extracted(path, fmpy.extract(path, unzipdir=str(tmp_path / "x")))
+    ex = _fmu_of("miura_unit_fold.toml", "MiuraOriFold", tmp_path)
     assert ex.inputs == ["F1"] and "u" in ex.outputs
     a = make_slave(miura, "unit").init(
         {"fidelity": FLEXIBLE, "mode": QUASISTATIC, "mesh": 4, "mesh_crease_grading": 1.0}
@@ -90,19 +95,7 @@ def test_an_fmu_built_from_a_fold_scene_is_the_unit(miura, make_slave, tmp_path)
 def test_an_fmu_with_two_actuators_has_two_inputs_and_moves_both(miura, make_slave, tmp_path):
     """tests/data/miura_unit_fold_two.toml: F1 (at F, G) and F4 (at E, H) are two inputs; with
     F4 = F1 tan(gamma0/2) the FMU steps as MiuraOri.fmu on the same mesh."""
-    import subprocess
-
-    import fmpy
-
-    from conftest import ROOT, Extracted
-
-    exe = ROOT / "target" / "release" / "membrane"
-    subprocess.run(
-        [str(exe), "fmu", str(ROOT / "tests" / "data" / "miura_unit_fold_two.toml"), "--out", str(tmp_path)],
-        check=True, capture_output=True,
-    )
-    path = str(tmp_path / "MiuraOriFoldTwo.fmu")
-    ex = Extracted(path, fmpy.extract(path, unzipdir=str(tmp_path / "x")))
+    ex = _fmu_of("miura_unit_fold_two.toml", "MiuraOriFoldTwo", tmp_path)
     assert ex.inputs == ["F1", "F4"]
     a = make_slave(miura, "unit").init(
         {"fidelity": FLEXIBLE, "mode": QUASISTATIC, "mesh": 4, "mesh_crease_grading": 1.0}
