@@ -168,7 +168,7 @@ fn fold_export_and_import_round_trip_through_the_command_line() {
     );
     assert_eq!(geometry.matches("[[geometry.creases]]").count(), 60);
     // A scene made of it (supports and forces at vertex indices) validates.
-    let sheet = membrane::pattern::Pattern::miura_sheet(
+    let sheet = membrane::rigid::sheet::sheet_pattern(
         &membrane::rigid::MiuraUnit::new(0.05, 104f64.to_radians()),
         1.0,
         [3, 3],

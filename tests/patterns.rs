@@ -140,7 +140,6 @@ fn a_pattern_scene_round_trips_through_its_toml_and_fold_export() {
 /// its corners) is the miura_sheet scene: the generic pattern path against the generator's.
 #[test]
 fn a_sheet_through_fold_is_the_built_in_sheet() {
-    use membrane::pattern::Pattern;
     use membrane::rigid::{MiuraUnit, RigidModel};
     use membrane::scene::{Actuator, ActuatorControl, Geometry, LoadPattern, PointForce};
     let mut sheet = Scene::from_file(&root().join("fmu/scenes/miura_sheet.toml")).unwrap();
@@ -154,7 +153,7 @@ fn a_sheet_through_fold_is_the_built_in_sheet() {
     let q = RigidModel::new(&sheet, law()).unwrap().rest_coordinate();
     sheet.simulation.fidelity = Fidelity::Flexible;
     let unit = MiuraUnit::new(0.05, 104f64.to_radians());
-    let generated = Pattern::miura_sheet(&unit, q, [2, 2]);
+    let generated = membrane::rigid::sheet::sheet_pattern(&unit, q, [2, 2]);
     let (p, _) = fold::import(&fold::export(&generated, "sheet"), None, None).unwrap();
     let (f1, f4) = unit.force_directions();
     let t = (52f64).to_radians().tan();
@@ -394,7 +393,7 @@ fn an_fmu_ships_the_named_laws() {
 #[test]
 fn fold_angles_alone_fold_the_pattern_rigidly() {
     let unit_text = std::fs::read_to_string(root().join("tests/data/miura_unit.fold")).unwrap();
-    let sheet = membrane::pattern::Pattern::miura_sheet(
+    let sheet = membrane::rigid::sheet::sheet_pattern(
         &membrane::rigid::MiuraUnit::new(0.05, 104f64.to_radians()),
         0.7,
         [3, 3],

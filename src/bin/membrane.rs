@@ -905,7 +905,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
                         }
                         _ => [1, 1],
                     };
-                    membrane::pattern::Pattern::miura_sheet(
+                    membrane::rigid::sheet::sheet_pattern(
                         &membrane::rigid::MiuraUnit::new(
                             *crease_length,
                             sector_angle_deg.to_radians(),

@@ -146,7 +146,7 @@ impl Layout {
         n: usize,
         scene: &Scene,
     ) -> Result<Layout, PatternError> {
-        let pattern = Pattern::miura_sheet(m, q, units);
+        let pattern = crate::rigid::sheet::sheet_pattern(m, q, units);
         let checked = pattern.check()?;
         let (f1, f4) = m.force_directions();
         let t = (0.5 * m.gamma0).tan();

@@ -282,7 +282,7 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
             sector_angle_deg,
             units,
             ..
-        } => Some(crate::pattern::Pattern::miura_sheet(
+        } => Some(crate::rigid::sheet::sheet_pattern(
             &crate::rigid::MiuraUnit::new(*crease_length, sector_angle_deg.to_radians()),
             1.0,
             [units[0] as usize, units[1] as usize],

@@ -16,8 +16,8 @@
 //! folded form's angles are from it (Origami Simulator writes the target angles there, not the
 //! folded form's).
 
-use super::{Pattern, PatternCrease, PatternError};
-use crate::scene::Assignment;
+use super::{Assignment, Pattern, PatternCrease, PatternError};
+
 use serde_json::Value;
 use std::collections::HashMap;
 

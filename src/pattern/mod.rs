@@ -3,7 +3,7 @@
 //! (the stress-free reference of the flexible model) and named vertices.
 //!
 //! A [`Pattern`] comes from a scene (`kind = "pattern"`, inline), from a FOLD file ([`fold`]) or
-//! from a generator ([`Pattern::miura_sheet`]: Miura-ori sheets of m × n units, the built-in unit
+//! from a generator ([`crate::rigid::sheet::sheet_pattern`]: Miura-ori sheets of m × n units, the built-in unit
 //! being the sheet of 1 × 1). [`Pattern::check`] validates it and derives what the models need:
 //! per facet a corner labelling c0…c3 (p0 = c0, A = c1 − c0, B = c3 − c0) such that the two
 //! facets of every crease run along it the same way, the creases as (facet, edge) pairs, the
@@ -14,12 +14,18 @@
 
 pub mod fold;
 
-use crate::rigid::jet::Jet;
-use crate::rigid::MiuraUnit;
-use crate::scene::Assignment;
 use nalgebra::{Vector2, Vector3};
+use serde::{Deserialize, Serialize};
 use std::collections::HashMap;
 use std::fmt;
+
+/// Mountain or valley fold, as drawn on the flat sheet seen from +z.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Assignment {
+    Mountain,
+    Valley,
+}
 
 /// A crease: the side between two vertices, with its assignment on the flat sheet seen from +z.
 #[derive(Clone, Debug, PartialEq)]
@@ -575,69 +581,6 @@ impl Pattern {
         Ok(out)
     }
 
-    /// Miura-ori sheet of `units` = [m, n] units (§3's four-facet unit, repeated m times along
-    /// the straight creases x1–x3 and n times along the zigzag x2–x4), folded rigidly at the
-    /// unit's coordinate q = θ1. The units translate by T1 = A − C and T2 = B − D, which stay in
-    /// the deployment plane z0 = 0 as the sheet folds, so the sheet is the unit's rigid
-    /// kinematics repeated and its ρ(q) is the unit's.
-    ///
-    /// Facets of unit (i, j): 4(i + m·j) + k, k = 0…3 as in the unit ([o, p_k, p_k + p_{k+1},
-    /// p_{k+1}]). Names: the reference unit (i, j) = (m/2, n/2) (integer division; the centre for
-    /// odd counts) keeps the unit's names o, A…H, with o at the origin; the sheet's corners are
-    /// corner_E (unit (m−1, n−1)), corner_F (0, n−1), corner_G (0, 0), corner_H (m−1, 0).
-    /// Creases are the shared sides in facet order, each with the assignment of its rest fold.
-    pub fn miura_sheet(unit: &MiuraUnit, q: f64, units: [usize; 2]) -> Pattern {
-        let sheet = SheetLayout::new(unit, units);
-        let folded = sheet.positions(unit, Jet::constant(q));
-        let flat = sheet.positions(unit, Jet::constant(std::f64::consts::PI));
-        let flat: Vec<[f64; 2]> = flat
-            .iter()
-            .map(|p| {
-                let v = p.value();
-                [v[0], v[1]]
-            })
-            .collect();
-        let folded: Vec<[f64; 3]> = folded.iter().map(|p| p.value()).collect();
-        let mut p = Pattern {
-            flat,
-            folded,
-            facets: sheet.facets.clone(),
-            creases: Vec::new(),
-            names: sheet.names.clone(),
-        };
-        // Creases: every side two facets share, in facet and side order.
-        let key = |u: usize, v: usize| (u.min(v), u.max(v));
-        let mut count: HashMap<(usize, usize), usize> = HashMap::new();
-        for f in &p.facets {
-            for s in 0..4 {
-                *count.entry(key(f[s], f[(s + 1) % 4])).or_default() += 1;
-            }
-        }
-        let mut listed = std::collections::HashSet::new();
-        for f in &p.facets {
-            for s in [0, 1, 2, 3] {
-                let (u, v) = (f[s], f[(s + 1) % 4]);
-                if count[&key(u, v)] == 2 && listed.insert(key(u, v)) {
-                    p.creases.push(PatternCrease {
-                        vertices: [u.min(v), u.max(v)],
-                        assignment: Assignment::Valley,
-                    });
-                }
-            }
-        }
-        // Assignments from the rest fold.
-        if let Ok(folds) = p.rest_folds() {
-            for (cr, (_, valley)) in p.creases.iter_mut().zip(folds) {
-                cr.assignment = if valley {
-                    Assignment::Valley
-                } else {
-                    Assignment::Mountain
-                };
-            }
-        }
-        p
-    }
-
     /// Each crease's fold angle θ in the rest state and whether it folds as a valley, from the
     /// geometry alone (the listed assignments are not consulted).
     pub fn rest_folds(&self) -> Result<Vec<(f64, bool)>, PatternError> {
@@ -646,124 +589,6 @@ impl Pattern {
             .iter()
             .map(|ce| self.rest_fold(&l.corners, &l.flip, ce))
             .collect())
-    }
-}
-
-/// Unit point k of a Miura-ori unit pose: 0 = o, 1…4 = A…D (L·i_1…L·i_4), 5…8 = E…H.
-fn unit_point(p: &[crate::rigid::jet::JVec3; 4], k: usize) -> crate::rigid::jet::JVec3 {
-    match k {
-        0 => crate::rigid::jet::JVec3::constant([0.0; 3]),
-        1..=4 => p[k - 1],
-        _ => p[k - 5].add(&p[(k - 4) % 4]),
-    }
-}
-
-/// The topology of a Miura-ori sheet of m × n units and how its vertices follow from the unit's
-/// pose: vertex = (i − i_ref)·T1 + (j − j_ref)·T2 + unit point, T1 = A − C, T2 = B − D.
-#[derive(Clone, Debug)]
-pub struct SheetLayout {
-    pub units: [usize; 2],
-    /// Per vertex: the unit offsets (relative to the reference unit) and the unit point.
-    recipe: Vec<(f64, f64, usize)>,
-    pub facets: Vec<[usize; 4]>,
-    pub names: Vec<(String, usize)>,
-}
-
-impl SheetLayout {
-    pub fn new(unit: &MiuraUnit, units: [usize; 2]) -> SheetLayout {
-        let [m, n] = units;
-        let (ir, jr) = ((m / 2) as f64, (n / 2) as f64);
-        let flat = unit.crease_vectors(Jet::constant(std::f64::consts::PI));
-        let t1 = flat[0].sub(&flat[2]).value();
-        let t2 = flat[1].sub(&flat[3]).value();
-        let grid = 1e-6 * unit.l;
-        let mut index: HashMap<(i64, i64), usize> = HashMap::new();
-        let mut recipe = Vec::new();
-        let mut facets = Vec::new();
-        let mut point_of = |i: usize, j: usize, k: usize| {
-            let (di, dj) = (i as f64 - ir, j as f64 - jr);
-            let p = unit_point(&flat, k).value();
-            let x = p[0] + di * t1[0] + dj * t2[0];
-            let y = p[1] + di * t1[1] + dj * t2[1];
-            let key = ((x / grid).round() as i64, (y / grid).round() as i64);
-            *index.entry(key).or_insert_with(|| {
-                recipe.push((di, dj, k));
-                recipe.len() - 1
-            })
-        };
-        let mut names = Vec::new();
-        for j in 0..n {
-            for i in 0..m {
-                for k in 0..4 {
-                    // Facet k of the unit: o, p_k, p_k + p_{k+1}, p_{k+1}.
-                    facets.push([
-                        point_of(i, j, 0),
-                        point_of(i, j, k + 1),
-                        point_of(i, j, k + 5),
-                        point_of(i, j, (k + 1) % 4 + 1),
-                    ]);
-                }
-                if i == m / 2 && j == n / 2 {
-                    for (k, name) in ["o", "A", "B", "C", "D", "E", "F", "G", "H"]
-                        .iter()
-                        .enumerate()
-                    {
-                        names.push((name.to_string(), point_of(i, j, k)));
-                    }
-                }
-            }
-        }
-        for (name, i, j, k) in [
-            ("corner_E", m - 1, n - 1, 5),
-            ("corner_F", 0, n - 1, 6),
-            ("corner_G", 0, 0, 7),
-            ("corner_H", m - 1, 0, 8),
-        ] {
-            names.push((name.to_string(), point_of(i, j, k)));
-        }
-        SheetLayout {
-            units,
-            recipe,
-            facets,
-            names,
-        }
-    }
-
-    /// The vertices at the unit's coordinate q (jets carry the derivatives through q).
-    pub fn positions(&self, unit: &MiuraUnit, q: Jet) -> Vec<crate::rigid::jet::JVec3> {
-        let p = unit.crease_vectors(q);
-        let t1 = p[0].sub(&p[2]);
-        let t2 = p[1].sub(&p[3]);
-        self.recipe
-            .iter()
-            .map(|&(di, dj, k)| {
-                let mut v = unit_point(&p, k);
-                if di != 0.0 {
-                    v = v.add(&t1.scale(di));
-                }
-                if dj != 0.0 {
-                    v = v.add(&t2.scale(dj));
-                }
-                v
-            })
-            .collect()
-    }
-
-    /// The vertex of unit point k of unit (i, j), if the sheet has it (for tests).
-    pub fn vertex_of(&self, unit: &MiuraUnit, i: usize, j: usize, k: usize) -> Option<usize> {
-        let [m, n] = self.units;
-        let (di, dj) = (i as f64 - (m / 2) as f64, j as f64 - (n / 2) as f64);
-        let flat = self.positions(unit, Jet::constant(std::f64::consts::PI));
-        let p = unit.crease_vectors(Jet::constant(std::f64::consts::PI));
-        let t1 = p[0].sub(&p[2]).value();
-        let t2 = p[1].sub(&p[3]).value();
-        let u = unit_point(&p, k).value();
-        let x = u[0] + di * t1[0] + dj * t2[0];
-        let y = u[1] + di * t1[1] + dj * t2[1];
-        flat.iter().position(|v| {
-            let w = v.value();
-            (w[0] - x).abs() < 1e-9 * unit.l && (w[1] - y).abs() < 1e-9 * unit.l
-        })
     }
 }
 
@@ -894,11 +719,6 @@ impl Pattern {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::rigid::mechanism::Mechanism;
-
-    fn unit() -> MiuraUnit {
-        MiuraUnit::new(0.05, 104f64.to_radians())
-    }
 
     /// A pattern of two unit squares folded 90° about the y axis: crease v1–v4.
     fn two_squares(fold: f64) -> Pattern {
@@ -927,69 +747,6 @@ mod tests {
             }],
             names: vec![],
         }
-    }
-
-    #[test]
-    fn sheet_vertices_agree_from_every_unit_and_fold_rigidly() {
-        let u = unit();
-        for units in [[1, 1], [2, 2], [3, 3], [3, 2]] {
-            let sheet = SheetLayout::new(&u, units);
-            for q in [0.4, 1.3, 2.9] {
-                let x = sheet.positions(&u, Jet::constant(q));
-                let p = u.crease_vectors(Jet::constant(q));
-                let (t1, t2) = (p[0].sub(&p[2]).value(), p[1].sub(&p[3]).value());
-                // The lattice translations stay in the deployment plane.
-                assert!(t1[2].abs() < 1e-15 && t2[2].abs() < 1e-15);
-                let (ir, jr) = ((units[0] / 2) as f64, (units[1] / 2) as f64);
-                for j in 0..units[1] {
-                    for i in 0..units[0] {
-                        for k in 0..9 {
-                            let v = sheet.vertex_of(&u, i, j, k).unwrap();
-                            let w = unit_point(&p, k).value();
-                            for d in 0..3 {
-                                let want = w[d] + (i as f64 - ir) * t1[d] + (j as f64 - jr) * t2[d];
-                                assert!(
-                                    (x[v].value()[d] - want).abs() < 1e-14,
-                                    "{units:?} unit ({i},{j}) point {k}"
-                                );
-                            }
-                        }
-                    }
-                }
-            }
-            let (m, n) = (units[0], units[1]);
-            let pat = Pattern::miura_sheet(&u, 1.0, units);
-            assert_eq!(pat.facets.len(), 4 * m * n);
-            assert_eq!(pat.flat.len(), (2 * m + 1) * (2 * n + 1));
-            assert_eq!(pat.creases.len(), 8 * m * n - 2 * m - 2 * n);
-            let c = pat.check().unwrap();
-            assert_eq!(c.outline.len(), 4 * (m + n));
-            assert!((c.flat_area() - u.flat_area() * (m * n) as f64).abs() < 1e-15);
-        }
-    }
-
-    #[test]
-    fn sheet_vertices_obey_maekawa() {
-        // Every interior vertex of a flat-foldable pattern: |#M − #V| = 2.
-        let pat = Pattern::miura_sheet(&unit(), 1.0, [3, 3]);
-        let mut count: HashMap<usize, (i32, i32)> = HashMap::new();
-        for c in &pat.creases {
-            for v in c.vertices {
-                let e = count.entry(v).or_default();
-                match c.assignment {
-                    Assignment::Mountain => e.0 += 1,
-                    Assignment::Valley => e.1 += 1,
-                }
-            }
-        }
-        let interior: Vec<_> = count.values().filter(|(m, v)| m + v == 4).collect();
-        assert_eq!(interior.len(), 25);
-        assert!(interior.iter().all(|(m, v)| (m - v).abs() == 2));
-        // The unit's own pattern: x3 alone folds the other way.
-        let u = Pattern::miura_sheet(&unit(), 1.0, [1, 1]);
-        let a: Vec<_> = u.creases.iter().map(|c| c.assignment).collect();
-        let odd = (0..4).filter(|&k| a[k] != a[0]).collect::<Vec<_>>();
-        assert_eq!(odd, vec![2], "{a:?}");
     }
 
     #[test]
@@ -1039,13 +796,5 @@ mod tests {
         p.facets[1] = [1, 2, 5, 5];
         let e = p.check().unwrap_err().0;
         assert!(e.contains("facet 1: repeated vertex"), "{e}");
-        // Mixed: in a 2 × 2 sheet, one crease's assignment reversed.
-        let mut s = Pattern::miura_sheet(&unit(), 1.0, [2, 2]);
-        s.creases[5].assignment = match s.creases[5].assignment {
-            Assignment::Mountain => Assignment::Valley,
-            Assignment::Valley => Assignment::Mountain,
-        };
-        let e = s.check().unwrap_err().0;
-        assert!(e.contains("creases [5] fold against"), "{e}");
     }
 }

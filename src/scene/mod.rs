@@ -36,13 +36,7 @@ pub enum Mode {
     Dynamic,
 }
 
-/// Mountain or valley fold, as drawn on the flat sheet seen from +z.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Assignment {
-    Mountain,
-    Valley,
-}
+pub use crate::pattern::Assignment;
 
 /// Geometry templates.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -60,7 +54,7 @@ pub enum Geometry {
         assignment: [Assignment; 4],
     },
     /// Miura-ori sheet of `units` = [m, n] units (the unit above repeated m times along the
-    /// straight creases x1–x3 and n times along the zigzag x2–x4; [`crate::pattern::SheetLayout`]),
+    /// straight creases x1–x3 and n times along the zigzag x2–x4; [`crate::rigid::sheet::SheetLayout`]),
     /// rigidly foldable with the unit's one degree of freedom. Named points: the reference unit
     /// (m/2, n/2) keeps the unit's o, A…H (supports as for the unit); the sheet's corners
     /// corner_E, corner_F, corner_G, corner_H carry the dragging forces of `diagonal_corners`.
