@@ -528,6 +528,18 @@ enum Evaluation {
 /// Loaded unknowns up to which the pattern holds the QQᵀ block of displacement control.
 const MAX_LOAD_STENCIL: usize = 256;
 
+/// Law `k` of a couple: 0 the problem's law, k ≥ 1 `extra[k − 1]` ([`CreaseCouple::law`]).
+fn law_of<'a>(
+    main: &'a Option<CreaseLaw>,
+    extra: &'a [CreaseLaw],
+    k: usize,
+) -> Option<&'a CreaseLaw> {
+    match k {
+        0 => main.as_ref(),
+        j => extra.get(j - 1),
+    }
+}
+
 /// Slot-level external load at λ = 1.
 fn external_load(
     loads: &[Load],
@@ -705,10 +717,7 @@ impl StaticModel {
     /// The crease law of couple `k` (in the order of [`Self::couples`]).
     pub fn couple_law(&self, k: usize) -> Option<&CreaseLaw> {
         let s = self.springs.get(k)?;
-        match s.couple.law {
-            0 => self.law.as_ref(),
-            j => self.extra_laws.get(j - 1),
-        }
+        law_of(&self.law, &self.extra_laws, s.couple.law)
     }
 
     /// Crease energy Σ L ∫_{θ0}^{θ} M dθ over the couples (J).
@@ -825,10 +834,7 @@ impl StaticModel {
         let mut qc = SVector::<f64, 12>::zeros();
         let mut kc = SMatrix::<f64, 12, 12>::zeros();
         for (si, s) in self.springs.iter().enumerate() {
-            let law = match s.couple.law {
-                0 => self.law.as_ref().expect("checked in new"),
-                j => &self.extra_laws[j - 1],
-            };
+            let law = law_of(&self.law, &self.extra_laws, s.couple.law).expect("checked in new");
             let x = SVector::<f64, 12>::from_fn(|k, _| self.q[s.slots[k]]);
             let l = s.couple.length;
             if with_tangent {

@@ -538,13 +538,25 @@ impl FlexibleModel {
                 (nodes, d.direction)
             })
             .collect();
-        let loaded = sys.load.iter().filter(|v| **v != 0.0).count();
-        if loaded == 0 {
+        // Each actuator's reduced load at unit input: the first is the model's own.
+        let unit_loads: Vec<Vec<f64>> = std::iter::once(sys.load.clone())
+            .chain(
+                layout.loads[1..]
+                    .iter()
+                    .map(|l| sys.reduced_load(&loads_of(l, &sys.mesh))),
+            )
+            .collect();
+        if let Some(k) = unit_loads.iter().position(|l| l.iter().all(|v| *v == 0.0)) {
             return Err(scene_err(
-                "actuators",
+                &if unit_loads.len() == 1 {
+                    "actuators".to_string()
+                } else {
+                    format!("actuators[{k}]")
+                },
                 "the actuator's load acts on fixed coordinates only".into(),
             ));
         }
+        let loaded = sys.load.iter().filter(|v| **v != 0.0).count();
         if scene.actuators[0].control == ActuatorControl::Displacement
             && sys
                 .pattern
@@ -560,18 +572,7 @@ impl FlexibleModel {
             ));
         }
         let unit_load = sys.load_full.clone();
-        let unit_loads: Vec<Vec<f64>> = layout
-            .loads
-            .iter()
-            .map(|l| sys.reduced_load(&loads_of(l, &sys.mesh)))
-            .collect();
         let n_act = unit_loads.len();
-        if let Some(k) = unit_loads.iter().position(|l| l.iter().all(|v| *v == 0.0)) {
-            return Err(scene_err(
-                &format!("actuators[{k}]"),
-                "the actuator's load acts on fixed coordinates only".into(),
-            ));
-        }
         if n_act > 1
             && (scene.simulation.mode == Mode::Dynamic
                 || scene
@@ -1250,7 +1251,11 @@ impl FlexibleModel {
             self.sys.set_loads(saved.0, Vec::new());
             self.load_total = saved.1;
             self.input_scale = saved.2;
-            let _ = self.kept.reload(&self.sys);
+            // A kept A⁻¹Q that cannot be brought back to the first load is dropped, not kept
+            // stale.
+            if self.kept.reload(&self.sys).is_err() {
+                self.kept.invalidate();
+            }
             r
         };
         let iterations = result?;

@@ -16,7 +16,7 @@
 //! folded form's angles are from it (Origami Simulator writes the target angles there, not the
 //! folded form's).
 
-use super::{Assignment, Pattern, PatternCrease, PatternError};
+use super::{side_key, Assignment, Pattern, PatternCrease, PatternError};
 
 use serde_json::Value;
 use std::collections::HashMap;
@@ -219,13 +219,12 @@ pub fn import(
         None => None,
     };
     // Edges by vertex pair.
-    let key = |u: usize, w: usize| (u.min(w), u.max(w));
     let mut edge_at: HashMap<(usize, usize), usize> = HashMap::new();
     for (e, uv) in edges.iter().enumerate() {
         if uv.len() != 2 || uv[0] == uv[1] {
             return err(format!("edges_vertices[{e}] is not two distinct vertices"));
         }
-        edge_at.insert(key(uv[0], uv[1]), e);
+        edge_at.insert(side_key(uv[0], uv[1]), e);
     }
     let mut bad: Vec<String> = Vec::new();
     let mut kind: Vec<char> = Vec::with_capacity(edges.len());
@@ -251,7 +250,7 @@ pub fn import(
     }
     // Merge triangle pairs across F edges.
     let side_edge = |f: &[usize], s: usize| -> Option<usize> {
-        edge_at.get(&key(f[s], f[(s + 1) % f.len()])).copied()
+        edge_at.get(&side_key(f[s], f[(s + 1) % f.len()])).copied()
     };
     let mut f_faces: HashMap<usize, Vec<usize>> = HashMap::new();
     for (fi, f) in faces.iter().enumerate() {
@@ -394,10 +393,9 @@ pub fn import(
 pub fn export(p: &Pattern, title: &str) -> String {
     let rest = p.rest_folds().ok();
     let mut edges: Vec<([usize; 2], &str, f64)> = Vec::new();
-    let key = |u: usize, w: usize| (u.min(w), u.max(w));
     let mut seen = std::collections::HashSet::new();
     for (k, c) in p.creases.iter().enumerate() {
-        seen.insert(key(c.vertices[0], c.vertices[1]));
+        seen.insert(side_key(c.vertices[0], c.vertices[1]));
         let theta = rest.as_ref().map_or(std::f64::consts::PI, |r| r[k].0);
         let sign = if c.assignment == Assignment::Valley {
             1.0
@@ -413,7 +411,7 @@ pub fn export(p: &Pattern, title: &str) -> String {
     for f in &p.facets {
         for s in 0..4 {
             let (u, w) = (f[s], f[(s + 1) % 4]);
-            if seen.insert(key(u, w)) {
+            if seen.insert(side_key(u, w)) {
                 edges.push(([u, w], "B", 0.0));
             }
         }

@@ -142,6 +142,29 @@ pub fn edge_vertices(c: &[usize; 4], e: usize) -> [usize; 2] {
     }
 }
 
+/// The vertex named `v<k>` of a pattern of `n` vertices.
+pub fn indexed_vertex(name: &str, n: usize) -> Option<usize> {
+    name.strip_prefix('v')
+        .and_then(|k| k.parse::<usize>().ok())
+        .filter(|k| *k < n)
+}
+
+/// A side by its two vertices, in either order: (smaller, larger).
+pub fn side_key(u: usize, w: usize) -> (usize, usize) {
+    (u.min(w), u.max(w))
+}
+
+/// The edge of a labelled facet on the side `key` ([`side_key`]), which must be one of its
+/// sides.
+fn edge_index(c: &[usize; 4], key: (usize, usize)) -> usize {
+    (0..4)
+        .find(|&e| {
+            let [a, b] = edge_vertices(c, e);
+            side_key(a, b) == key
+        })
+        .expect("a side of the facet")
+}
+
 fn v3(p: [f64; 3]) -> Vector3<f64> {
     Vector3::new(p[0], p[1], p[2])
 }
@@ -162,9 +185,7 @@ impl Pattern {
         if let Some((_, k)) = self.names.iter().find(|(n, _)| n == name) {
             return Some(*k);
         }
-        name.strip_prefix('v')
-            .and_then(|k| k.parse::<usize>().ok())
-            .filter(|k| *k < self.flat.len())
+        indexed_vertex(name, self.flat.len())
     }
 
     /// Validates the shapes and the topology and labels the facets (assignments not checked).
@@ -255,12 +276,11 @@ impl Pattern {
             ));
         }
         // Sides → facets.
-        let key = |u: usize, v: usize| (u.min(v), u.max(v));
         let mut sides: HashMap<(usize, usize), Vec<(usize, usize)>> = HashMap::new();
         let mut side_order: Vec<(usize, usize)> = Vec::new();
         for (f, q) in self.facets.iter().enumerate() {
             for s in 0..4 {
-                let k = key(q[s], q[(s + 1) % 4]);
+                let k = side_key(q[s], q[(s + 1) % 4]);
                 let e = sides.entry(k).or_default();
                 if e.is_empty() {
                     side_order.push(k);
@@ -283,7 +303,7 @@ impl Pattern {
         let mut crease_of: HashMap<(usize, usize), usize> = HashMap::new();
         for (c, cr) in self.creases.iter().enumerate() {
             let [u, v] = cr.vertices;
-            let k = key(u, v);
+            let k = side_key(u, v);
             match sides.get(&k) {
                 None => {
                     return perr(format!(
@@ -323,7 +343,7 @@ impl Pattern {
         let nf = self.facets.len();
         let mut links: Vec<Vec<(usize, bool)>> = vec![Vec::new(); 2 * nf];
         for c in &self.creases {
-            let fs = &sides[&key(c.vertices[0], c.vertices[1])];
+            let fs = &sides[&side_key(c.vertices[0], c.vertices[1])];
             let ((f, s), (g, t)) = (fs[0], fs[1]);
             let same = ref_dir(&self.facets[f], s) == ref_dir(&self.facets[g], t);
             links[2 * f + s % 2].push((2 * g + t % 2, same));
@@ -381,17 +401,10 @@ impl Pattern {
                 a.x * b.y - a.y * b.x < 0.0
             })
             .collect();
-        let edge_of = |f: usize, u: usize, v: usize| {
-            (0..4)
-                .find(|&e| {
-                    let [a, b] = edge_vertices(&corners[f], e);
-                    key(a, b) == key(u, v)
-                })
-                .expect("a side of the facet")
-        };
+        let edge_of = |f: usize, u: usize, v: usize| edge_index(&corners[f], side_key(u, v));
         let mut creases = Vec::with_capacity(self.creases.len());
         for c in &self.creases {
-            let fs = &sides[&key(c.vertices[0], c.vertices[1])];
+            let fs = &sides[&side_key(c.vertices[0], c.vertices[1])];
             let (f, g) = (fs[0].0, fs[1].0);
             let (ef, eg) = (
                 edge_of(f, c.vertices[0], c.vertices[1]),
@@ -515,7 +528,6 @@ impl Pattern {
         sides: &HashMap<(usize, usize), Vec<(usize, usize)>>,
         side_order: &[(usize, usize)],
     ) -> Result<Vec<(usize, usize, bool)>, PatternError> {
-        let key = |u: usize, v: usize| (u.min(v), u.max(v));
         let mut at: HashMap<usize, Vec<(usize, usize)>> = HashMap::new();
         let mut n_boundary = 0;
         for k in side_order {
@@ -523,12 +535,7 @@ impl Pattern {
             if fs.len() == 1 {
                 n_boundary += 1;
                 let f = fs[0].0;
-                let e = (0..4)
-                    .find(|&e| {
-                        let [a, b] = edge_vertices(&corners[f], e);
-                        key(a, b) == *k
-                    })
-                    .unwrap();
+                let e = edge_index(&corners[f], *k);
                 at.entry(k.0).or_default().push((f, e));
                 at.entry(k.1).or_default().push((f, e));
             }
@@ -543,18 +550,12 @@ impl Pattern {
         let (f0, e0) = (0..4)
             .find_map(|e| {
                 let [a, b] = edge_vertices(&corners[0], e);
-                (sides[&key(a, b)].len() == 1).then_some((0, e))
+                (sides[&side_key(a, b)].len() == 1).then_some((0, e))
             })
             .or_else(|| {
                 side_order.iter().find(|k| sides[k].len() == 1).map(|k| {
                     let f = sides[k][0].0;
-                    let e = (0..4)
-                        .find(|&e| {
-                            let [a, b] = edge_vertices(&corners[f], e);
-                            key(a, b) == *k
-                        })
-                        .unwrap();
-                    (f, e)
+                    (f, edge_index(&corners[f], *k))
                 })
             })
             .ok_or_else(|| PatternError("the pattern has no boundary".into()))?;
@@ -615,12 +616,11 @@ pub fn fold_rigidly(
         return perr("folding: a vertex index is out of range");
     }
     let p3 = |k: usize| Vector3::new(flat[k][0], flat[k][1], 0.0);
-    let key = |u: usize, w: usize| (u.min(w), u.max(w));
     let mut side_facets: HashMap<(usize, usize), Vec<usize>> = HashMap::new();
     for (f, q) in facets.iter().enumerate() {
         for s in 0..4 {
             side_facets
-                .entry(key(q[s], q[(s + 1) % 4]))
+                .entry(side_key(q[s], q[(s + 1) % 4]))
                 .or_default()
                 .push(f);
         }
@@ -634,7 +634,7 @@ pub fn fold_rigidly(
         let (rf, tf) = placed[f].expect("queued facets are placed");
         for (c, cr) in creases.iter().enumerate() {
             let [u, w] = cr.vertices;
-            let Some(fs) = side_facets.get(&key(u, w)) else {
+            let Some(fs) = side_facets.get(&side_key(u, w)) else {
                 continue;
             };
             if fs.len() != 2 || !fs.contains(&f) {

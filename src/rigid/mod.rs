@@ -96,7 +96,7 @@ pub fn mechanism_of(scene: &Scene) -> Result<Box<dyn Mechanism>, SceneError> {
         }
         Geometry::Pattern { .. } => Err(SceneError {
             key: "simulation.fidelity".into(),
-            message: "a pattern scene has no rigid model (rigid kinematics are built for miura_unit, miura_sheet and zfold): use fidelity = \"flexible\"".into(),
+            message: crate::scene::NO_RIGID_PATTERN.into(),
         }),
         Geometry::Zfold {
             facet_length,

@@ -10,7 +10,7 @@ use super::jet::{JVec3, Jet};
 use super::mechanism::{fold_angle, FacetPose, Mechanism, Pose};
 use super::MiuraUnit;
 use crate::pattern::{
-    edge_vertices, Assignment, CheckedPattern, Pattern, PatternCrease, PatternError,
+    edge_vertices, side_key, Assignment, CheckedPattern, Pattern, PatternCrease, PatternError,
 };
 use std::collections::HashMap;
 
@@ -45,18 +45,17 @@ pub fn sheet_pattern(unit: &MiuraUnit, q: f64, units: [usize; 2]) -> Pattern {
         names: sheet.names.clone(),
     };
     // Creases: every side two facets share, in facet and side order.
-    let key = |u: usize, v: usize| (u.min(v), u.max(v));
     let mut count: HashMap<(usize, usize), usize> = HashMap::new();
     for f in &p.facets {
         for s in 0..4 {
-            *count.entry(key(f[s], f[(s + 1) % 4])).or_default() += 1;
+            *count.entry(side_key(f[s], f[(s + 1) % 4])).or_default() += 1;
         }
     }
     let mut listed = std::collections::HashSet::new();
     for f in &p.facets {
         for s in [0, 1, 2, 3] {
             let (u, v) = (f[s], f[(s + 1) % 4]);
-            if count[&key(u, v)] == 2 && listed.insert(key(u, v)) {
+            if count[&side_key(u, v)] == 2 && listed.insert(side_key(u, v)) {
                 p.creases.push(PatternCrease {
                     vertices: [u.min(v), u.max(v)],
                     assignment: Assignment::Valley,

@@ -211,7 +211,13 @@ impl Geometry {
     /// Whether supports and loads can refer to the point `name`.
     pub fn has_point(&self, name: &str) -> bool {
         match self {
-            Geometry::Pattern { .. } => self.pattern().is_some_and(|p| p.vertex(name).is_some()),
+            // As Pattern::vertex: a name of `names`, else `v<k>`.
+            Geometry::Pattern {
+                names, vertices, ..
+            } => {
+                names.contains_key(name)
+                    || crate::pattern::indexed_vertex(name, vertices.len()).is_some()
+            }
             _ => self.point_names().contains(&name),
         }
     }
@@ -512,6 +518,9 @@ pub const MAX_MESH_N: u32 = 32;
 /// Miura-ori unit's largest mesh, 4 × 32². The 3 × 3 sheet's 8 × 8 (2304 elements) ran 487 s.
 pub const MAX_ELEMENTS: u32 = 4096;
 
+/// Why a pattern scene cannot be rigid (scene validation and the rigid models say it alike).
+pub const NO_RIGID_PATTERN: &str = "a pattern scene has no rigid model (rigid kinematics are built for miura_unit, miura_sheet and zfold): use fidelity = \"flexible\"";
+
 /// Largest number of units along either direction of a Miura-ori sheet.
 pub const MAX_SHEET_UNITS: u32 = 8;
 /// Largest `mesh.nx`, `mesh.ny` (elements per Z-fold facet, across and along the crease).
@@ -740,10 +749,7 @@ impl Scene {
                     true,
                 )?;
                 if self.simulation.fidelity == Fidelity::Rigid {
-                    return Err(err(
-                        "simulation.fidelity",
-                        "a pattern scene has no rigid model (rigid kinematics are built for miura_unit, miura_sheet and zfold): use fidelity = \"flexible\"",
-                    ));
+                    return Err(err("simulation.fidelity", NO_RIGID_PATTERN));
                 }
             }
             Geometry::Zfold {
