@@ -1047,6 +1047,57 @@ mod tests {
         assert!(err.contains("crease 4 folds through itself"), "{err}");
     }
 
+    /// With a dead load held beside λ·Q (`set_loads`) and the couple on a second law, the
+    /// energy the minimizer sees is the potential of the residual: central differences of
+    /// (energy − λQᵀx) match r(x, λ) entry by entry, and `internal_energy` is the same energy.
+    #[test]
+    fn the_dead_load_and_a_couples_own_law_are_in_energy_and_residual_alike() {
+        use crate::solve::minimize::EnergySystem;
+        let mut p = two_facets(0.5, true);
+        p.extra_laws = vec![CreaseLaw::default_law()];
+        p.creases[0].law = 1;
+        let mut m = StaticModel::try_new(&p).unwrap();
+        let n = m.dofs.num_free;
+        let load: Vec<f64> = (0..n).map(|i| 0.3 * ((i % 5) as f64 - 2.0)).collect();
+        let base: Vec<f64> = (0..n).map(|i| 0.2 * ((i % 3) as f64 - 1.0)).collect();
+        m.set_loads(load.clone(), base);
+        // A deformed state: the initial state perturbed.
+        let x0: Vec<f64> = m
+            .initial_state()
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + 1e-3 * ((i * 7 % 11) as f64 / 11.0 - 0.5))
+            .collect();
+        let lambda = 0.7;
+        let mut r = vec![0.0; n];
+        let (e0, _) = m.energy_and_residual(&x0, lambda, &mut r);
+        assert!((m.internal_energy(&x0) - e0).abs() <= 1e-12 * e0.abs().max(1e-12));
+        let pot = |m: &mut StaticModel, x: &[f64]| {
+            let mut s = vec![0.0; n];
+            let (e, _) = m.energy_and_residual(x, lambda, &mut s);
+            e - lambda * load.iter().zip(x).map(|(q, v)| q * v).sum::<f64>()
+        };
+        let scale = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for i in 0..n {
+            let h = 1e-7;
+            let (mut xp, mut xm) = (x0.clone(), x0.clone());
+            xp[i] += h;
+            xm[i] -= h;
+            let fd = (pot(&mut m, &xp) - pot(&mut m, &xm)) / (2.0 * h);
+            assert!(
+                (fd - r[i]).abs() <= 1e-5 * scale,
+                "entry {i}: finite difference {fd:e}, residual {:e}",
+                r[i]
+            );
+        }
+        // A law index beyond the given laws is a build error.
+        p.creases[0].law = 2;
+        assert_eq!(
+            StaticModel::try_new(&p).err(),
+            Some(ModelError::MissingCreaseLaw)
+        );
+    }
+
     #[test]
     fn a_flat_crease_is_a_build_error_naming_it() {
         assert!(StaticModel::try_new(&two_facets(0.5, true)).is_ok());
