@@ -48,7 +48,20 @@
 //!   integrated one gave 70–270 % curvature errors at the corners; see
 //!   `verify::skew`). The moment is exact to first order in the rotation;
 //!   at finite rotation it is a dead generalised force on `g_c`, not a
-//!   follower or an axial moment.
+//!   follower or an axial moment: turned by θ about `t` it does the work of
+//!   m cos θ.
+//! * `FollowerEdgeMoment`: the same moment at any rotation about the fixed
+//!   axis `t` (cylindrical bending; the roll-up of a cantilever strip into a
+//!   circle). Each edge node carries the potential −λ m wₙ θₙ with wₙ its
+//!   tributary length and θₙ the angle of its cross-edge gradient g_c,
+//!   projected on the plane ⊥ `t`, from its reference direction: the
+//!   generalised force λ m wₙ ∂θ/∂g_c = λ m wₙ (t × ĝ)/|g_⊥| and a symmetric
+//!   load stiffness −λ m wₙ ∂²θ/∂g_c² (conservative, so Newton keeps its
+//!   quadratic convergence). θ is continued from each converged step
+//!   ([`crate::solve::newton::NonlinearSystem::accept`]) so that it passes ±π
+//!   (a full circle is θ = 2π); the residual is a function of the state alone.
+//!   The g_t part of a skew edge is not carried, so scenes refuse it on edges
+//!   whose cross-edge gradient is not perpendicular to them.
 
 use nalgebra::{DMatrix, Vector3};
 
@@ -117,6 +130,17 @@ pub enum Load {
     },
     /// Moment per length about the edge tangent (see the module docs).
     EdgeMoment {
+        /// Facet index.
+        facet: usize,
+        /// Facet edge 0..4.
+        edge: usize,
+        /// Moment per length (N·m/m) about `t`.
+        moment_per_length: f64,
+    },
+    /// Moment per length about the (reference) edge tangent that stays a moment as the edge
+    /// turns: the potential −λ m Σ wₙ θₙ of the rotation angles θₙ of the edge nodes' cross-edge
+    /// gradients about `t` (see the module docs).
+    FollowerEdgeMoment {
         /// Facet index.
         facet: usize,
         /// Facet edge 0..4.
@@ -297,6 +321,42 @@ pub struct StaticModel {
     extra_laws: Vec<CreaseLaw>,
     /// Unknowns that are node positions (for step lengths in metres).
     position_unknowns: Vec<[Option<usize>; 3]>,
+    /// Follower edge moments, one per loaded edge node.
+    followers: Vec<Follower>,
+}
+
+/// One edge node of a [`Load::FollowerEdgeMoment`]: the potential −λ·mw·θ of the rotation θ of
+/// its cross-edge gradient g about the axis `t`, θ = θ_ref + atan2(g·e₂, g·e₁) with (e₁, e₂) the
+/// direction of g ⊥ t at the last accepted state and t × e₁.
+#[derive(Clone, Debug)]
+struct Follower {
+    /// Slots of the cross-edge gradient.
+    slots: [usize; 3],
+    /// Tangent positions of the 3×3 block (lower entries; `None`: a fixed coordinate).
+    block: [[Option<usize>; 3]; 3],
+    /// Moment per length × tributary length (N·m).
+    mw: f64,
+    t: Vector3<f64>,
+    e1: Vector3<f64>,
+    e2: Vector3<f64>,
+    theta_ref: f64,
+}
+
+impl Follower {
+    /// (θ, ∂θ/∂g, ∂²θ/∂g²) at gradient `g`.
+    fn angle(&self, g: &Vector3<f64>) -> (f64, Vector3<f64>, nalgebra::Matrix3<f64>) {
+        let (u, v) = (g.dot(&self.e1), g.dot(&self.e2));
+        let rho2 = u * u + v * v;
+        let theta = self.theta_ref + v.atan2(u);
+        let grad = (self.e2 * u - self.e1 * v) / rho2;
+        // Hessian of atan2(v, u) in (u, v): [[2uv, v² − u²], [v² − u², −2uv]] / ρ⁴.
+        let r4 = rho2 * rho2;
+        let (huu, huv, hvv) = (2.0 * u * v / r4, (v * v - u * u) / r4, -2.0 * u * v / r4);
+        let hess = self.e1 * self.e1.transpose() * huu
+            + (self.e1 * self.e2.transpose() + self.e2 * self.e1.transpose()) * huv
+            + self.e2 * self.e2.transpose() * hvv;
+        (theta, grad, hess)
+    }
 }
 
 /// A crease couple prepared for evaluation.
@@ -477,7 +537,11 @@ impl StaticModel {
             .map(|n| [0, 1, 2].map(|c| dofs.slot_dof[slot(n, c)]))
             .filter(|u| u.iter().any(Option::is_some))
             .collect();
-        let load_norm = norm(&load);
+        let followers = followers(&p.loads, &mesh, &dofs, &pattern);
+        // The followers' generalised forces at λ = 1 in the reference (m·w on unit gradients)
+        // count in the load scale.
+        let follower_norm2: f64 = followers.iter().map(|f| f.mw * f.mw).sum();
+        let load_norm = (norm(&load).powi(2) + follower_norm2).sqrt();
         let tangent = SparseMatrix::zeros(&pattern);
         let nslots = mesh.num_slots();
         let mut model = StaticModel {
@@ -503,6 +567,7 @@ impl StaticModel {
             law: p.crease_law.clone(),
             extra_laws: p.extra_laws.clone(),
             position_unknowns,
+            followers,
         };
         let x0 = model.initial_state();
         let mut r = vec![0.0; model.dofs.num_free];
@@ -512,6 +577,55 @@ impl StaticModel {
             .fold(0.0, f64::max);
         Ok(model)
     }
+}
+
+/// The edge nodes of the follower edge moments of `loads`, in the reference configuration.
+fn followers(loads: &[Load], mesh: &Mesh, dofs: &DofMap, pattern: &SparsePattern) -> Vec<Follower> {
+    let reference = mesh.reference_coordinates();
+    let mut out: Vec<Follower> = Vec::new();
+    for l in loads {
+        let Load::FollowerEdgeMoment {
+            facet,
+            edge,
+            moment_per_length,
+        } = l
+        else {
+            continue;
+        };
+        let (t, _, kc) = mesh.facets[*facet].edge_tangent(*edge);
+        let mut weight: Vec<(usize, f64)> = Vec::new();
+        for (n0, n1, len) in edge_windows(mesh, *facet, *edge) {
+            for n in [n0, n1] {
+                match weight.iter_mut().find(|(m, _)| *m == n) {
+                    Some(w) => w.1 += 0.5 * len,
+                    None => weight.push((n, 0.5 * len)),
+                }
+            }
+        }
+        for (n, w) in weight {
+            let slots = [0, 1, 2].map(|c| slot(n, 3 * kc + c));
+            let g0 = Vector3::from_fn(|c, _| reference[slots[c]]);
+            let gp = g0 - t * g0.dot(&t);
+            let e1 = gp.normalize();
+            let dof = slots.map(|k| dofs.slot_dof[k]);
+            let block = [0, 1, 2].map(|a| {
+                [0, 1, 2].map(|b| match (dof[a], dof[b]) {
+                    (Some(i), Some(j)) if i >= j => pattern.position(i, j),
+                    _ => None,
+                })
+            });
+            out.push(Follower {
+                slots,
+                block,
+                mw: moment_per_length * w,
+                t,
+                e1,
+                e2: t.cross(&e1),
+                theta_ref: 0.0,
+            });
+        }
+    }
+    out
 }
 
 /// What one pass over the elements and springs computes besides the force.
@@ -538,6 +652,29 @@ fn law_of<'a>(
         0 => main.as_ref(),
         j => extra.get(j - 1),
     }
+}
+
+/// The windows (first node, second node, length) of facet edge `edge` whose halves are the
+/// tributary lengths of the edge nodes (trapezoidal lumping).
+fn edge_windows(mesh: &Mesh, facet: usize, edge: usize) -> Vec<(usize, usize, f64)> {
+    let fm = &mesh.facets[facet];
+    let nodes = mesh.edge_nodes(facet, edge);
+    let uniform = if edge.is_multiple_of(2) {
+        fm.facet.a.norm() / fm.facet.nx as f64
+    } else {
+        fm.facet.b.norm() / fm.facet.ny as f64
+    };
+    nodes
+        .windows(2)
+        .map(|w| {
+            let len = if fm.facet.grading == 1.0 {
+                uniform
+            } else {
+                (mesh.reference_position(w[1]) - mesh.reference_position(w[0])).norm()
+            };
+            (w[0], w[1], len)
+        })
+        .collect()
 }
 
 /// Slot-level external load at λ = 1.
@@ -599,18 +736,8 @@ fn external_load(
                     // Tributary (trapezoidal) lumping on the cross-edge gradient of
                     // the edge nodes; see the module docs for why not ∫ S ds.
                     let nodes = mesh.edge_nodes(*facet, *edge);
-                    let uniform = if edge % 2 == 0 {
-                        fm.facet.a.norm() / fm.facet.nx as f64
-                    } else {
-                        fm.facet.b.norm() / fm.facet.ny as f64
-                    };
-                    for w in nodes.windows(2) {
-                        let len = if fm.facet.grading == 1.0 {
-                            uniform
-                        } else {
-                            (mesh.reference_position(w[1]) - mesh.reference_position(w[0])).norm()
-                        };
-                        for &n in w {
+                    for (n0, n1, len) in edge_windows(mesh, *facet, *edge) {
+                        for n in [n0, n1] {
                             for c in 0..3 {
                                 load_full[slot(n, 3 * kc + c)] += 0.5 * len * qv[c];
                             }
@@ -622,6 +749,8 @@ fn external_load(
                         load_full[slot(first, c)] -= qt[c];
                     }
                 }
+                // Configuration-dependent: evaluated with the forces (`StaticModel::followers`).
+                Load::FollowerEdgeMoment { .. } => {}
             }
         }
         load_full
@@ -685,6 +814,17 @@ impl StaticModel {
             .iter()
             .zip(&self.element_slots)
             .map(|(el, s)| el.strain_energy(&self.mesh.gather(&q, s)))
+            .sum()
+    }
+
+    /// Σ m·wₙ·θₙ of the follower edge moments at unknowns `x` (J per unit λ): their work from
+    /// the reference, so that the load potential is −λ times it. θ is continued from the last
+    /// accepted state ([`NonlinearSystem::accept`]).
+    pub fn follower_work(&self, x: &[f64]) -> f64 {
+        let q = self.coordinates(x);
+        self.followers
+            .iter()
+            .map(|f| f.mw * f.angle(&Vector3::from_fn(|c, _| q[f.slots[c]])).0)
             .sum()
     }
 
@@ -870,6 +1010,22 @@ impl StaticModel {
                 self.f_full[slot] += f;
             }
         }
+        for fl in &self.followers {
+            let g = Vector3::from_fn(|c, _| self.q[fl.slots[c]]);
+            let (_, grad, hess) = fl.angle(&g);
+            for c in 0..3 {
+                self.f_full[fl.slots[c]] -= lambda * fl.mw * grad[c];
+            }
+            if with_tangent {
+                for a in 0..3 {
+                    for b in 0..3 {
+                        if let Some(pos) = fl.block[a][b] {
+                            self.tangent.values[pos] -= lambda * fl.mw * hess[(a, b)];
+                        }
+                    }
+                }
+            }
+        }
         r.iter_mut().for_each(|v| *v = 0.0);
         let mut reaction = 0.0;
         for (s, d) in self.dofs.slot_dof.iter().enumerate() {
@@ -923,6 +1079,22 @@ impl NonlinearSystem for StaticModel {
     }
     fn tangent_values(&self) -> &[f64] {
         &self.tangent.values
+    }
+    fn accept(&mut self, x: &[f64]) {
+        if self.followers.is_empty() {
+            return;
+        }
+        self.dofs.expand_into(x, &mut self.q);
+        for fl in &mut self.followers {
+            let g = Vector3::from_fn(|c, _| self.q[fl.slots[c]]);
+            let (theta, _, _) = fl.angle(&g);
+            let gp = g - fl.t * g.dot(&fl.t);
+            if gp.norm() > 0.0 {
+                fl.e1 = gp.normalize();
+                fl.e2 = fl.t.cross(&fl.e1);
+                fl.theta_ref = theta;
+            }
+        }
     }
 }
 
@@ -1096,6 +1268,98 @@ mod tests {
             StaticModel::try_new(&p).err(),
             Some(ModelError::MissingCreaseLaw)
         );
+    }
+
+    /// The follower edge moment: its generalised force is the gradient of its potential −λΣmwθ
+    /// and its load stiffness the derivative of that force (central differences, at a state
+    /// rolled past θ = π, which the continuation of θ must carry), and its work is m·b·θ_tip.
+    #[test]
+    fn a_follower_edge_moment_is_conservative_with_an_exact_tangent() {
+        use crate::solve::linear::SparseSolver;
+        use crate::solve::minimize::EnergySystem;
+        use crate::solve::path::{solve_path, PathOptions};
+        let (l, m_end) = (12.0, 0.6 * 50.0 * std::f64::consts::PI / 3.0);
+        let mut p = PlateProblem::single(
+            Facet {
+                origin: Vector3::zeros(),
+                a: Vector3::new(l, 0.0, 0.0),
+                b: Vector3::new(0.0, 1.0, 0.0),
+                nx: 6,
+                ny: 1,
+                grading: 1.0,
+                refine: [Refine::Both; 2],
+            },
+            PlateMaterial {
+                young: 1.2e6,
+                poisson: 0.0,
+                thickness: 0.1,
+                density: 1.0,
+            },
+        );
+        p.supports[0][3] = EdgeSupport::FullyFixed;
+        p.loads.push(Load::FollowerEdgeMoment {
+            facet: 0,
+            edge: 1,
+            moment_per_length: m_end,
+        });
+        let mut m = StaticModel::try_new(&p).unwrap();
+        let mut solver = SparseSolver::new(&m.pattern).unwrap();
+        let mut x = m.initial_state();
+        let opts = PathOptions {
+            initial_increment: 0.05,
+            max_increment: 0.05,
+            ..PathOptions::default()
+        };
+        solve_path(&mut m, &mut solver, &mut x, &opts, |_, _| {}).unwrap();
+        // 0.6 of the moment that closes the circle: the end turned by 0.6·2π = 3.77 rad > π.
+        let theta_tip = m.follower_work(&x) / m_end;
+        assert!(
+            (theta_tip - 1.2 * std::f64::consts::PI).abs() < 1e-2 * theta_tip,
+            "{theta_tip}"
+        );
+        let n = m.dofs.num_free;
+        let x0: Vec<f64> = x
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + 1e-3 * ((i * 7 % 11) as f64 / 11.0 - 0.5))
+            .collect();
+        let lambda = 0.8;
+        let pot =
+            |m: &mut StaticModel, x: &[f64]| m.internal_energy(x) - lambda * m.follower_work(x);
+        let mut r = vec![0.0; n];
+        m.residual_and_tangent(&x0, lambda, &mut r);
+        let k = m.tangent.to_dense(&m.pattern);
+        let scale = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let kscale = k.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
+        for i in 0..n {
+            let h = 1e-6;
+            let (mut xp, mut xm) = (x0.clone(), x0.clone());
+            xp[i] += h;
+            xm[i] -= h;
+            let fd = (pot(&mut m, &xp) - pot(&mut m, &xm)) / (2.0 * h);
+            assert!(
+                (fd - r[i]).abs() <= 1e-5 * scale,
+                "entry {i}: potential difference {fd:e}, residual {:e}",
+                r[i]
+            );
+            m.residual(&xp, lambda, &mut rp);
+            m.residual(&xm, lambda, &mut rm);
+            for j in 0..n {
+                let fdk = (rp[j] - rm[j]) / (2.0 * h);
+                assert!(
+                    (fdk - k[(j, i)]).abs() <= 1e-6 * kscale,
+                    "tangent ({j}, {i}): difference {fdk:e}, analytic {:e}",
+                    k[(j, i)]
+                );
+            }
+        }
+        // The follower part alone: the dead edge moment's tangent has no load term, the
+        // follower's does (the check above is not passed by the elastic tangent alone).
+        let mut r0 = vec![0.0; n];
+        m.residual_and_tangent(&x0, 0.0, &mut r0);
+        let k0 = m.tangent.to_dense(&m.pattern);
+        assert!((&k - &k0).norm() > 1e-3 * m_end, "no load stiffness");
     }
 
     #[test]

@@ -48,6 +48,7 @@ hard_case!(
     one_element_per_facet,
     sixteen_elements_per_facet,
     aspect_ratio_20,
+    rollup_follower_moment,
 );
 
 /// Fails today: with the zero-moment angle at 0.01° the flexible path stalls at 1% of the first

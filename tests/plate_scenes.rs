@@ -106,3 +106,75 @@ fn falling_plate_scene_is_the_verified_benchmark() {
     assert_eq!(sc.dynamics.options(), falling_plate::adaptive_options());
     assert_eq!(sc.size(), falling_plate::SIDE);
 }
+
+/// The cantilever strip rolled up by a follower end moment (Sze, Liu & Lo 2004): the exact
+/// inextensible solution is an arc of curvature λM/EI, a half circle at λ = ½ and a full circle
+/// at λ = 1 (tip back at the clamp, strain energy M²L/2EI). Checked: the 1% bounds on
+/// every mesh, convergence with the mesh, and the energy balance (strain energy = the moment's
+/// work ∫λM dθ_tip, trapezoidal over the steps).
+#[test]
+fn a_follower_end_moment_rolls_the_strip_into_a_circle() {
+    use membrane::solve::newton::NonlinearSystem;
+    let path = root().join("fmu/scenes/benchmarks/rollup_strip.toml");
+    let base = PlateScene::from_file(&path).unwrap();
+    let (l, ei) = (12.0, 1.2e6 * 0.1f64.powi(3) / 12.0);
+    let m = 2.0 * std::f64::consts::PI * ei / l;
+    let exact_energy = m * m * l / (2.0 * ei);
+    let mut errors = Vec::new();
+    for n in [8u32, 16, 32] {
+        let mut sc = base.clone();
+        sc.facets[0].mesh = [n, 1];
+        // A twin of the solved model that follows the path to read the tip and its rotation.
+        let mut twin = StaticModel::try_new(&sc.to_problem().unwrap()).unwrap();
+        let nodes: Vec<usize> = twin.mesh.facets[0]
+            .edge_nodes(1)
+            .iter()
+            .map(|&k| twin.mesh.global_node(0, k))
+            .collect();
+        let (mut half, mut work, mut last) = (None, 0.0, (0.0, 0.0));
+        let (model, x, report) = solve_plate_scene(&sc, |rec, x| {
+            twin.accept(x);
+            let theta = twin.follower_work(x) / m;
+            work += 0.5 * (rec.lambda + last.0) * m * (theta - last.1);
+            last = (rec.lambda, theta);
+            if (rec.lambda - 0.5).abs() < 1e-12 {
+                half = Some(twin.mean_displacement(x, &nodes));
+            }
+        })
+        .unwrap();
+        let d = model.mean_displacement(&x, &nodes);
+        // Tip = reference (L, ·, 0) + displacement; the clamp is at x = 0, z = 0.
+        let gap = ((l + d.x).powi(2) + d.z.powi(2)).sqrt() / l;
+        let e = model.strain_energy(&x);
+        let h = half.expect("λ = 0.5 is a step");
+        // Half circle: the tip at x = 0, |z| = 2L/π.
+        let half_gap =
+            ((l + h.x).powi(2) + (h.z.abs() - 2.0 * l / std::f64::consts::PI).powi(2)).sqrt() / l;
+        println!(
+            "{n} x 1: tip {gap:.4e} L from the clamp, half-circle tip {half_gap:.4e} L off, end rotation {:.6} x 2 pi, strain energy {e:.4} J (exact {exact_energy:.4}, {:+.3e}), moment work {work:.4} J, {} steps, {} Newton iterations",
+            last.1 / (2.0 * std::f64::consts::PI),
+            e / exact_energy - 1.0,
+            report.steps.len(),
+            report.steps.iter().map(|s| s.iterations).sum::<usize>()
+        );
+        assert!(
+            (work / e - 1.0).abs() < 2e-4,
+            "energy balance: work {work} vs {e}"
+        );
+        assert!(
+            gap < 0.01 && half_gap < 0.01,
+            "tip {gap} L, half circle {half_gap} L"
+        );
+        assert!(
+            (e / exact_energy - 1.0).abs() < 0.01,
+            "{e} vs {exact_energy}"
+        );
+        errors.push((gap, e / exact_energy - 1.0));
+    }
+    // Converging with the mesh: successive changes shrink.
+    let (d1, d2) = (
+        (errors[1].0 - errors[0].0).abs() + (errors[1].1 - errors[0].1).abs(),
+        (errors[2].0 - errors[1].0).abs() + (errors[2].1 - errors[1].1).abs(),
+    );
+    assert!(d2 < 0.5 * d1, "{errors:?}");
+}

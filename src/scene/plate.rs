@@ -19,6 +19,8 @@
 //! kind = "pressure"            # pressure | edge_force | point_force | edge_moment
 //! facet = 0
 //! value = [0.0, 0.0, -1.0]     # N/m² (pressure), N/m (edge_force), N (point_force); N·m/m (edge_moment: a scalar)
+//! follower = false             # edge_moment only: true keeps it a moment about the edge axis at
+//!                              # any rotation (static runs; rectangular facets)
 //! ```
 //! Edges are numbered 0: corner 0→1, 1: corner 1→2, 2: corner 3→2, 3: corner 0→3; corners 0: origin,
 //! 1: origin + A, 2: origin + A + B, 3: origin + B. Loads have fixed directions and are scaled by the
@@ -107,6 +109,11 @@ pub struct PlateLoad {
     pub corner: Option<usize>,
     /// Force vector, or a one-element list with the moment per length for edge moments.
     pub value: Vec<f64>,
+    /// Edge moments only: the moment stays a moment about the edge's axis as the edge turns
+    /// (large rotations; static runs). Default false: a dead generalised force on the
+    /// cross-edge slope, exact to first order in the rotation.
+    #[serde(default)]
+    pub follower: bool,
 }
 
 /// Extra single-component supports at facet corners (e.g. to remove rigid-body motion).
@@ -362,6 +369,9 @@ impl PlateScene {
                     ))
                 }
             };
+            if l.follower && l.kind != LoadKind::EdgeMoment {
+                return Err(err(key("follower"), "applies to edge moments only".into()));
+            }
             loads.push(match l.kind {
                 LoadKind::Pressure => Load::Pressure {
                     facet: l.facet,
@@ -388,10 +398,28 @@ impl PlateScene {
                             "an edge moment is one number (N·m/m)".into(),
                         ));
                     }
-                    Load::EdgeMoment {
-                        facet: l.facet,
-                        edge: need(l.edge, "edge")?,
-                        moment_per_length: l.value[0],
+                    let edge = need(l.edge, "edge")?;
+                    if l.follower {
+                        let fm = crate::mesh::FacetMesh::new(&facets[l.facet]);
+                        let (t, _, kc) = fm.edge_tangent(edge);
+                        let gc = if kc == 1 { fm.a_hat } else { fm.b_hat };
+                        if gc.dot(&t).abs() > 1e-9 {
+                            return Err(err(
+                                key("follower"),
+                                format!("edge {edge} of facet {} is not perpendicular to the facet's other edge: a follower edge moment needs a rectangular facet", l.facet),
+                            ));
+                        }
+                        Load::FollowerEdgeMoment {
+                            facet: l.facet,
+                            edge,
+                            moment_per_length: l.value[0],
+                        }
+                    } else {
+                        Load::EdgeMoment {
+                            facet: l.facet,
+                            edge,
+                            moment_per_length: l.value[0],
+                        }
                     }
                 }
             });

@@ -69,6 +69,16 @@ pub fn integrate_plate(
             "need a positive sample step and a finite end time (got {sample}, {t_end})"
         ));
     }
+    if problem
+        .loads
+        .iter()
+        .any(|l| matches!(l, crate::problem::Load::FollowerEdgeMoment { .. }))
+    {
+        return Err(
+            "follower edge moments are for static runs (`--static`); in time an edge moment is the dead one (follower = false)"
+                .into(),
+        );
+    }
     let mut sys = StaticModel::try_new(problem).map_err(|e| e.to_string())?;
     let q0 = sys.initial_state();
     let g = sys.gravity_load(gravity);

@@ -53,6 +53,9 @@ pub trait NonlinearSystem {
     fn residual_and_tangent(&mut self, x: &[f64], lambda: f64, r: &mut [f64]) -> ResidualNorms;
     /// Lower-triangle tangent values from the last `residual_and_tangent`.
     fn tangent_values(&self) -> &[f64];
+    /// `x` is a converged state of the path: a system whose residual is continued along the
+    /// path (an angle that passes ±π) takes its branch from here. Default: nothing.
+    fn accept(&mut self, _x: &[f64]) {}
 }
 
 /// Newton options.

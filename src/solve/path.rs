@@ -171,6 +171,7 @@ pub fn solve_path<S: NonlinearSystem>(
                         .filter(|k| **k != FactorKind::Cholesky)
                         .count(),
                 };
+                system.accept(x);
                 on_step(&rec, x);
                 report.steps.push(rec);
                 x_prev = Some((std::mem::replace(&mut x_conv, x.to_vec()), lambda));

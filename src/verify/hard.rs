@@ -16,6 +16,7 @@ use crate::simulation::{Model, StepError};
 
 const MIURA: &str = include_str!("../../fmu/scenes/miura.toml");
 const ZFOLD: &str = include_str!("../../fmu/scenes/zfold.toml");
+const ROLLUP: &str = include_str!("../../fmu/scenes/benchmarks/rollup_strip.toml");
 /// Full loads of the shipped scenes: F1 (N) and q (N/m).
 const F_FULL: f64 = 12.69;
 const Q_FULL: f64 = 1460.0;
@@ -36,7 +37,7 @@ pub struct Outcome {
 /// A named hard case.
 pub struct Case {
     pub name: &'static str,
-    /// Family 1–4 of the issue.
+    /// Family 1–5 of the issue.
     pub family: &'static str,
     /// The expected outcome, in words.
     pub expected: &'static str,
@@ -634,6 +635,33 @@ fn aspect_ratio_20(w: &mut Work) -> Result<String, String> {
     ))
 }
 
+fn rollup_follower_moment(w: &mut Work) -> Result<String, String> {
+    // Sze et al.'s cantilever strip (L = 12, EI = 100) under M = 2πEI/L as a follower end moment.
+    let sc = crate::scene::plate::PlateScene::from_toml_str(ROLLUP).map_err(|e| e.to_string())?;
+    let (model, x, report) = crate::simulation::plate::solve_plate_scene(&sc, |_, _| {})?;
+    w.iterations += report.steps.iter().map(|s| s.iterations).sum::<usize>();
+    let (l, ei) = (12.0, 100.0);
+    let m = 2.0 * std::f64::consts::PI * ei / l;
+    let nodes: Vec<usize> = model.mesh.facets[0]
+        .edge_nodes(1)
+        .iter()
+        .map(|&k| model.mesh.global_node(0, k))
+        .collect();
+    let d = model.mean_displacement(&x, &nodes);
+    let gap = ((l + d.x).powi(2) + d.z.powi(2)).sqrt() / l;
+    let de = model.strain_energy(&x) / (m * m * l / (2.0 * ei)) - 1.0;
+    let detail = format!(
+        "16 x 1: tip {:.2e} L from the clamp, strain energy {de:+.2e} of M^2 L / 2EI, end rotation {:.5} x 2 pi",
+        gap,
+        model.follower_work(&x) / m / (2.0 * std::f64::consts::PI)
+    );
+    if gap < 0.01 && de.abs() < 0.01 {
+        Ok(detail)
+    } else {
+        Err(detail)
+    }
+}
+
 /// Every hard case, in the order of the table.
 pub fn cases() -> Vec<Case> {
     macro_rules! case {
@@ -671,6 +699,7 @@ pub fn cases() -> Vec<Case> {
         case!(one_element_per_facet, "4 parameters", "n = 1: converges, rho rises"),
         case!(sixteen_elements_per_facet, "4 parameters", "n = 16: form-finds and converges (1% of F1)"),
         case!(aspect_ratio_20, "4 parameters", "elements 20:1: converges, rho rises"),
+        case!(rollup_follower_moment, "5 large rotations", "cantilever strip closed into a circle by M = 2 pi EI / L (follower): tip at the clamp within 1% of L, strain energy M^2 L / 2EI within 1%"),
     ]
 }
 
