@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MiuraOriDisplacement" guid="{4dd03a0b-79fa-98ca-f7d0-0c618b85d2be}" description="Miura-ori unit membrane deployed by a position-controlled drive: the work-conjugate displacement U of the corner dragging forces is prescribed, the force F1 is an output (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraOriDisplacement" guid="{fd6165ad-3080-5a20-271d-1eebbc920db8}" description="Miura-ori unit membrane deployed by a position-controlled drive: the work-conjugate displacement U of the corner dragging forces is prescribed, the force F1 is an output (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MiuraOriDisplacement" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -171,6 +171,15 @@
     <ScalarVariable name="vtk_subdivisions" valueReference="38" description="sample intervals per element edge in the ParaView frames (1 to 16; the ANCF field is cubic)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="3"/>
     </ScalarVariable>
+    <ScalarVariable name="solver_snaps" valueReference="39" description="snaps in the last communication step: jumps of the flexible quasi-static path to a neighbouring stable equilibrium past a limit point (each is logged, category logEvents, with its load and jump); 0 for rigid models and in dynamics" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="solver_iterations" valueReference="40" description="solver iterations of the last communication step (flexible: minimizer iterations quasi-statically, Newton iterations in dynamics; 0 for rigid models)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="solver_increments" valueReference="41" description="solver increments of the last communication step (flexible: path increments quasi-statically, accepted and rejected; time steps in dynamics; 0 for rigid models)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -191,6 +200,9 @@
       <Unknown index="16"/>
       <Unknown index="17"/>
       <Unknown index="18"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="2"/>
@@ -210,6 +222,9 @@
       <Unknown index="16"/>
       <Unknown index="17"/>
       <Unknown index="18"/>
+      <Unknown index="39"/>
+      <Unknown index="40"/>
+      <Unknown index="41"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

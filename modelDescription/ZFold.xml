@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{4b7f468b-6668-4b51-ec73-66dc9d8d53f4}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{59b8096b-2043-cd82-ff58-2aef79757fea}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ZFold" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -162,6 +162,15 @@
     <ScalarVariable name="vtk_subdivisions" valueReference="35" description="sample intervals per element edge in the ParaView frames (1 to 16; the ANCF field is cubic)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="3"/>
     </ScalarVariable>
+    <ScalarVariable name="solver_snaps" valueReference="36" description="snaps in the last communication step: jumps of the flexible quasi-static path to a neighbouring stable equilibrium past a limit point (each is logged, category logEvents, with its load and jump); 0 for rigid models and in dynamics" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="solver_iterations" valueReference="37" description="solver iterations of the last communication step (flexible: minimizer iterations quasi-statically, Newton iterations in dynamics; 0 for rigid models)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="solver_increments" valueReference="38" description="solver increments of the last communication step (flexible: path increments quasi-statically, accepted and rejected; time steps in dynamics; 0 for rigid models)" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -178,6 +187,9 @@
       <Unknown index="12"/>
       <Unknown index="13"/>
       <Unknown index="14"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="2"/>
@@ -193,6 +205,9 @@
       <Unknown index="12"/>
       <Unknown index="13"/>
       <Unknown index="14"/>
+      <Unknown index="36"/>
+      <Unknown index="37"/>
+      <Unknown index="38"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

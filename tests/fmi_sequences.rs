@@ -907,20 +907,32 @@ impl<'a> Fmu<'a> {
         self.t = 0.0;
     }
 
-    /// Every real output, bit patterns.
+    /// Every output: the real ones as bit patterns, then the Integer ones (the solver's work).
     fn outputs(&self) -> Vec<u64> {
-        let vrs: Vec<u32> = self
-            .vars
-            .iter()
-            .filter(|v| v.causality == Causality::Output)
-            .map(|v| v.vr)
-            .collect();
-        let mut x = vec![0.0; vrs.len()];
-        assert_eq!(
-            unsafe { fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), x.as_mut_ptr()) },
-            OK
-        );
-        x.iter().map(|v| v.to_bits()).collect()
+        let of = |ty: VarType| -> Vec<u32> {
+            self.vars
+                .iter()
+                .filter(|v| v.causality == Causality::Output && v.ty == ty)
+                .map(|v| v.vr)
+                .collect()
+        };
+        let (reals, ints) = (of(VarType::Real), of(VarType::Integer));
+        let mut x = vec![0.0; reals.len()];
+        let mut k = vec![0; ints.len()];
+        unsafe {
+            assert_eq!(
+                fmi2GetReal(self.c, reals.as_ptr(), reals.len(), x.as_mut_ptr()),
+                OK
+            );
+            assert_eq!(
+                fmi2GetInteger(self.c, ints.as_ptr(), ints.len(), k.as_mut_ptr()),
+                OK
+            );
+        }
+        x.iter()
+            .map(|v| v.to_bits())
+            .chain(k.iter().map(|&i| i as u64))
+            .collect()
     }
 
     fn step(&mut self, u: f64, h: f64) -> i32 {

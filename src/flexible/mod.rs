@@ -160,6 +160,8 @@ pub struct FlexibleModel {
     input_scale: f64,
     /// Snaps (jumps between stable branches at a fixed input) since the start.
     pub snaps: usize,
+    /// The snaps of the last step (input, largest node jump).
+    last_snaps: Vec<crate::simulation::SnapEvent>,
     /// When set, every converged path increment is appended as (input, unknowns).
     pub recorder: Option<Vec<(f64, Vec<f64>)>>,
     /// The actuator's input is the work-conjugate displacement U (from the initial state).
@@ -625,6 +627,7 @@ impl FlexibleModel {
             mass,
             input_scale,
             snaps: 0,
+            last_snaps: Vec::new(),
             recorder: None,
             displacement: scene.actuators[0].control == ActuatorControl::Displacement,
             u_ref: 0.0,
@@ -1014,6 +1017,10 @@ impl FlexibleModel {
                     }
                     if too_far {
                         self.snaps += 1;
+                        self.last_snaps.push(crate::simulation::SnapEvent {
+                            input: if displacement { st - self.u_ref } else { st },
+                            jump: mv,
+                        });
                         history.clear();
                     }
                     // A point much closer to the last than that one to its predecessor
@@ -1245,6 +1252,7 @@ impl FlexibleModel {
                 .and_then(|_| self.ensure_iteration_matrix())
                 .and_then(|_| {
                     self.last_increments = 0;
+                    self.last_snaps.clear();
                     self.prior.clear();
                     self.follow(&mut x, 0.0, 1.0)
                 });
@@ -1390,6 +1398,7 @@ impl Model for FlexibleModel {
         let (f0, f1) = (self.state.inputs[0], inputs[0]);
         self.ensure_iteration_matrix()?;
         self.last_increments = 0;
+        self.last_snaps.clear();
         // The path points before the state, for the predictor.
         let n = self.state.q.len();
         self.prior = self
@@ -1506,6 +1515,14 @@ impl Model for FlexibleModel {
         ))
     }
 
+    fn step_work(&self) -> crate::simulation::StepWork {
+        crate::simulation::StepWork {
+            iterations: self.last_iterations,
+            increments: self.last_increments,
+            snaps: self.last_snaps.clone(),
+        }
+    }
+
     fn work_report(&self) -> Option<String> {
         let (st, c) = self.dynamic_counters()?;
         Some(format!(
@@ -1587,6 +1604,7 @@ impl FlexibleModel {
         };
         let t0 = st.time;
         let t1 = t0 + h;
+        let before = d.integ.steps;
         d.integ
             .advance(&mut self.sys, &mut ds, t1, &|t| f + slope * (t - t0))
             .map_err(|e| match e {
@@ -1610,7 +1628,10 @@ impl FlexibleModel {
         s.inputs[0] = f + slope * h;
         s.time = t1;
         self.force = s.inputs[0];
-        self.last_increments = 0;
+        let done = d.integ.steps.since(&before);
+        self.last_increments = done.steps + done.rejected;
+        self.last_iterations = done.iterations;
+        self.last_snaps.clear();
         Ok(())
     }
 

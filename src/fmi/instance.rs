@@ -4,7 +4,7 @@
 
 use super::model_description::guid;
 use super::variables::{
-    get_output, get_param, set_param, table, Binding, Causality, Value, VarType, Variable,
+    get_output, get_param, get_work, set_param, table, Binding, Causality, Value, VarType, Variable,
 };
 use crate::scene::Scene;
 use crate::simulation::{self, Model, Outputs, State, StepError};
@@ -108,6 +108,8 @@ pub struct Saved {
     fmi_state: FmiState,
     /// The inputs held at the save.
     pub inputs: Vec<f64>,
+    /// The solver's work of the step before the save (the Integer outputs).
+    pub work: simulation::WorkCounts,
     /// The model's state.
     pub model: State,
 }
@@ -121,10 +123,11 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 impl Saved {
-    const MAGIC: &'static [u8; 8] = b"MEMFMUS2";
+    const MAGIC: &'static [u8; 8] = b"MEMFMUS3";
 
-    /// The byte image: magic, fingerprint, FMI state, inputs, the model state, and last the
-    /// FNV-1a checksum of everything before it.
+    /// The byte image: magic, fingerprint, FMI state, inputs, the solver's work (snaps,
+    /// iterations, increments), the model state, and last the FNV-1a checksum of everything
+    /// before it.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut out = Vec::new();
         out.extend_from_slice(Self::MAGIC);
@@ -135,6 +138,10 @@ impl Saved {
         out.extend_from_slice(&(self.inputs.len() as u64).to_le_bytes());
         for x in &self.inputs {
             out.extend_from_slice(&x.to_bits().to_le_bytes());
+        }
+        let w = &self.work;
+        for k in [w.snaps, w.iterations, w.increments] {
+            out.extend_from_slice(&(k as u64).to_le_bytes());
         }
         out.extend_from_slice(&self.model.to_bytes());
         let sum = fnv1a(&out);
@@ -187,11 +194,19 @@ impl Saved {
             inputs.push(f64::from_bits(word(p)?));
             p += 8;
         }
+        let count = |i: usize| -> Option<usize> { usize::try_from(word(p + 8 * i)?).ok() };
+        let work = simulation::WorkCounts {
+            snaps: count(0)?,
+            iterations: count(1)?,
+            increments: count(2)?,
+        };
+        p += 24;
         let model = State::from_bytes(b.get(p..)?)?;
         Some(Saved {
             fingerprint,
             fmi_state,
             inputs,
+            work,
             model,
         })
     }
@@ -224,6 +239,9 @@ pub struct Instance {
     /// zero after each completed step, so that without them the input is held.
     slopes: Vec<f64>,
     outputs: Outputs,
+    /// The solver's work in the last completed step (zero after initialization; restored with
+    /// an FMU state).
+    work: simulation::WorkCounts,
     start_time: f64,
     last_successful_time: f64,
     /// The ParaView series (parameter `vtk_directory`) and the time of its last frame.
@@ -262,6 +280,7 @@ impl Instance {
             inputs: vec![0.0; n_in],
             slopes: vec![0.0; n_in],
             outputs: Outputs::default(),
+            work: simulation::WorkCounts::default(),
             start_time: 0.0,
             last_successful_time: 0.0,
             vtk: None,
@@ -299,6 +318,7 @@ impl Instance {
             s.time = self.start_time;
             m.set_state(s)?;
             self.outputs = m.outputs();
+            self.work = simulation::WorkCounts::default();
             self.last_successful_time = self.start_time;
             self.model = Some(m);
             self.vtk = None;
@@ -405,6 +425,7 @@ impl Instance {
         self.inputs = vec![0.0; self.scene.actuators.len()];
         self.slopes = vec![0.0; self.scene.actuators.len()];
         self.outputs = Outputs::default();
+        self.work = simulation::WorkCounts::default();
         self.start_time = 0.0;
         self.last_successful_time = 0.0;
         self.state = FmiState::Instantiated;
@@ -430,6 +451,10 @@ impl Instance {
             Binding::Output(k) => {
                 self.ensure_model()?;
                 Value::Real(get_output(&self.outputs, k))
+            }
+            Binding::Work(k) => {
+                self.ensure_model()?;
+                Value::Integer(get_work(&self.work, k))
             }
         })
     }
@@ -592,7 +617,23 @@ impl Instance {
                     *d = 0.0;
                 }
                 self.outputs = outputs.unwrap_or_else(|| model.outputs());
+                let work = model.step_work();
+                self.work = simulation::WorkCounts {
+                    snaps: work.snaps.len(),
+                    iterations: work.iterations,
+                    increments: work.increments,
+                };
                 self.last_successful_time = model.state().time;
+                for snap in &work.snaps {
+                    self.log(
+                        Status::Ok,
+                        "logEvents",
+                        &format!(
+                            "fmi2DoStep from t = {t}: the structure snapped at input {:.6e} to a neighbouring stable equilibrium, its nodes jumping by up to {:.3e} m",
+                            snap.input, snap.jump
+                        ),
+                    );
+                }
                 self.write_frame();
                 // Numerical energy creation beyond 0.1% of the work flags an unstable
                 // integration (flexible dynamics): say so, the step itself stands.
@@ -696,6 +737,7 @@ impl Instance {
             fingerprint: self.fingerprint(),
             fmi_state: self.state,
             inputs: self.inputs.clone(),
+            work: self.work,
             model,
         })
     }
@@ -721,6 +763,7 @@ impl Instance {
         let m = self.model.as_mut().expect("built");
         m.set_state(s.model.clone())?;
         self.outputs = m.outputs();
+        self.work = s.work;
         self.last_successful_time = s.model.time;
         if let Some((series, last)) = self.vtk.as_mut() {
             // The series goes on from the restored time: later frames are dropped.
@@ -813,6 +856,11 @@ mod tests {
             fingerprint: "{abc}".into(),
             fmi_state: FmiState::StepComplete,
             inputs: vec![1.5],
+            work: simulation::WorkCounts {
+                snaps: 1,
+                iterations: 7,
+                increments: 3,
+            },
             model: State {
                 time: 2.0,
                 q: vec![0.3],

@@ -169,6 +169,7 @@ fn write(scene: &Scene, guid: &str) -> String {
             "variability",
             match v.variability {
                 Variability::Fixed => "fixed",
+                Variability::Discrete => "discrete",
                 Variability::Continuous => "continuous",
             },
         ));

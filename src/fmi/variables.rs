@@ -25,6 +25,8 @@ pub enum Causality {
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Variability {
     Fixed,
+    /// Changes only at communication points (the solver's work of the last step).
+    Discrete,
     Continuous,
 }
 
@@ -40,6 +42,26 @@ pub enum Binding {
     Input(usize),
     Output(OutputKey),
     Param(ParamKey),
+    /// The solver's work in the last completed step (Integer outputs; no derivatives).
+    Work(WorkKey),
+}
+
+/// What [`Binding::Work`] reads from [`crate::simulation::WorkCounts`].
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum WorkKey {
+    Snaps,
+    Iterations,
+    Increments,
+}
+
+/// The value of a work output.
+pub fn get_work(w: &crate::simulation::WorkCounts, key: WorkKey) -> i32 {
+    let v = match key {
+        WorkKey::Snaps => w.snaps,
+        WorkKey::Iterations => w.iterations,
+        WorkKey::Increments => w.increments,
+    };
+    i32::try_from(v).unwrap_or(i32::MAX)
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -163,6 +185,9 @@ impl TableBuilder {
     ) {
         let (variability, initial) = match causality {
             Causality::Input => (Variability::Continuous, None),
+            Causality::Output if ty != VarType::Real => {
+                (Variability::Discrete, Some(Initial::Calculated))
+            }
             Causality::Output => (Variability::Continuous, Some(Initial::Calculated)),
             Causality::Parameter => (Variability::Fixed, Some(Initial::Exact)),
             Causality::CalculatedParameter => (Variability::Fixed, Some(Initial::Calculated)),
@@ -606,6 +631,26 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
         "sample intervals per element edge in the ParaView frames (1 to 16; the ANCF field is cubic)",
         Binding::Param(ParamKey::VtkSubdivisions),
     );
+    // Last, so that the value references of the earlier variables stay as they were.
+    for (name, key, desc) in [
+        (
+            "solver_snaps",
+            WorkKey::Snaps,
+            "snaps in the last communication step: jumps of the flexible quasi-static path to a neighbouring stable equilibrium past a limit point (each is logged, category logEvents, with its load and jump); 0 for rigid models and in dynamics",
+        ),
+        (
+            "solver_iterations",
+            WorkKey::Iterations,
+            "solver iterations of the last communication step (flexible: minimizer iterations quasi-statically, Newton iterations in dynamics; 0 for rigid models)",
+        ),
+        (
+            "solver_increments",
+            WorkKey::Increments,
+            "solver increments of the last communication step (flexible: path increments quasi-statically, accepted and rejected; time steps in dynamics; 0 for rigid models)",
+        ),
+    ] {
+        t.push(name, Integer, Output, None, desc, Binding::Work(key));
+    }
     t.vars
 }
 

@@ -191,6 +191,33 @@ impl Outputs {
     }
 }
 
+/// A snap of a quasi-static path: at `input` the state jumped to a neighbouring stable
+/// equilibrium, its nodes moving by up to `jump` (m).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SnapEvent {
+    pub input: f64,
+    pub jump: f64,
+}
+
+/// The solver's work in one step (zero where a model does not count it).
+#[derive(Clone, Debug, PartialEq, Default)]
+pub struct StepWork {
+    /// Iterations (minimizer or Newton).
+    pub iterations: usize,
+    /// Path increments or time steps, accepted and rejected.
+    pub increments: usize,
+    /// Snaps, in order.
+    pub snaps: Vec<SnapEvent>,
+}
+
+/// The counts of a [`StepWork`] (what the FMU outputs and saves with its state).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub struct WorkCounts {
+    pub snaps: usize,
+    pub iterations: usize,
+    pub increments: usize,
+}
+
 /// Why a step could not be taken. The state is unchanged after any of these.
 #[derive(Clone, Debug, PartialEq)]
 pub enum StepError {
@@ -278,6 +305,10 @@ pub trait Model: Send {
     /// model counts it.
     fn work_report(&self) -> Option<String> {
         None
+    }
+    /// The solver's work in the last completed step. Default: none counted.
+    fn step_work(&self) -> StepWork {
+        StepWork::default()
     }
     /// The von Mises stress field of the state, one sample per element (empty for models
     /// without one, e.g. rigid panels).

@@ -72,7 +72,11 @@ class Extracted:
         self.md = fmpy.read_model_description(path)
         self.vr = {v.name: v.valueReference for v in self.md.modelVariables}
         self.var = {v.name: v for v in self.md.modelVariables}
-        self.outputs = [v.name for v in self.md.modelVariables if v.causality == "output"]
+        self.outputs = [v.name for v in self.md.modelVariables
+                        if v.causality == "output" and v.type == "Real"]
+        # The solver's work of the last step (Integer outputs, variability discrete).
+        self.work_outputs = [v.name for v in self.md.modelVariables
+                             if v.causality == "output" and v.type == "Integer"]
         self.inputs = [v.name for v in self.md.modelVariables if v.causality == "input"]
 
     def slave(self, name: str = "inst", **kw) -> "Slave":
@@ -191,6 +195,11 @@ class Slave:
         if isinstance(names, str):
             return self.fmu.getReal([self.vr[names]])[0]
         return self.fmu.getReal([self.vr[n] for n in names])
+
+    def get_int(self, names):
+        if isinstance(names, str):
+            return self.fmu.getInteger([self.vr[names]])[0]
+        return self.fmu.getInteger([self.vr[n] for n in names])
 
     def outputs(self) -> dict:
         return dict(zip(self.ex.outputs, self.get(self.ex.outputs)))
