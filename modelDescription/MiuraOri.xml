@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MiuraOri" guid="{8a2b01b8-0dec-aaac-4168-1a5a73e6ef88}" description="Miura-ori unit membrane deployed by dragging forces at its corners (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraOri" guid="{c46e9517-c576-44b1-c425-3f7f8c2cca42}" description="Miura-ori unit membrane deployed by dragging forces at its corners (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MiuraOri" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -176,6 +176,9 @@
     </ScalarVariable>
     <ScalarVariable name="solver_increments" valueReference="40" description="solver increments of the last communication step (flexible: path increments quasi-statically, accepted and rejected; time steps in dynamics; 0 for rigid models)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_tolerance" valueReference="41" description="fidelity from a tolerance: when &gt; 0, fidelity, mesh and grading are replaced at initialization by the cheapest setting whose measured error in rho (from 10% of the load on, against a converged reference) is within it; measured on the shipped Miura-ori unit and Z-fold, quasi-static; logged, and a warning where the data do not apply or no setting meets it (0: off)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MiuraOriDisplacement" guid="{fd6165ad-3080-5a20-271d-1eebbc920db8}" description="Miura-ori unit membrane deployed by a position-controlled drive: the work-conjugate displacement U of the corner dragging forces is prescribed, the force F1 is an output (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraOriDisplacement" guid="{6ef2f01c-4470-651a-bb25-b6b263a898a4}" description="Miura-ori unit membrane deployed by a position-controlled drive: the work-conjugate displacement U of the corner dragging forces is prescribed, the force F1 is an output (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MiuraOriDisplacement" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -179,6 +179,9 @@
     </ScalarVariable>
     <ScalarVariable name="solver_increments" valueReference="41" description="solver increments of the last communication step (flexible: path increments quasi-statically, accepted and rejected; time steps in dynamics; 0 for rigid models)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_tolerance" valueReference="42" description="fidelity from a tolerance: when &gt; 0, fidelity, mesh and grading are replaced at initialization by the cheapest setting whose measured error in rho (from 10% of the load on, against a converged reference) is within it; measured on the shipped Miura-ori unit and Z-fold, quasi-static; logged, and a warning where the data do not apply or no setting meets it (0: off)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MiuraSheet" guid="{b98235dc-e13b-8741-7e6b-7dc9f70fa618}" description="Miura-ori sheet of 3 x 3 units deployed by dragging forces at its four corners" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraSheet" guid="{0dabae34-ce90-b369-04a2-caf555a23259}" description="Miura-ori sheet of 3 x 3 units deployed by dragging forces at its four corners" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MiuraSheet" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -344,6 +344,9 @@
     </ScalarVariable>
     <ScalarVariable name="solver_increments" valueReference="96" description="solver increments of the last communication step (flexible: path increments quasi-statically, accepted and rejected; time steps in dynamics; 0 for rigid models)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_tolerance" valueReference="97" description="fidelity from a tolerance: when &gt; 0, fidelity, mesh and grading are replaced at initialization by the cheapest setting whose measured error in rho (from 10% of the load on, against a converged reference) is within it; measured on the shipped Miura-ori unit and Z-fold, quasi-static; logged, and a warning where the data do not apply or no setting meets it (0: off)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{59b8096b-2043-cd82-ff58-2aef79757fea}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="ZFold" guid="{79247262-0c2c-9f76-57d7-647efda97889}" description="Single-crease Z-fold membrane deployed by a uniform edge load (Wang et al. 2022, 4.1)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="ZFold" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -170,6 +170,9 @@
     </ScalarVariable>
     <ScalarVariable name="solver_increments" valueReference="38" description="solver increments of the last communication step (flexible: path increments quasi-statically, accepted and rejected; time steps in dynamics; 0 for rigid models)" causality="output" variability="discrete" initial="calculated">
       <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="rho_tolerance" valueReference="39" description="fidelity from a tolerance: when &gt; 0, fidelity, mesh and grading are replaced at initialization by the cheapest setting whose measured error in rho (from 10% of the load on, against a converged reference) is within it; measured on the shipped Miura-ori unit and Z-fold, quasi-static; logged, and a warning where the data do not apply or no setting meets it (0: off)" causality="parameter" variability="fixed" initial="exact">
+      <Real start="0.0"/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>

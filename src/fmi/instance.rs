@@ -242,6 +242,8 @@ pub struct Instance {
     /// The solver's work in the last completed step (zero after initialization; restored with
     /// an FMU state).
     work: simulation::WorkCounts,
+    /// A warning of the model's build (`rho_tolerance`) that fmi2ExitInitializationMode returns.
+    init_warning: bool,
     start_time: f64,
     last_successful_time: f64,
     /// The ParaView series (parameter `vtk_directory`) and the time of its last frame.
@@ -281,6 +283,7 @@ impl Instance {
             slopes: vec![0.0; n_in],
             outputs: Outputs::default(),
             work: simulation::WorkCounts::default(),
+            init_warning: false,
             start_time: 0.0,
             last_successful_time: 0.0,
             vtk: None,
@@ -312,6 +315,29 @@ impl Instance {
 
     fn ensure_model(&mut self) -> Result<(), String> {
         if self.model.is_none() {
+            let tol = self.scene.simulation.rho_tolerance;
+            if tol > 0.0 {
+                let (warn, msg) = match simulation::fidelity::choose(&self.scene, tol) {
+                    simulation::fidelity::Choice::Chosen {
+                        scene, met, message, ..
+                    } => {
+                        self.scene = *scene;
+                        (!met, message)
+                    }
+                    simulation::fidelity::Choice::NotApplicable(why) => (
+                        true,
+                        format!(
+                            "rho_tolerance = {tol}: the measured work-precision data do not apply ({why}); fidelity and mesh are kept as set"
+                        ),
+                    ),
+                };
+                if warn {
+                    self.log(Status::Warning, "logStatusWarning", &msg);
+                    self.init_warning = true;
+                } else {
+                    self.log(Status::Ok, "logEvents", &msg);
+                }
+            }
             let mut m =
                 simulation::build(&self.scene, &self.scene_dir).map_err(|e| e.to_string())?;
             let mut s = m.state().clone();
@@ -411,6 +437,9 @@ impl Instance {
         }
         self.state = FmiState::StepComplete;
         self.log(Status::Ok, "logEvents", "initialized: rest state computed");
+        if std::mem::take(&mut self.init_warning) {
+            return Status::Warning;
+        }
         Status::Ok
     }
 
@@ -426,6 +455,7 @@ impl Instance {
         self.slopes = vec![0.0; self.scene.actuators.len()];
         self.outputs = Outputs::default();
         self.work = simulation::WorkCounts::default();
+        self.init_warning = false;
         self.start_time = 0.0;
         self.last_successful_time = 0.0;
         self.state = FmiState::Instantiated;

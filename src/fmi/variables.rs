@@ -108,6 +108,7 @@ pub enum ParamKey {
     VtkDirectory,
     VtkInterval,
     VtkSubdivisions,
+    RhoTolerance,
 }
 
 /// A value as held by a variable.
@@ -651,6 +652,14 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
     ] {
         t.push(name, Integer, Output, None, desc, Binding::Work(key));
     }
+    t.push(
+        "rho_tolerance",
+        Real,
+        Parameter,
+        None,
+        "fidelity from a tolerance: when > 0, fidelity, mesh and grading are replaced at initialization by the cheapest setting whose measured error in rho (from 10% of the load on, against a converged reference) is within it; measured on the shipped Miura-ori unit and Z-fold, quasi-static; logged, and a warning where the data do not apply or no setting meets it (0: off)",
+        Binding::Param(ParamKey::RhoTolerance),
+    );
     t.vars
 }
 
@@ -707,6 +716,7 @@ pub fn get_param(scene: &Scene, key: ParamKey) -> Value {
         ParamKey::VtkDirectory => String(scene.output.vtk_directory.clone()),
         ParamKey::VtkInterval => Real(scene.output.vtk_interval),
         ParamKey::VtkSubdivisions => Integer(scene.output.vtk_subdivisions as i32),
+        ParamKey::RhoTolerance => Real(scene.simulation.rho_tolerance),
     }
 }
 
@@ -795,6 +805,7 @@ pub fn set_param(scene: &mut Scene, name: &str, key: ParamKey, v: &Value) -> Res
         (ParamKey::RayleighBeta, Value::Real(x)) => s.solver.rayleigh_beta = *x,
         (ParamKey::VtkDirectory, Value::String(d)) => s.output.vtk_directory = d.clone(),
         (ParamKey::VtkInterval, Value::Real(x)) => s.output.vtk_interval = *x,
+        (ParamKey::RhoTolerance, Value::Real(x)) => s.simulation.rho_tolerance = *x,
         (ParamKey::VtkSubdivisions, Value::Integer(i)) => {
             if !(1..=16).contains(i) {
                 return Err(format!("{name}: {i} must be in 1..=16"));

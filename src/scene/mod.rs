@@ -350,6 +350,10 @@ pub struct Simulation {
     /// Uniform acceleration field (m/s²) acting on the facets' mass in dynamic runs, e.g.
     /// `[0, 0, -9.81]` for a ground test. Default `[0, 0, 0]`: the scene is in space.
     pub gravity: [f64; 3],
+    /// Fidelity from a tolerance: when positive, the FMU replaces `fidelity` and the mesh at
+    /// initialization by the cheapest measured setting whose error in ρ is within it
+    /// ([`crate::simulation::fidelity`]), and logs the choice. Default 0: off.
+    pub rho_tolerance: f64,
 }
 
 impl Default for Simulation {
@@ -360,6 +364,7 @@ impl Default for Simulation {
             stop_time: 10.0,
             step_size: 0.01,
             gravity: [0.0; 3],
+            rho_tolerance: 0.0,
         }
     }
 }
@@ -924,6 +929,14 @@ impl Scene {
         let s = &self.simulation;
         check_range("simulation.stop_time", s.stop_time, 0.0, 1e9, false, true)?;
         check_range("simulation.step_size", s.step_size, 0.0, 1e9, false, true)?;
+        check_range(
+            "simulation.rho_tolerance",
+            s.rho_tolerance,
+            0.0,
+            1.0,
+            true,
+            true,
+        )?;
         for (k, g) in ["x", "y", "z"].iter().zip(s.gravity) {
             check_range(&format!("simulation.gravity.{k}"), g, -1e3, 1e3, true, true)?;
         }

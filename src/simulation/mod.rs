@@ -9,6 +9,7 @@ use crate::scene::{Fidelity, Scene, SceneError};
 use std::fmt;
 use std::path::Path;
 
+pub mod fidelity;
 pub mod plate;
 
 /// The dynamic state of a model. Workspaces (factorizations, buffers) are not part of it.
