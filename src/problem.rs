@@ -1249,19 +1249,7 @@ mod tests {
             let (e, _) = m.energy_and_residual(x, lambda, &mut s);
             e - lambda * load.iter().zip(x).map(|(q, v)| q * v).sum::<f64>()
         };
-        let scale = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        for i in 0..n {
-            let h = 1e-7;
-            let (mut xp, mut xm) = (x0.clone(), x0.clone());
-            xp[i] += h;
-            xm[i] -= h;
-            let fd = (pot(&mut m, &xp) - pot(&mut m, &xm)) / (2.0 * h);
-            assert!(
-                (fd - r[i]).abs() <= 1e-5 * scale,
-                "entry {i}: finite difference {fd:e}, residual {:e}",
-                r[i]
-            );
-        }
+        assert_gradient(&mut m, &x0, &r, 1e-7, pot);
         // A law index beyond the given laws is a build error.
         p.creases[0].law = 2;
         assert_eq!(
@@ -1329,7 +1317,7 @@ mod tests {
         let mut r = vec![0.0; n];
         m.residual_and_tangent(&x0, lambda, &mut r);
         let k = m.tangent.to_dense(&m.pattern);
-        let scale = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        assert_gradient(&mut m, &x0, &r, 1e-6, pot);
         let kscale = k.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
         for i in 0..n {
@@ -1337,12 +1325,6 @@ mod tests {
             let (mut xp, mut xm) = (x0.clone(), x0.clone());
             xp[i] += h;
             xm[i] -= h;
-            let fd = (pot(&mut m, &xp) - pot(&mut m, &xm)) / (2.0 * h);
-            assert!(
-                (fd - r[i]).abs() <= 1e-5 * scale,
-                "entry {i}: potential difference {fd:e}, residual {:e}",
-                r[i]
-            );
             m.residual(&xp, lambda, &mut rp);
             m.residual(&xm, lambda, &mut rm);
             for j in 0..n {
@@ -1360,6 +1342,29 @@ mod tests {
         m.residual_and_tangent(&x0, 0.0, &mut r0);
         let k0 = m.tangent.to_dense(&m.pattern);
         assert!((&k - &k0).norm() > 1e-3 * m_end, "no load stiffness");
+    }
+
+    /// Asserts that `r` is the gradient of `pot` at `x0`: central differences of step `h`, entry
+    /// by entry, within 1e-5 of r's largest entry.
+    fn assert_gradient(
+        m: &mut StaticModel,
+        x0: &[f64],
+        r: &[f64],
+        h: f64,
+        pot: impl Fn(&mut StaticModel, &[f64]) -> f64,
+    ) {
+        let scale = r.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        for i in 0..x0.len() {
+            let (mut xp, mut xm) = (x0.to_vec(), x0.to_vec());
+            xp[i] += h;
+            xm[i] -= h;
+            let fd = (pot(m, &xp) - pot(m, &xm)) / (2.0 * h);
+            assert!(
+                (fd - r[i]).abs() <= 1e-5 * scale,
+                "entry {i}: potential difference {fd:e}, residual {:e}",
+                r[i]
+            );
+        }
     }
 
     #[test]

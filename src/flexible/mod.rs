@@ -1453,13 +1453,14 @@ impl Model for FlexibleModel {
         if self.dynamics.is_some() {
             return Err("output derivatives are provided in quasi-static mode only (in dynamic mode the outputs at a communication point do not depend on the input held over the next step)".into());
         }
-        if self.displacement {
-            return Err("output derivatives are provided under force control only".into());
-        }
         let x = self.state.q.clone();
+        let displacement = self.displacement;
         // dx/dF = K⁻¹Q: from the kept factor where it is the tangent of this state, else from a
         // factor of its own (so that the kept one, and the steps after, are as without this call).
-        let aq = if self.kept.point() == Some(&x[..]) {
+        // Under displacement control (input U = Qᵀx) dx/dU = K⁻¹Q/(QᵀK⁻¹Q), from a factor of
+        // K + k·QQᵀ (positive definite exactly where K is on the plane Qᵀdx = 0, the stability
+        // of a displacement-controlled state; its A⁻¹Q is parallel to K⁻¹Q).
+        let aq = if !displacement && self.kept.point() == Some(&x[..]) {
             self.kept.load_compliance().map(<[f64]>::to_vec)
         } else {
             if self.sensitivity.is_none() {
@@ -1469,40 +1470,56 @@ impl Model for FlexibleModel {
                 );
             }
             let m = self.sensitivity.as_mut().expect("made above");
-            if m.point() != Some(&x[..]) {
+            if m.point() != Some(&x[..]) || displacement {
                 let stable = m
-                    .refresh(&mut self.sys, &self.mass, &x, 0.0, false, 0.0)
+                    .refresh(&mut self.sys, &self.mass, &x, 0.0, displacement, 0.0)
                     .map_err(|e| format!("the tangent cannot be factorized: {e}"))?;
                 if !stable {
                     m.invalidate();
                     return Err(format!(
                         "the tangent at input {} is not positive definite (a limit point or an unstable state): no derivative",
-                        self.force
+                        if displacement { self.state.inputs[0] } else { self.force }
                     ));
                 }
             }
             m.load_compliance().map(<[f64]>::to_vec)
         };
-        let dx: Vec<f64> = aq
-            .ok_or("no factor of the tangent")?
-            .iter()
-            .map(|a| a * du[0])
-            .collect();
+        let aq = aq.ok_or("no factor of the tangent")?;
+        let per_input = if displacement {
+            let c = dot(&self.sys.load, &aq);
+            if !(c > 0.0 && c.is_finite()) {
+                return Err(
+                    "the load pattern has no compliance at this state: no derivative".into(),
+                );
+            }
+            1.0 / c
+        } else {
+            1.0
+        };
+        let dx: Vec<f64> = aq.iter().map(|a| a * per_input * du[0]).collect();
         let Some(delta) = crate::simulation::difference_step(&dx) else {
             let o = self.outputs();
             return Ok(crate::simulation::output_difference(&o, &o, 1.0));
         };
-        let at = |sign: f64| {
+        let at = |m: &mut Self, sign: f64| {
             let xs: Vec<f64> = x
                 .iter()
                 .zip(&dx)
                 .map(|(a, d)| a + sign * delta * d)
                 .collect();
-            self.outputs_at(&xs, self.force + sign * delta * du[0])
+            // The load: the input under force control; under displacement control the reaction
+            // of the state, as after a step.
+            let force = if displacement {
+                m.reaction(&xs)
+            } else {
+                m.force + sign * delta * du[0]
+            };
+            m.outputs_at(&xs, force)
         };
+        let (plus, minus) = (at(self, 1.0), at(self, -1.0));
         Ok(crate::simulation::output_difference(
-            &at(1.0),
-            &at(-1.0),
+            &plus,
+            &minus,
             2.0 * delta,
         ))
     }

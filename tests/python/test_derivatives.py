@@ -15,6 +15,21 @@ def outputs(miura):
     return [o for o in OUTS if o in miura.vr]
 
 
+def stepped_from_saved(s, names, inp, values, h):
+    """The outputs `names` after one step of `h` to each input value, from the present state
+    (saved, restored before each step, freed)."""
+    saved = s.fmu.getFMUstate()
+    t = s.t
+    ys = []
+    for v in values:
+        s.fmu.setFMUstate(saved)
+        s.t = t
+        s.step(h, **{inp: v})
+        ys.append(dict(zip(names, s.get(names))))
+    s.fmu.freeFMUstate(saved)
+    return ys
+
+
 @pytest.mark.parametrize("fidelity,params,force,rel", [
     (RIGID, {}, 2.0, 1e-6),
     (RIGID, {}, 11.0, 1e-6),
@@ -32,16 +47,8 @@ def test_derivatives_match_finite_differences_through_the_fmu(miura, make_slave,
     d2 = dict(zip(names, s.fmu.getDirectionalDerivative(vrs, [miura.vr["F1"]], [-2.0])))
     for n in names:
         assert d2[n] == pytest.approx(-2.0 * d[n], rel=1e-6, abs=1e-300)
-    saved = s.fmu.getFMUstate()
-    t = s.t
     df = 3e-4 * force
-    ys = []
-    for f in (force + df, force - df):
-        s.fmu.setFMUstate(saved)
-        s.t = t
-        s.step(0.1, F1=f)
-        ys.append(dict(zip(names, s.get(names))))
-    s.fmu.freeFMUstate(saved)
+    ys = stepped_from_saved(s, names, "F1", (force + df, force - df), 0.1)
     assert d["rho"] > 0.0
     for n in names:
         if n == "sigma_vm_max":
@@ -99,3 +106,30 @@ def test_a_rigid_unit_on_its_hard_stop_declines(miura, make_slave):
     assert any("hard stop" in m for (st, _, m) in s.log if st == 2), s.log
     s.step(0.1, F1=1.0)
     assert s.get("rho") > 0.1
+
+
+def test_derivatives_under_displacement_control_match_finite_differences(miura_u, make_slave):
+    """MiuraOriDisplacement: d(outputs)/dU, the reaction F1 included, from the bordered
+    sensitivity dx = K^-1 Q dU / (Q^T K^-1 Q), against steps to U +- dU from a saved state."""
+    s = make_slave(miura_u).init({"mesh": 3, "mesh_crease_grading": 1.0})
+    u = 0.06
+    for k in range(1, 7):
+        s.step(1.0, U=u * k / 6)
+    names = [n for n in ["F1", "rho", "d_e", "theta[1]", "theta[2]", "theta[3]", "theta[4]",
+                         "u1", "u4", "E_crease", "E_strain"] if n in miura_u.vr]
+    vrs = [miura_u.vr[n] for n in names]
+    d = dict(zip(names, s.fmu.getDirectionalDerivative(vrs, [miura_u.vr["U"]], [1.0])))
+    du = 1e-4 * u
+    ys = stepped_from_saved(s, names, "U", (u + du, u - du), 1.0)
+    assert d["F1"] > 0.0 and d["rho"] > 0.0
+    for n in names:
+        fd = (ys[0][n] - ys[1][n]) / (2 * du)
+        scale = max(abs(fd), 1e-9 * max(abs(ys[0][n]), 1e-12))
+        print(f"{n}: derivative {d[n]:.6e}, finite difference {fd:.6e}, relative {abs(d[n] - fd) / scale:.1e}")
+        assert abs(d[n] - fd) <= 1e-5 * scale + 1e-12, (n, d[n], fd)
+    # the step after the call is bit for bit the step of an instance that never asked
+    r = make_slave(miura_u, "plain").init({"mesh": 3, "mesh_crease_grading": 1.0})
+    for k in range(1, 7):
+        r.step(1.0, U=u * k / 6)
+    r.step(1.0, U=u + du)
+    assert dict(zip(names, r.get(names))) == ys[0]
