@@ -48,8 +48,8 @@
 //!   integrated one gave 70–270 % curvature errors at the corners; see
 //!   `verify::skew`). The moment is exact to first order in the rotation;
 //!   at finite rotation it is a dead generalised force on `g_c`, not a
-//!   follower or an axial moment: turned by θ about `t` it does the work of
-//!   m cos θ.
+//!   follower or an axial moment: turned by θ about `t` its moment about
+//!   the edge is m cos θ (its work per unit of further rotation).
 //! * `FollowerEdgeMoment`: the same moment at any rotation about the fixed
 //!   axis `t` (cylindrical bending; the roll-up of a cantilever strip into a
 //!   circle). Each edge node carries the potential −λ m wₙ θₙ with wₙ its
@@ -60,8 +60,11 @@
 //!   quadratic convergence). θ is continued from each converged step
 //!   ([`crate::solve::newton::NonlinearSystem::accept`]) so that it passes ±π
 //!   (a full circle is θ = 2π); the residual is a function of the state alone.
-//!   The g_t part of a skew edge is not carried, so scenes refuse it on edges
-//!   whose cross-edge gradient is not perpendicular to them.
+//!   The g_t part of a skew edge is not carried, so it is refused on edges
+//!   whose cross-edge gradient is not perpendicular to them. It is a load of
+//!   the Newton path of the plate scenes: its potential is not in
+//!   [`crate::solve::minimize::EnergySystem`]'s energy (the deployment scenes
+//!   have none) and time integration refuses it.
 
 use nalgebra::{DMatrix, Vector3};
 
@@ -239,6 +242,8 @@ pub enum ModelError {
     },
     /// Creases without a crease law.
     MissingCreaseLaw,
+    /// A follower edge moment on an edge whose cross-edge direction is not perpendicular to it.
+    SkewFollower { facet: usize, edge: usize },
 }
 
 impl std::fmt::Display for ModelError {
@@ -265,6 +270,10 @@ impl std::fmt::Display for ModelError {
                 node_i.0, node_i.1, node_j.0, node_j.1
             ),
             ModelError::MissingCreaseLaw => write!(f, "creases need a crease law"),
+            ModelError::SkewFollower { facet, edge } => write!(
+                f,
+                "facet {facet}, edge {edge}: a follower edge moment needs a rectangular facet (the edge perpendicular to the facet's other edge)"
+            ),
         }
     }
 }
@@ -386,7 +395,8 @@ impl StaticModel {
             base.is_empty() || base.len() == self.dofs.num_free,
             "base length"
         );
-        self.load_norm = norm(&load);
+        let follower_norm2: f64 = self.followers.iter().map(|f| f.mw * f.mw).sum();
+        self.load_norm = (norm(&load).powi(2) + follower_norm2).sqrt();
         self.base_norm = norm(&base);
         self.load = load;
         self.load_base = base;
@@ -537,7 +547,7 @@ impl StaticModel {
             .map(|n| [0, 1, 2].map(|c| dofs.slot_dof[slot(n, c)]))
             .filter(|u| u.iter().any(Option::is_some))
             .collect();
-        let followers = followers(&p.loads, &mesh, &dofs, &pattern);
+        let followers = followers(&p.loads, &mesh, &dofs, &pattern)?;
         // The followers' generalised forces at λ = 1 in the reference (m·w on unit gradients)
         // count in the load scale.
         let follower_norm2: f64 = followers.iter().map(|f| f.mw * f.mw).sum();
@@ -580,7 +590,12 @@ impl StaticModel {
 }
 
 /// The edge nodes of the follower edge moments of `loads`, in the reference configuration.
-fn followers(loads: &[Load], mesh: &Mesh, dofs: &DofMap, pattern: &SparsePattern) -> Vec<Follower> {
+fn followers(
+    loads: &[Load],
+    mesh: &Mesh,
+    dofs: &DofMap,
+    pattern: &SparsePattern,
+) -> Result<Vec<Follower>, ModelError> {
     let reference = mesh.reference_coordinates();
     let mut out: Vec<Follower> = Vec::new();
     for l in loads {
@@ -592,7 +607,15 @@ fn followers(loads: &[Load], mesh: &Mesh, dofs: &DofMap, pattern: &SparsePattern
         else {
             continue;
         };
-        let (t, _, kc) = mesh.facets[*facet].edge_tangent(*edge);
+        let fm = &mesh.facets[*facet];
+        let (t, _, kc) = fm.edge_tangent(*edge);
+        let gc = if kc == 1 { fm.a_hat } else { fm.b_hat };
+        if gc.dot(&t).abs() > 1e-9 {
+            return Err(ModelError::SkewFollower {
+                facet: *facet,
+                edge: *edge,
+            });
+        }
         let mut weight: Vec<(usize, f64)> = Vec::new();
         for (n0, n1, len) in edge_windows(mesh, *facet, *edge) {
             for n in [n0, n1] {
@@ -625,7 +648,7 @@ fn followers(loads: &[Load], mesh: &Mesh, dofs: &DofMap, pattern: &SparsePattern
             });
         }
     }
-    out
+    Ok(out)
 }
 
 /// What one pass over the elements and springs computes besides the force.

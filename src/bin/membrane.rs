@@ -554,11 +554,15 @@ fn run(cli: Cli) -> Result<(), Failure> {
             long: true,
             long_scale,
             ..
-        } => membrane::verify::longrun::print_long_runs(
-            &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu/scenes"),
-            long_scale,
-        )
-        .map_err(Failure::Solver)?,
+        } => {
+            let spin = spinner("bench --long");
+            let r = membrane::verify::longrun::print_long_runs(
+                &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu/scenes"),
+                long_scale,
+            );
+            spin.finish_and_clear();
+            r.map_err(Failure::Solver)?
+        }
         Cmd::Bench {
             repeats,
             dynamics: Some(meshes),
@@ -569,14 +573,20 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 .filter(|m| !m.trim().is_empty())
                 .map(|m| m.trim().parse().map_err(|_| format!("bad mesh {m:?}")))
                 .collect::<Result<_, String>>()?;
-            membrane::verify::bench::print_dynamics_bench(&meshes, repeats)
-                .map_err(Failure::Solver)?
+            let spin = spinner("bench --dynamics");
+            let r = membrane::verify::bench::print_dynamics_bench(&meshes, repeats);
+            spin.finish_and_clear();
+            r.map_err(Failure::Solver)?
         }
         Cmd::Bench {
             repeats,
             paths: None,
             ..
-        } => membrane::verify::bench::print_bench(repeats),
+        } => {
+            let spin = spinner("bench");
+            membrane::verify::bench::print_bench(repeats);
+            spin.finish_and_clear();
+        }
         Cmd::Bench {
             repeats,
             paths: Some(meshes),
@@ -588,8 +598,10 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 .split(',')
                 .map(|m| m.trim().parse().map_err(|_| format!("bad mesh {m:?}")))
                 .collect::<Result<_, String>>()?;
-            membrane::verify::bench::print_path_bench(&meshes, !no_zfold, sheet, repeats)
-                .map_err(Failure::Solver)?
+            let spin = spinner("bench --paths");
+            let r = membrane::verify::bench::print_path_bench(&meshes, !no_zfold, sheet, repeats);
+            spin.finish_and_clear();
+            r.map_err(Failure::Solver)?
         }
         Cmd::ModelDescription { scene } => print!("{}", model_description(&load_scene(&scene)?)),
         Cmd::Law { out } => {

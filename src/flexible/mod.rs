@@ -1236,6 +1236,8 @@ impl FlexibleModel {
         let dir: Vec<f64> = end.iter().zip(&base).map(|(e, b)| e - b).collect();
         let mut x = self.state.q.clone();
         let e_before = self.sys.strain_energy(&x) + self.sys.crease_energy(&x);
+        self.last_increments = 0;
+        self.last_snaps.clear();
         let result = if dir.iter().all(|d| *d == 0.0) {
             Ok(0)
         } else {
@@ -1251,8 +1253,6 @@ impl FlexibleModel {
                 })
                 .and_then(|_| self.ensure_iteration_matrix())
                 .and_then(|_| {
-                    self.last_increments = 0;
-                    self.last_snaps.clear();
                     self.prior.clear();
                     self.follow(&mut x, 0.0, 1.0)
                 });
@@ -1268,6 +1268,12 @@ impl FlexibleModel {
         };
         let iterations = result?;
         self.last_iterations = iterations;
+        // The path ran over s ∈ [0, 1] from the state's inputs to `u1`: a snap's input is the
+        // first actuator's there.
+        let (a, b) = (self.state.inputs[0], u1[0]);
+        for e in &mut self.last_snaps {
+            e.input = a + e.input * (b - a);
+        }
         let w: f64 = end
             .iter()
             .zip(x.iter().zip(&self.state.q))
@@ -1458,7 +1464,7 @@ impl Model for FlexibleModel {
         // dx/dF = K⁻¹Q: from the kept factor where it is the tangent of this state, else from a
         // factor of its own (so that the kept one, and the steps after, are as without this call).
         // Under displacement control (input U = Qᵀx) dx/dU = K⁻¹Q/(QᵀK⁻¹Q), from a factor of
-        // K + k·QQᵀ (positive definite exactly where K is on the plane Qᵀdx = 0, the stability
+        // K + k·QQᵀ (with the solver's large k, positive definite where K is on the plane Qᵀdx = 0, the stability
         // of a displacement-controlled state; its A⁻¹Q is parallel to K⁻¹Q).
         let aq = if !displacement && self.kept.point() == Some(&x[..]) {
             self.kept.load_compliance().map(<[f64]>::to_vec)

@@ -315,13 +315,17 @@ impl Instance {
 
     fn ensure_model(&mut self) -> Result<(), String> {
         if self.model.is_none() {
+            // The parameters stay as set; `rho_tolerance` chooses the scene the model is built
+            // from (the fingerprint of saved states is that of the parameters).
             let tol = self.scene.simulation.rho_tolerance;
+            let mut built = self.scene.clone();
+            self.init_warning = false;
             if tol > 0.0 {
                 let (warn, msg) = match simulation::fidelity::choose(&self.scene, tol) {
                     simulation::fidelity::Choice::Chosen {
                         scene, met, message, ..
                     } => {
-                        self.scene = *scene;
+                        built = *scene;
                         (!met, message)
                     }
                     simulation::fidelity::Choice::NotApplicable(why) => (
@@ -333,13 +337,12 @@ impl Instance {
                 };
                 if warn {
                     self.log(Status::Warning, "logStatusWarning", &msg);
-                    self.init_warning = true;
                 } else {
                     self.log(Status::Ok, "logEvents", &msg);
                 }
+                self.init_warning = warn;
             }
-            let mut m =
-                simulation::build(&self.scene, &self.scene_dir).map_err(|e| e.to_string())?;
+            let mut m = simulation::build(&built, &self.scene_dir).map_err(|e| e.to_string())?;
             let mut s = m.state().clone();
             s.time = self.start_time;
             m.set_state(s)?;
@@ -732,6 +735,10 @@ impl Instance {
                     .ok_or_else(|| BadArgument(format!("unknown value reference {vr}")))?;
                 match v.binding {
                     Binding::Output(k) => Ok(k),
+                    Binding::Work(_) => Err(BadArgument(format!(
+                        "{} (vr {vr}) is an Integer output: derivatives are of Real outputs",
+                        v.name
+                    ))),
                     _ => Err(BadArgument(format!(
                         "{} (vr {vr}) is not an output: the unknowns must be outputs",
                         v.name

@@ -637,7 +637,7 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
         (
             "solver_snaps",
             WorkKey::Snaps,
-            "snaps in the last communication step: jumps of the flexible quasi-static path to a neighbouring stable equilibrium past a limit point (each is logged, category logEvents, with its load and jump); 0 for rigid models and in dynamics",
+            "snaps in the last communication step: jumps of the flexible quasi-static path to a neighbouring stable equilibrium past a limit point (each is logged, category logEvents, with its input (of the first actuator) and jump); 0 for rigid models and in dynamics",
         ),
         (
             "solver_iterations",
@@ -657,7 +657,7 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
         Real,
         Parameter,
         None,
-        "fidelity from a tolerance: when > 0, fidelity, mesh and grading are replaced at initialization by the cheapest setting whose measured error in rho (from 10% of the load on, against a converged reference) is within it; measured on the shipped Miura-ori unit and Z-fold, quasi-static; logged, and a warning where the data do not apply or no setting meets it (0: off)",
+        "fidelity from a tolerance: when > 0, the model is built with the fidelity, mesh and grading of the cheapest setting whose measured error in rho (from 10% of the load on, against a converged reference) is within it, whatever those parameters are set to (they read back as set); measured on the shipped Miura-ori unit and Z-fold, quasi-static; the choice is logged, and fmi2ExitInitializationMode returns a warning where the data do not apply or no setting meets it (0: off)",
         Binding::Param(ParamKey::RhoTolerance),
     );
     t.vars
