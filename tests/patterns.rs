@@ -178,6 +178,7 @@ fn a_sheet_through_fold_is_the_built_in_sheet() {
             force("corner_E", [f4[0] * t, f4[1] * t, 0.0]),
             force("corner_H", [f4[0] * t, -f4[1] * t, 0.0]),
         ],
+        edge_forces: Vec::new(),
     }];
     pattern_scene.validate().unwrap();
     let mut a = FlexibleModel::new(&sheet, law()).unwrap();
@@ -222,6 +223,7 @@ fn two_actuators_move_linearly_in_input_space() {
             control: ActuatorControl::Force,
             reaction: None,
             forces: vec![unit(&forces[0], 1.0), unit(&forces[1], 1.0)],
+            edge_forces: Vec::new(),
         },
         Actuator {
             name: "F4".into(),
@@ -230,6 +232,7 @@ fn two_actuators_move_linearly_in_input_space() {
             control: ActuatorControl::Force,
             reaction: None,
             forces: vec![unit(&forces[2], 1.0 / t), unit(&forces[3], 1.0 / t)],
+            edge_forces: Vec::new(),
         },
     ];
     two.validate().unwrap();
@@ -437,4 +440,86 @@ fn fold_angles_alone_fold_the_pattern_rigidly() {
         let e = fold::import(&v.to_string(), None, None).unwrap_err().0;
         assert!(e.contains("do not close around vertex"), "{e}");
     }
+}
+
+/// An edge force of a pattern actuator acts along the boundary side it names: its consistent
+/// load sums to the force per length times the side's length, with its centroid at the side's
+/// midpoint (rest state); a unit deploys under edge forces alone; a side that is not on the
+/// boundary is refused, naming it.
+#[test]
+fn an_edge_force_acts_on_the_boundary_side_it_names() {
+    use membrane::mesh::slot;
+    use membrane::scene::EdgeForce;
+    use nalgebra::Vector3;
+    let base = Scene::from_file(&root().join("tests/data/miura_unit_fold.toml")).unwrap();
+    let p = base.geometry.pattern().unwrap();
+    let at = |n: &str| Vector3::from(p.folded[p.vertex(n).unwrap()]);
+    let f = [0.3, -0.2, 0.1];
+    let mut sc = base.clone();
+    sc.actuators[0].forces.clear();
+    sc.actuators[0].edge_forces = vec![EdgeForce {
+        edge: ["E".into(), "A".into()],
+        force_per_length: f,
+    }];
+    sc.validate().unwrap();
+    let m = FlexibleModel::new(&sc, law()).unwrap();
+    let mesh = &m.sys.mesh;
+    let (mut total, mut moment) = (Vector3::zeros(), Vector3::zeros());
+    for node in 0..mesh.num_nodes {
+        let fnode = Vector3::from_fn(|c, _| m.sys.load_full[slot(node, c)]);
+        total += fnode;
+        moment += mesh.reference_position(node) * fnode.dot(&Vector3::from(f).normalize());
+    }
+    let len = (at("E") - at("A")).norm();
+    let expect = Vector3::from(f) * len;
+    assert!(
+        (total - expect).norm() < 1e-12 * expect.norm(),
+        "{total} vs {expect}"
+    );
+    let centroid = moment / total.norm();
+    let mid = 0.5 * (at("E") + at("A"));
+    assert!((centroid - mid).norm() < 1e-12, "{centroid} vs {mid}");
+    // Deploying under edge forces alone: each corner force of the unit spread, half and half,
+    // over the two boundary sides at its corner.
+    let mut pull = base.clone();
+    let dir = |k: usize| base.actuators[0].forces[k].force;
+    let side = |a: &str, b: &str, d: [f64; 3]| EdgeForce {
+        edge: [a.into(), b.into()],
+        force_per_length: d.map(|c| 0.5 * c / len),
+    };
+    pull.actuators[0].forces.clear();
+    pull.actuators[0].edge_forces = vec![
+        side("B", "F", dir(0)),
+        side("F", "C", dir(0)),
+        side("C", "G", dir(1)),
+        side("G", "D", dir(1)),
+        side("A", "E", dir(2)),
+        side("E", "B", dir(2)),
+        side("D", "H", dir(3)),
+        side("H", "A", dir(3)),
+    ];
+    pull.validate().unwrap();
+    let mut m = FlexibleModel::new(&pull, law()).unwrap();
+    let rho0 = m.outputs().rho;
+    m.step(&[2.0], 1.0).unwrap();
+    let o = m.outputs();
+    println!("edge forces at input 2 (the corner forces of F1 = 2 N spread over the sides): rho {rho0:.4} -> {:.4}", o.rho);
+    assert!(o.rho > rho0 + 0.05, "{} -> {}", rho0, o.rho);
+    assert!(o.w_ext > 0.0);
+    // A crease is not a boundary side.
+    let mut inner = sc.clone();
+    inner.actuators[0].edge_forces[0].edge = ["o".into(), "A".into()];
+    let e = FlexibleModel::new(&inner, law())
+        .err()
+        .expect("refused")
+        .to_string();
+    assert!(
+        e.contains("not on the pattern's boundary") && e.contains("o to A"),
+        "{e}"
+    );
+    // A vertex the pattern does not have is refused by the scene, naming the key.
+    let mut unknown = sc.clone();
+    unknown.actuators[0].edge_forces[0].edge[1] = "Z".into();
+    let e = unknown.validate().unwrap_err().to_string();
+    assert!(e.contains("actuators[0].edge_forces[0].edge"), "{e}");
 }

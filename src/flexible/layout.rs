@@ -227,17 +227,45 @@ impl Layout {
                     force: v(f.force),
                 });
             }
+            for f in &a.edge_forces {
+                let (u, w) = (vertex(&f.edge[0])?, vertex(&f.edge[1])?);
+                let (facet, edge) = checked.boundary_edge(u, w).ok_or_else(|| {
+                    PatternError(format!(
+                        "actuator {:?}: the side {} to {} of an edge force is not on the pattern's boundary",
+                        a.name, f.edge[0], f.edge[1]
+                    ))
+                })?;
+                l.push(UnitLoad::Edge {
+                    facet,
+                    edge,
+                    force_per_length: v(f.force_per_length),
+                });
+            }
             loads.push(l);
         }
-        let first = scene
+        // The displacement output: at the first actuator's first nonzero point force, else at the
+        // first vertex of its first nonzero edge force, along the force.
+        let a0 = scene
             .actuators
             .first()
-            .and_then(|a| a.forces.iter().find(|f| f.force != [0.0; 3]))
-            .ok_or_else(|| PatternError("the first actuator has no nonzero force".into()))?;
-        let (facet, corner) = checked.first_corner(vertex(&first.at)?);
+            .ok_or_else(|| PatternError("no actuator".into()))?;
+        let (at, direction) = match a0.forces.iter().find(|f| f.force != [0.0; 3]) {
+            Some(f) => (vertex(&f.at)?, v(f.force)),
+            None => {
+                let e = a0
+                    .edge_forces
+                    .iter()
+                    .find(|f| f.force_per_length != [0.0; 3])
+                    .ok_or_else(|| {
+                        PatternError("the first actuator has no nonzero force".into())
+                    })?;
+                (vertex(&e.edge[0])?, v(e.force_per_length))
+            }
+        };
+        let (facet, corner) = checked.first_corner(at);
         let disp_outputs = vec![DispOutput {
             places: vec![Place::Corner { facet, corner }],
-            direction: v(first.force).normalize(),
+            direction: direction.normalize(),
         }];
         let (area, size) = (checked.flat_area(), checked.largest_side());
         Ok(Layout::from_pattern(

@@ -244,7 +244,7 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
             ),
             crate::scene::LoadPattern::PointForces => (
                 "N",
-                "scale of the actuator's point forces (the scene's forces per unit input, fixed in direction)",
+                "scale of the actuator's point and edge forces (the scene's forces per unit input, fixed in direction)",
             ),
         };
         let desc = if matches!(scene.geometry, Geometry::MiuraSheet { .. })
@@ -258,7 +258,7 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
             let udesc = match a.pattern {
                 crate::scene::LoadPattern::DiagonalCorners => "work-conjugate displacement of the dragging forces from the initial state, U = u_F + u_G + tan(gamma0/2)*(u_E + u_H), = 2*u1 + 2*tan(gamma0/2)*u4 for a mirror-symmetric deformation (prescribed; the force is the output)",
                 crate::scene::LoadPattern::FreeEdges => "work-conjugate displacement of the edge load from the initial state, per unit edge length (prescribed; the load is the output)",
-                crate::scene::LoadPattern::PointForces => "work-conjugate displacement of the point forces from the initial state (prescribed; the force scale is the output)",
+                crate::scene::LoadPattern::PointForces => "work-conjugate displacement of the point and edge forces from the initial state (prescribed; the force scale is the output)",
             };
             let d = format!("{udesc}; {}", input_range(a.full_load, "m"));
             t.push(&a.name, Real, Input, Some("m"), &d, Binding::Input(i));

@@ -100,6 +100,14 @@ pub struct CheckedPattern {
 }
 
 impl CheckedPattern {
+    /// The (facet, edge) of the boundary side between vertices `u` and `w`, if it is one.
+    pub fn boundary_edge(&self, u: usize, w: usize) -> Option<(usize, usize)> {
+        self.outline.iter().find_map(|&(facet, edge, _)| {
+            let [a, b] = edge_vertices(&self.corners[facet], edge);
+            (side_key(a, b) == side_key(u, w)).then_some((facet, edge))
+        })
+    }
+
     /// The first facet (lowest index) at vertex `k` and the corner index there.
     pub fn first_corner(&self, k: usize) -> (usize, usize) {
         self.corners

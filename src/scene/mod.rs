@@ -291,7 +291,8 @@ pub enum LoadPattern {
     /// perpendicular to the crease, outward.
     FreeEdges,
     /// Pattern scenes: the forces of the actuator's `forces` list (N per unit input) at named
-    /// vertices, fixed in direction.
+    /// vertices and of its `edge_forces` list (N/m per unit input) along boundary sides, fixed in
+    /// direction.
     PointForces,
 }
 
@@ -301,6 +302,15 @@ pub enum LoadPattern {
 pub struct PointForce {
     pub at: String,
     pub force: [f64; 3],
+}
+
+/// An edge force of a `point_forces` actuator: `force_per_length` (N/m per unit input, fixed in
+/// direction) along the boundary side between the vertices `edge`.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct EdgeForce {
+    pub edge: [String; 2],
+    pub force_per_length: [f64; 3],
 }
 
 /// What the input of an actuator prescribes.
@@ -335,6 +345,9 @@ pub struct Actuator {
     /// `point_forces`: the forces per unit input.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub forces: Vec<PointForce>,
+    /// `point_forces`: the forces per length along boundary sides, per unit input.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub edge_forces: Vec<EdgeForce>,
 }
 
 /// Default fidelity, mode and experiment.
@@ -867,12 +880,38 @@ impl Scene {
                     format!("{:?} does not apply to this geometry", a.pattern),
                 ));
             }
+            if a.pattern != LoadPattern::PointForces && !a.edge_forces.is_empty() {
+                return Err(err(
+                    &format!("actuators[{i}].edge_forces"),
+                    "edge forces belong to point_forces actuators of pattern scenes",
+                ));
+            }
             if a.pattern == LoadPattern::PointForces {
-                if a.forces.is_empty() {
+                if a.forces.is_empty() && a.edge_forces.is_empty() {
                     return Err(err(
                         &format!("actuators[{i}].forces"),
-                        "point_forces needs at least one force ({ at = \"v3\", force = [fx, fy, fz] })",
+                        "point_forces needs at least one force ({ at = \"v3\", force = [fx, fy, fz] }) or edge force ({ edge = [\"v0\", \"v1\"], force_per_length = [fx, fy, fz] })",
                     ));
+                }
+                for (k, f) in a.edge_forces.iter().enumerate() {
+                    for v in &f.edge {
+                        if !self.geometry.has_point(v) {
+                            return Err(err(
+                                &format!("actuators[{i}].edge_forces[{k}].edge"),
+                                format!("{v:?} is not a vertex of the pattern"),
+                            ));
+                        }
+                    }
+                    for (c, x) in ["x", "y", "z"].iter().zip(f.force_per_length) {
+                        check_range(
+                            &format!("actuators[{i}].edge_forces[{k}].force_per_length.{c}"),
+                            x,
+                            -1e8,
+                            1e8,
+                            true,
+                            true,
+                        )?;
+                    }
                 }
                 for (k, f) in a.forces.iter().enumerate() {
                     if !self.geometry.has_point(&f.at) {
@@ -892,7 +931,9 @@ impl Scene {
                         )?;
                     }
                 }
-                if a.forces.iter().all(|f| f.force == [0.0; 3]) {
+                if a.forces.iter().all(|f| f.force == [0.0; 3])
+                    && a.edge_forces.iter().all(|f| f.force_per_length == [0.0; 3])
+                {
                     return Err(err(
                         &format!("actuators[{i}].forces"),
                         "every force is zero",
