@@ -292,3 +292,25 @@ fn zfold_mid_crease_matches_the_plane_strain_strip() {
     assert!(ends.iter().all(|e| *e < mid));
     assert!(mean > plane_stress && mean < plane_strain);
 }
+
+/// The cheap outputs of a step (what the FMU computes after each step) are the full outputs
+/// without the element sums: every other field bit for bit, E_strain and σ_vm,max left out
+/// (NaN, `partial`), computed by the FMU on their first read.
+#[test]
+fn cheap_outputs_are_the_outputs_without_the_element_sums() {
+    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
+    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
+    sc.mesh.n = 2;
+    let mut m = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
+    m.step(&[3.0], 1.0).unwrap();
+    let (full, cheap) = (m.outputs(), m.cheap_outputs());
+    assert!(!full.partial && cheap.partial);
+    assert!(cheap.e_strain.is_nan() && cheap.sigma_vm_max.is_nan());
+    assert!(full.e_strain > 0.0 && full.sigma_vm_max > 0.0);
+    let mut same = cheap.clone();
+    same.e_strain = full.e_strain;
+    same.sigma_vm_max = full.sigma_vm_max;
+    same.partial = false;
+    assert_eq!(same, full);
+    assert!(cheap.state_outputs_finite());
+}

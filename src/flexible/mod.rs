@@ -1450,6 +1450,10 @@ impl Model for FlexibleModel {
         self.outputs_at(&self.state.q, self.force)
     }
 
+    fn cheap_outputs(&self) -> Outputs {
+        self.outputs_with(&self.state.q, self.force, false)
+    }
+
     fn stress_field(&self) -> Vec<VonMisesSample> {
         self.von_mises_field(&self.state.q)
     }
@@ -1670,6 +1674,12 @@ impl FlexibleModel {
     /// The outputs of unknowns `x` in equilibrium with the actuator load `force` (energies of
     /// work and dissipation from the current state).
     pub fn outputs_at(&self, x: &[f64], force: f64) -> Outputs {
+        self.outputs_with(x, force, true)
+    }
+
+    /// The outputs at unknowns `x` and actuator load `force`; without the element sums
+    /// (`e_strain`, `sigma_vm_max`) unless `full`.
+    fn outputs_with(&self, x: &[f64], force: f64, full: bool) -> Outputs {
         let q = self.sys.coordinates(x);
         let pos = |n: usize| [q[slot(n, 0)], q[slot(n, 1)], q[slot(n, 2)]];
         let outline: Vec<[f64; 3]> = self.outline_nodes.iter().map(|&n| pos(n)).collect();
@@ -1689,7 +1699,11 @@ impl FlexibleModel {
                 .collect(),
             actuator_force: vec![force],
             e_crease: self.sys.crease_energy(x),
-            e_strain: self.sys.strain_energy(x),
+            e_strain: if full {
+                self.sys.strain_energy(x)
+            } else {
+                f64::NAN
+            },
             e_kinetic: self
                 .dynamics
                 .as_ref()
@@ -1703,7 +1717,12 @@ impl FlexibleModel {
                 0.0
             },
             w_ext: self.state.w_ext,
-            sigma_vm_max: self.von_mises_max(x).0,
+            sigma_vm_max: if full {
+                self.von_mises_max(x).0
+            } else {
+                f64::NAN
+            },
+            partial: !full,
         }
     }
 }

@@ -4,7 +4,8 @@
 
 use super::model_description::guid;
 use super::variables::{
-    get_output, get_param, get_work, set_param, table, Binding, Causality, Value, VarType, Variable,
+    get_output, get_param, get_work, set_param, table, Binding, Causality, OutputKey, Value,
+    VarType, Variable,
 };
 use crate::scene::Scene;
 use crate::simulation::{self, Model, Outputs, State, StepError};
@@ -483,6 +484,12 @@ impl Instance {
             Binding::Param(k) => get_param(&self.scene, k),
             Binding::Output(k) => {
                 self.ensure_model()?;
+                // The element sums of the state on their first read after a step.
+                if self.outputs.partial && matches!(k, OutputKey::EStrain | OutputKey::SigmaVmMax) {
+                    if let Some(m) = self.model.as_ref() {
+                        self.outputs = m.outputs();
+                    }
+                }
                 Value::Real(get_output(&self.outputs, k))
             }
             Binding::Work(k) => {
@@ -630,7 +637,7 @@ impl Instance {
         if result.is_ok() {
             // A safety net for states no solver produced (a restored state of garbage numbers):
             // a step that ends in non-finite numbers did not happen.
-            let o = model.outputs();
+            let o = model.cheap_outputs();
             let finite = o.state_outputs_finite();
             let what = model.state().non_finite().or((!finite).then_some("output"));
             if let Some(what) = what {
@@ -649,7 +656,7 @@ impl Instance {
                     *u += *d * h;
                     *d = 0.0;
                 }
-                self.outputs = outputs.unwrap_or_else(|| model.outputs());
+                self.outputs = outputs.unwrap_or_else(|| model.cheap_outputs());
                 let work = model.step_work();
                 self.work = simulation::WorkCounts {
                     snaps: work.snaps.len(),

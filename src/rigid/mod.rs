@@ -493,6 +493,7 @@ impl Model for RigidModel {
             e_num: 0.0,
             w_ext: self.state.w_ext,
             sigma_vm_max: 0.0,
+            partial: false,
         }
     }
 }

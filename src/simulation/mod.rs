@@ -171,6 +171,8 @@ pub struct Outputs {
     pub w_ext: f64,
     /// Largest von Mises stress in the facets (Pa); 0 for rigid panels.
     pub sigma_vm_max: f64,
+    /// `e_strain` and `sigma_vm_max` were left out (NaN): [`Model::cheap_outputs`].
+    pub partial: bool,
 }
 
 impl Outputs {
@@ -178,11 +180,12 @@ impl Outputs {
     /// of the state (crease, strain, kinetic) and W_ext. (σ_vm,max is left out: it is NaN, not a
     /// failed state, where an element's normal degenerates.)
     pub fn state_outputs_finite(&self) -> bool {
+        let strain = if self.partial { 0.0 } else { self.e_strain };
         [
             self.rho,
             self.d_e,
             self.e_crease,
-            self.e_strain,
+            strain,
             self.e_kinetic,
             self.w_ext,
         ]
@@ -301,6 +304,12 @@ pub trait Model: Send {
     /// Advances by h (s) with `inputs` held over the step. On error the state is unchanged.
     fn step(&mut self, inputs: &[f64], h: f64) -> Result<(), StepError>;
     fn outputs(&self) -> Outputs;
+    /// The outputs without the ones that take a pass over every element (`e_strain` and
+    /// `sigma_vm_max` NaN, `partial` set): what a step's check needs, and all a master gets
+    /// that reads neither. Default: [`Self::outputs`].
+    fn cheap_outputs(&self) -> Outputs {
+        self.outputs()
+    }
     fn n_inputs(&self) -> usize;
     /// A line on the work done so far (time steps, iterations, factorizations), where the
     /// model counts it.
@@ -362,6 +371,7 @@ pub fn output_difference(plus: &Outputs, minus: &Outputs, two_delta: f64) -> Out
         e_num: 0.0,
         w_ext: 0.0,
         sigma_vm_max: d(plus.sigma_vm_max, minus.sigma_vm_max),
+        partial: false,
     }
 }
 
