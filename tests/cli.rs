@@ -188,3 +188,46 @@ fn fold_export_and_import_round_trip_through_the_command_line() {
         .unwrap();
     assert_eq!(out.status.code(), Some(2));
 }
+
+/// `membrane run --rho-tolerance`: the measured setting is used and said on stderr (0.3: the
+/// rigid model, no strain energy; 0.01: flexible 4 x 4, p = 2, the same rows as asking for it);
+/// off the measured scene it warns and keeps the settings.
+#[test]
+fn rho_tolerance_chooses_the_run_and_says_so() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let scene = format!("{root}/fmu/scenes/miura.toml");
+    let go = |extra: &[&str]| {
+        let mut args = vec!["run", &scene, "--time", "1", "--step", "1"];
+        args.extend_from_slice(extra);
+        let out = Command::new(env!("CARGO_BIN_EXE_membrane"))
+            .args(&args)
+            .output()
+            .expect("membrane runs");
+        assert!(out.status.success());
+        (
+            String::from_utf8(out.stdout).unwrap(),
+            String::from_utf8(out.stderr).unwrap(),
+        )
+    };
+    let (rows, said) = go(&["--rho-tolerance", "0.3"]);
+    assert!(said.contains("fidelity rigid"), "{said}");
+    let last = rows.lines().last().unwrap();
+    let strain = last.split(',').nth(13).unwrap();
+    assert_eq!(strain.parse::<f64>().unwrap(), 0.0, "{last}");
+    let (rows, said) = go(&["--rho-tolerance", "0.01"]);
+    assert!(said.contains("mesh 4 x 4, crease grading p = 2"), "{said}");
+    let (asked, _) = go(&[
+        "--fidelity",
+        "flexible",
+        "--mesh",
+        "4",
+        "--crease-grading",
+        "2",
+    ]);
+    assert_eq!(rows, asked);
+    let (_, said) = go(&["--rho-tolerance", "0.01", "--young", "2e9"]);
+    assert!(
+        said.contains("warning") && said.contains("do not apply"),
+        "{said}"
+    );
+}

@@ -89,6 +89,11 @@ enum Cmd {
         /// Flexible dynamics: local position error per step × size (solver.integrator_tolerance).
         #[arg(long)]
         integrator_tolerance: Option<f64>,
+        /// Fidelity from a tolerance on rho (simulation.rho_tolerance, dimensionless): the cheapest
+        /// measured fidelity, mesh and grading whose rho error is within it replace the scene's
+        /// (the choice is printed on stderr; after --fidelity, --mesh and --crease-grading)
+        #[arg(long)]
+        rho_tolerance: Option<f64>,
         /// Flexible dynamics: generalized-α spectral radius ρ∞ (solver.spectral_radius).
         #[arg(long)]
         spectral_radius: Option<f64>,
@@ -621,6 +626,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             is_static,
             displacement,
             integrator_tolerance,
+            rho_tolerance,
             spectral_radius,
             fixed_step,
             input,
@@ -693,6 +699,15 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     Mode::Quasistatic
                 };
             }
+            if let Some(t) = rho_tolerance {
+                sc.simulation.rho_tolerance = t;
+                sc.validate().map_err(|e| Failure::Input(e.to_string()))?;
+            }
+            let (chosen, note) = membrane::simulation::fidelity::apply(&sc);
+            if let Some((warn, msg)) = note {
+                eprintln!("membrane: {}{msg}", if warn { "warning: " } else { "" });
+            }
+            let sc = chosen;
             let full = load.unwrap_or(sc.actuators[0].full_load);
             let dir = scene.parent().unwrap_or(Path::new("."));
             if displacement {

@@ -318,24 +318,9 @@ impl Instance {
         if self.model.is_none() {
             // The parameters stay as set; `rho_tolerance` chooses the scene the model is built
             // from (the fingerprint of saved states is that of the parameters).
-            let tol = self.scene.simulation.rho_tolerance;
-            let mut built = self.scene.clone();
+            let (built, note) = simulation::fidelity::apply(&self.scene);
             self.init_warning = false;
-            if tol > 0.0 {
-                let (warn, msg) = match simulation::fidelity::choose(&self.scene, tol) {
-                    simulation::fidelity::Choice::Chosen {
-                        scene, met, message, ..
-                    } => {
-                        built = *scene;
-                        (!met, message)
-                    }
-                    simulation::fidelity::Choice::NotApplicable(why) => (
-                        true,
-                        format!(
-                            "rho_tolerance = {tol}: the measured work-precision data do not apply ({why}); fidelity and mesh are kept as set"
-                        ),
-                    ),
-                };
+            if let Some((warn, msg)) = note {
                 if warn {
                     self.log(Status::Warning, "logStatusWarning", &msg);
                 } else {

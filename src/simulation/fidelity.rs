@@ -195,6 +195,30 @@ pub fn choose(scene: &Scene, tol: f64) -> Choice {
     }
 }
 
+/// What a run is built from: `scene` itself where `simulation.rho_tolerance` is 0, else the
+/// [`choose`]n copy (or `scene` where the data do not apply), with the line to report and whether
+/// it is a warning.
+pub fn apply(scene: &Scene) -> (Scene, Option<(bool, String)>) {
+    let tol = scene.simulation.rho_tolerance;
+    if tol <= 0.0 {
+        return (scene.clone(), None);
+    }
+    match choose(scene, tol) {
+        Choice::Chosen {
+            scene, met, message, ..
+        } => (*scene, Some((!met, message))),
+        Choice::NotApplicable(why) => (
+            scene.clone(),
+            Some((
+                true,
+                format!(
+                    "rho_tolerance = {tol}: the measured work-precision data do not apply ({why}); fidelity and mesh are kept as set"
+                ),
+            )),
+        ),
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
