@@ -230,4 +230,43 @@ fn rho_tolerance_chooses_the_run_and_says_so() {
         said.contains("warning") && said.contains("do not apply"),
         "{said}"
     );
+    // Under displacement control the data (force-controlled ramps) do not apply: a warning, and
+    // the scene's settings run.
+    let u_scene = format!("{root}/fmu/scenes/miura_displacement.toml");
+    let out = Command::new(env!("CARGO_BIN_EXE_membrane"))
+        .args([
+            "run",
+            &u_scene,
+            "--displacement",
+            "--rho-tolerance",
+            "0.3",
+            "--time",
+            "1",
+            "--step",
+            "1",
+            "--load",
+            "0.001",
+        ])
+        .output()
+        .expect("membrane runs");
+    assert!(out.status.success());
+    assert!(String::from_utf8_lossy(&out.stderr).contains("force-controlled ramps"));
+    // Settings asked for by name and a tolerance exclude each other (a usage error).
+    let out = Command::new(env!("CARGO_BIN_EXE_membrane"))
+        .args([
+            "run",
+            &scene,
+            "--rho-tolerance",
+            "0.01",
+            "--mesh",
+            "4",
+            "--time",
+            "1",
+            "--step",
+            "1",
+        ])
+        .output()
+        .expect("membrane runs");
+    assert_eq!(out.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("excludes --mesh"));
 }

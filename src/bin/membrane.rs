@@ -653,6 +653,22 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 };
             }
             let mut sc = load_scene(&scene)?;
+            // Settings asked for by name, which a tolerance must not replace silently.
+            let explicit: Vec<&str> = [
+                ("--fidelity", fidelity.is_some()),
+                ("--mesh", mesh.is_some()),
+                ("--crease-grading", crease_grading.is_some()),
+            ]
+            .iter()
+            .filter(|(_, given)| *given)
+            .map(|(flag, _)| *flag)
+            .collect();
+            if rho_tolerance.is_some() && !explicit.is_empty() {
+                return Err(Failure::Input(format!(
+                    "--rho-tolerance chooses the fidelity, mesh and grading: it excludes {}",
+                    explicit.join(", ")
+                )));
+            }
             if let Some(m) = mesh {
                 let parts: Vec<u32> = m
                     .split('x')
@@ -701,13 +717,29 @@ fn run(cli: Cli) -> Result<(), Failure> {
             }
             if let Some(t) = rho_tolerance {
                 sc.simulation.rho_tolerance = t;
-                sc.validate().map_err(|e| Failure::Input(e.to_string()))?;
             }
-            let (chosen, note) = membrane::simulation::fidelity::apply(&sc);
-            if let Some((warn, msg)) = note {
-                eprintln!("membrane: {}{msg}", if warn { "warning: " } else { "" });
-            }
-            let sc = chosen;
+            sc.validate().map_err(|e| Failure::Input(e.to_string()))?;
+            let tol = sc.simulation.rho_tolerance;
+            let sc = if tol > 0.0 && (displacement || !explicit.is_empty()) {
+                // The scene's tolerance gives way to settings asked for by name, and the measured
+                // data are of force-controlled ramps.
+                let why = if displacement {
+                    "the measured data are of force-controlled ramps, not of --displacement"
+                        .to_string()
+                } else {
+                    format!("{} given", explicit.join(", "))
+                };
+                eprintln!(
+                    "membrane: warning: rho_tolerance = {tol} is not applied ({why}); fidelity and mesh are kept as set"
+                );
+                sc
+            } else {
+                let (chosen, note) = membrane::simulation::fidelity::apply(&sc);
+                if let Some((warn, msg)) = note {
+                    eprintln!("membrane: {}{msg}", if warn { "warning: " } else { "" });
+                }
+                chosen
+            };
             let full = load.unwrap_or(sc.actuators[0].full_load);
             let dir = scene.parent().unwrap_or(Path::new("."));
             if displacement {
