@@ -609,8 +609,7 @@ fn followers(
         };
         let fm = &mesh.facets[*facet];
         let (t, _, kc) = fm.edge_tangent(*edge);
-        let gc = if kc == 1 { fm.a_hat } else { fm.b_hat };
-        if gc.dot(&t).abs() > 1e-9 {
+        if !fm.edge_is_square(*edge) {
             return Err(ModelError::SkewFollower {
                 facet: *facet,
                 edge: *edge,
@@ -749,7 +748,7 @@ fn external_load(
                 } => {
                     let fm = &mesh.facets[*facet];
                     let (t, _, kc) = fm.edge_tangent(*edge);
-                    let gc0 = if kc == 1 { fm.a_hat } else { fm.b_hat };
+                    let gc0 = fm.cross_edge_hat(*edge);
                     let txg = t.cross(&gc0);
                     let qv = txg * (*moment_per_length / txg.norm_squared());
                     // On a skew edge the normal slope is (g_c − (g_c0·t) g_t)·n̂ / sin α;

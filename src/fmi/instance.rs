@@ -319,14 +319,13 @@ impl Instance {
             // The parameters stay as set; `rho_tolerance` chooses the scene the model is built
             // from (the fingerprint of saved states is that of the parameters).
             let (built, note) = simulation::fidelity::apply(&self.scene);
-            self.init_warning = false;
+            self.init_warning = note.as_ref().is_some_and(|(warn, _)| *warn);
             if let Some((warn, msg)) = note {
                 if warn {
                     self.log(Status::Warning, "logStatusWarning", &msg);
                 } else {
                     self.log(Status::Ok, "logEvents", &msg);
                 }
-                self.init_warning = warn;
             }
             let mut m = simulation::build(&built, &self.scene_dir).map_err(|e| e.to_string())?;
             let mut s = m.state().clone();
@@ -643,11 +642,7 @@ impl Instance {
                 }
                 self.outputs = outputs.unwrap_or_else(|| model.cheap_outputs());
                 let work = model.step_work();
-                self.work = simulation::WorkCounts {
-                    snaps: work.snaps.len(),
-                    iterations: work.iterations,
-                    increments: work.increments,
-                };
+                self.work = work.counts();
                 self.last_successful_time = model.state().time;
                 for snap in &work.snaps {
                     self.log(

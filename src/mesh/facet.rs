@@ -207,6 +207,25 @@ impl FacetMesh {
             _ => panic!("edge index must be 0..4, got {edge}"),
         }
     }
+
+    /// Reference direction of the cross-edge gradient of edge `edge` (B̂ on edges 0, 2; Â on
+    /// 1, 3).
+    pub fn cross_edge_hat(&self, edge: usize) -> Vector3<f64> {
+        if self.edge_tangent(edge).2 == 1 {
+            self.a_hat
+        } else {
+            self.b_hat
+        }
+    }
+
+    /// Whether edge `edge` is perpendicular to the facet's other side (the cross-edge gradient
+    /// has no part along the edge), as on a rectangular facet.
+    pub fn edge_is_square(&self, edge: usize) -> bool {
+        self.cross_edge_hat(edge)
+            .dot(&self.edge_tangent(edge).0)
+            .abs()
+            <= 1e-9
+    }
 }
 
 #[cfg(test)]

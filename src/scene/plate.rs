@@ -400,10 +400,7 @@ impl PlateScene {
                     }
                     let edge = need(l.edge, "edge")?;
                     if l.follower {
-                        let fm = crate::mesh::FacetMesh::new(&facets[l.facet]);
-                        let (t, _, kc) = fm.edge_tangent(edge);
-                        let gc = if kc == 1 { fm.a_hat } else { fm.b_hat };
-                        if gc.dot(&t).abs() > 1e-9 {
+                        if !crate::mesh::FacetMesh::new(&facets[l.facet]).edge_is_square(edge) {
                             return Err(err(
                                 key("follower"),
                                 format!("edge {edge} of facet {} is not perpendicular to the facet's other edge: a follower edge moment needs a rectangular facet", l.facet),

@@ -214,6 +214,17 @@ pub struct StepWork {
     pub snaps: Vec<SnapEvent>,
 }
 
+impl StepWork {
+    /// Its counts.
+    pub fn counts(&self) -> WorkCounts {
+        WorkCounts {
+            snaps: self.snaps.len(),
+            iterations: self.iterations,
+            increments: self.increments,
+        }
+    }
+}
+
 /// The counts of a [`StepWork`] (what the FMU outputs and saves with its state).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
 pub struct WorkCounts {
