@@ -1,19 +1,23 @@
 #!/usr/bin/env python3
-"""The Miura-ori FMU inside libcosim, the Open Simulation Platform's co-simulation engine (Python
-package libcosimpy), and the same run through fmpy, compared step by step.
+"""Two FMUs connected in libcosim, the Open Simulation Platform's co-simulation engine (Python
+package libcosimpy): the driving-force plan as a table FMU feeds the Miura-ori FMU, and the same
+system stepped by fmpy, compared step by step.
 
-Writes an OSP system structure (<out>/OspSystemStructure.xml: the FMU, a fixed-step algorithm at
-the communication step h) and an OSP scenario (<out>/scenario.json) that drives the FMU's input
-F1 with the open-loop plan of `membrane plan` (the force for a linear rise of rho to 0.95 in 10 s):
-an override event at every communication point t_k sets F1 = F_plan(t_k+1), the value fmpy sets
-before the same step. libcosim runs the system for 10 s with a time-series observer on rho; fmpy
-steps the same FMU with the same inputs. Prints the largest difference of rho(t) (0: bit for bit)
+`membrane plan --fmu` writes the plan (the force F1(t) whose quasi-static path gives a linear rise
+of rho to 0.95 in 10 s) as a table FMU, <out>/MiuraOriPlan.fmu: no inputs, outputs F1 and rho_ref.
+The OSP system structure (<out>/OspSystemStructure.xml) holds both FMUs, a fixed-step algorithm at
+the communication step h and one connection, plan.F1 -> miura.F1. A master passes a connection's
+value on at the communication points, so the structure's step from t_k uses the plan's F1 at t_k;
+the plan's parameter shift_time = -h (set among the structure's initial values) makes that the
+plan at t_k+1, the force whose equilibrium the quasi-static step ends in at t_k+1.
+
+libcosim runs the system for 10 s with a time-series observer on rho and F1; fmpy steps the same
+two FMUs with the same steps, passing plan.F1 to miura.F1 before each step. Prints the largest
+difference of rho(t) between the two masters (0: bit for bit) and of rho(t) from the linear rise,
 and writes <out>/cosim_libcosim.csv.
 
-The force source is the scenario, libcosim's own way to script inputs: the plan is not (yet) a
-table FMU of its own, so there is no connection between two FMUs in the system structure.
-libcosim ignores Enumeration variables (it says so), so the FMU runs at its defaults there:
-fidelity rigid, mode quasistatic.
+libcosim ignores Enumeration variables (it says so), so the Miura-ori FMU runs at its defaults
+there: fidelity rigid, mode quasistatic.
 
 Usage: python scripts/cosim_libcosim.py [--fmu target/fmu/MiuraOri.fmu] [--out results/osp]
 """
@@ -22,8 +26,6 @@ from __future__ import annotations
 
 import argparse
 import csv
-import io
-import json
 import shutil
 import subprocess
 from pathlib import Path
@@ -34,6 +36,7 @@ ROOT = Path(__file__).resolve().parents[1]
 H = 0.01  # s
 T_END = 10.0  # s
 RHO_END = 0.95
+PLAN = "MiuraOriPlan"
 
 SYSTEM = """<?xml version="1.0" encoding="utf-8"?>
 <OspSystemStructure xmlns="http://opensimulationplatform.com/MSMI/OSPSystemStructure" version="0.1">
@@ -41,83 +44,91 @@ SYSTEM = """<?xml version="1.0" encoding="utf-8"?>
   <BaseStepSize>{h}</BaseStepSize>
   <Algorithm>fixedStep</Algorithm>
   <Simulators>
+    <Simulator name="plan" source="{plan}.fmu">
+      <InitialValues>
+        <InitialValue variable="shift_time"><Real value="{shift}"/></InitialValue>
+      </InitialValues>
+    </Simulator>
     <Simulator name="miura" source="MiuraOri.fmu"/>
   </Simulators>
+  <Connections>
+    <VariableConnection>
+      <Variable simulator="plan" name="F1"/>
+      <Variable simulator="miura" name="F1"/>
+    </VariableConnection>
+  </Connections>
 </OspSystemStructure>
 """
 
 
-def plan(membrane: Path):
+def plan_fmu(membrane: Path, out: Path) -> Path:
+    """The plan as a table FMU in `out` (and its CSV, fmpy's input format)."""
     r = subprocess.run([str(membrane), "plan", str(ROOT / "fmu/scenes/miura.toml"), "--fidelity",
                         "rigid", "--time", str(T_END), "--rho-end", str(RHO_END), "--samples",
-                        "2001"], capture_output=True, text=True, check=True)
-    a = np.array([[float(x) for x in row[:2]]
-                  for row in list(csv.reader(io.StringIO(r.stdout)))[1:]])
-    return a[:, 0], a[:, 1]
+                        "2000", "--fmu", str(out), "--name", PLAN],
+                       capture_output=True, text=True, check=True)
+    (out / "plan.csv").write_text(r.stdout)
+    return out / f"{PLAN}.fmu"
 
 
-def inputs(plan_t, plan_f):
-    """F1 set before the step from t_k: the plan at t_k+1 (quasi-static: the sample at t_k+1 is
-    the equilibrium for it)."""
-    n = int(round(T_END / H))
-    return [float(np.interp((k + 1) * H, plan_t, plan_f)) for k in range(n)]
-
-
-def write_system(out: Path, fmu: Path, u):
+def write_system(out: Path, fmu: Path):
     out.mkdir(parents=True, exist_ok=True)
     shutil.copy(fmu, out / "MiuraOri.fmu")
-    (out / "OspSystemStructure.xml").write_text(SYSTEM.format(h=H))
-    scenario = {
-        "description": f"F1(t) of the plan for a linear rise of rho to {RHO_END} in {T_END} s",
-        "defaults": {"model": "miura", "variable": "F1", "action": "override"},
-        "events": [{"time": round(k * H, 10), "value": v} for k, v in enumerate(u)],
-        "end": T_END,
-    }
-    (out / "scenario.json").write_text(json.dumps(scenario, indent=1))
+    (out / "OspSystemStructure.xml").write_text(SYSTEM.format(h=H, plan=PLAN, shift=-H))
 
 
-def run_libcosim(out: Path):
+def run_libcosim(out: Path, n: int):
     from libcosimpy.CosimEnums import CosimVariableType
     from libcosimpy.CosimExecution import CosimExecution
     from libcosimpy.CosimLogging import CosimLogLevel, log_output_level
-    from libcosimpy.CosimManipulator import CosimManipulator
     from libcosimpy.CosimObserver import CosimObserver
 
     log_output_level(CosimLogLevel.WARNING)
     ex = CosimExecution.from_osp_config_file(str(out))
-    idx = ex.slave_index_from_instance_name("miura")
-    ref = {v.name.decode(): v.reference for v in ex.slave_variables(idx)}
-    obs = CosimObserver.create_time_series(buffer_size=int(round(T_END / H)) + 10)
+    idx = {s: ex.slave_index_from_instance_name(s) for s in ("miura", "plan")}
+    ref = {s: {v.name.decode(): v.reference for v in ex.slave_variables(i)}
+           for s, i in idx.items()}
+    obs = CosimObserver.create_time_series(buffer_size=n + 10)
     ex.add_observer(obs)
-    manip = CosimManipulator.create_scenario_manager()
-    ex.add_manipulator(manip)
-    n = int(round(T_END / H))
-    for name in ("rho", "F1"):
-        obs.start_time_series(idx, ref[name], CosimVariableType.REAL)
-    ex.load_scenario(manip, str(out / "scenario.json"))
-    ok = ex.simulate_until(int(round(T_END * 1e9)))  # libcosim's time is in nanoseconds
-    if not ok:
+    series_of = [("miura", "rho"), ("miura", "F1"), ("plan", "F1")]
+    for s, name in series_of:
+        obs.start_time_series(idx[s], ref[s][name], CosimVariableType.REAL)
+    if not ex.simulate_until(int(round(n * H * 1e9))):  # libcosim's time is in nanoseconds
         raise SystemExit("libcosim stopped before the end")
     series = {}
-    for name in ("rho", "F1"):
+    for s, name in series_of:
         # Steps 1..n: the values after each step, at its end time (libcosimpy's reader keeps as
         # many samples as it was asked for less the step numbers 0 in its buffer, so ask for one
         # more than there are).
-        times, steps, values = obs.time_series_real_samples(idx, ref[name], 1, n + 1)
-        series[name] = (np.array(times, dtype=float) * 1e-9, np.array(steps), np.array(values))
+        times, steps, values = obs.time_series_real_samples(idx[s], ref[s][name], 1, n + 1)
+        series[(s, name)] = (np.array(times, dtype=float) * 1e-9, np.array(steps),
+                             np.array(values))
     return series
 
 
-def run_fmpy(fmu: Path, u):
+def run_fmpy(fmu: Path, plan: Path, n: int):
+    """The same system in fmpy: before each step miura.F1 = plan.F1, then both step. The times
+    are libcosim's: t_k = k h rounded once (libcosim counts nanoseconds and converts each time
+    point), and the step t_k+1 - t_k (its step size of a communication interval), so that an
+    FMU that sums its steps is at t_k exactly, as in libcosim; steps of h exactly would drift
+    from t_k by rounding (the plan, read at its own time, then differs in the last bits)."""
     from fmu_host import slave
 
-    with slave(str(fmu), "miura") as (s, vr):
-        rho = [s.getReal([vr["rho"]])[0]]
-        for k, f in enumerate(u):
+    def t(k):
+        return k * round(H * 1e9) / 1e9
+
+    with slave(str(plan), "plan", reals={"shift_time": -H}) as (p, pvr), \
+            slave(str(fmu), "miura") as (s, vr):
+        rho, f1 = [s.getReal([vr["rho"]])[0]], [s.getReal([vr["F1"]])[0]]
+        for k in range(n):
+            f = p.getReal([pvr["F1"]])[0]
             s.setReal([vr["F1"]], [f])
-            s.doStep(currentCommunicationPoint=k * H, communicationStepSize=H)
+            h = t(k + 1) - t(k)
+            p.doStep(currentCommunicationPoint=t(k), communicationStepSize=h)
+            s.doStep(currentCommunicationPoint=t(k), communicationStepSize=h)
             rho.append(s.getReal([vr["rho"]])[0])
-    return np.arange(len(rho)) * H, np.array(rho)
+            f1.append(f)
+    return np.arange(n + 1) * H, np.array(rho), np.array(f1)
 
 
 def main(argv=None):
@@ -127,26 +138,33 @@ def main(argv=None):
     ap.add_argument("--out", default="results/osp")
     a = ap.parse_args(argv)
     out = Path(a.out)
-    u = inputs(*plan(Path(a.membrane)))
-    write_system(out, Path(a.fmu), u)
-    lc = run_libcosim(out)
-    t_f, rho_f = run_fmpy(Path(a.fmu), u)
-    t_l, steps, rho_l = lc["rho"]
+    n = int(round(T_END / H))
+    write_system(out, Path(a.fmu))
+    plan = plan_fmu(Path(a.membrane), out)
+    lc = run_libcosim(out, n)
+    t_f, rho_f, f1_f = run_fmpy(Path(a.fmu), plan, n)
+    t_l, steps, rho_l = lc[("miura", "rho")]
     # libcosim's sample after step k against fmpy's after the same step
     rho_f_at = rho_f[steps]
     m = len(rho_l)
     diff = np.abs(rho_l - rho_f_at)
+    # The linear rise the plan aims at, from the rest value.
+    target = rho_f[0] + (RHO_END - rho_f[0]) * np.minimum(t_l / T_END, 1.0)
+    track = np.abs(rho_l - target)
     with open(out / "cosim_libcosim.csv", "w", newline="") as fh:
         w = csv.writer(fh)
-        w.writerow(["time [s]", "rho libcosim [-]", "rho fmpy [-]", "F1 libcosim [N]"])
+        w.writerow(["time [s]", "rho libcosim [-]", "rho fmpy [-]", "rho target [-]",
+                    "F1 into miura, libcosim [N]", "F1 of the plan FMU, libcosim [N]"])
         for k in range(m):
             w.writerow([f"{t_l[k]:.6g}", repr(float(rho_l[k])), repr(float(rho_f_at[k])),
-                        repr(float(lc["F1"][2][k]))])
+                        repr(float(target[k])), repr(float(lc[("miura", "F1")][2][k])),
+                        repr(float(lc[("plan", "F1")][2][k]))])
     assert np.allclose(t_l, steps * H, rtol=0, atol=1e-9), "libcosim's sample times"
     print(f"libcosim: {m} samples of rho (steps {steps[0]}..{steps[-1]}, t = {t_l[0]:g}.."
           f"{t_l[-1]:g} s); fmpy: {len(rho_f)}; "
           f"max |rho_libcosim - rho_fmpy| = {diff.max():.3e} over the {m} steps; "
-          f"final rho {rho_l[m - 1]:.6f} -> {out / 'cosim_libcosim.csv'}")
+          f"final rho {rho_l[m - 1]:.6f}; max |rho - linear rise| = {track.max():.3e} "
+          f"-> {out / 'cosim_libcosim.csv'}")
 
 
 if __name__ == "__main__":

@@ -76,3 +76,39 @@ pub fn to_csv(plan: &[(f64, f64)], input: &str) -> String {
     }
     s
 }
+
+/// The scene of a plan FMU: `scene` (the structure the plan was made for, kept as its
+/// provenance) named `name`, with the plan `plan` (as from [`Path::plan`], of a linear rise of ρ
+/// from `rho0` to `rho_end`) for its first actuator, and the default experiment the plan's span.
+pub fn plan_scene(
+    scene: &crate::scene::Scene,
+    name: &str,
+    plan: &[(f64, f64)],
+    rho0: f64,
+    rho_end: f64,
+    source: &str,
+) -> crate::scene::Scene {
+    let mut s = scene.clone();
+    let input = s.actuators[0].name.clone();
+    let (t0, t1) = (plan[0].0, plan[plan.len() - 1].0);
+    let n = (plan.len() - 1).max(1) as f64;
+    s.name = name.into();
+    s.description = format!(
+        "driving-force plan for {}: {input}(t) for a linear rise of rho from {rho0:.6} to {rho_end} over {t0}..{t1} s ({source})",
+        scene.name
+    );
+    s.simulation.rho_tolerance = 0.0;
+    s.simulation.stop_time = t1;
+    s.output = Default::default();
+    s.plan = Some(crate::scene::ForcePlan {
+        input,
+        source: source.into(),
+        time: plan.iter().map(|p| p.0).collect(),
+        value: plan.iter().map(|p| p.1).collect(),
+        rho: (0..plan.len())
+            .map(|k| rho0 + (rho_end - rho0) * k as f64 / n)
+            .collect(),
+        shift_time: 0.0,
+    });
+    s
+}

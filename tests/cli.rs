@@ -87,6 +87,12 @@ fn exit_status_tells_failures_apart() {
     let (c, e) = status(&["plan", &scene, "--rho-end", "0.999"]);
     assert_eq!(c, Some(1), "{e}");
     assert!(e.contains("reaches rho"), "{e}");
+    // A plan FMU's name and library need the FMU.
+    let (c, e) = status(&["plan", &scene, "--name", "P"]);
+    assert_eq!(c, Some(2), "{e}");
+    let (c, e) = status(&["plan", &scene, "--fmu", "/tmp", "--name", "1P"]);
+    assert_eq!(c, Some(2), "{e}");
+    assert!(e.contains("C identifier"), "{e}");
 }
 
 /// `membrane run PLATE_SCENE --mode dynamic`: the falling plate's free corner falls freely at

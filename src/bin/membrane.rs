@@ -195,6 +195,17 @@ enum Cmd {
         /// Flexible: grading exponent towards the creases (default: the scene's; 1 = uniform).
         #[arg(long)]
         crease_grading: Option<f64>,
+        /// Also write the plan as a table FMU to this directory (DIR/<name>.fmu): no inputs;
+        /// outputs the planned input (e.g. F1, N) and rho_ref at t - shift_time (parameter, s),
+        /// to connect to the structure FMU's input in a co-simulation master.
+        #[arg(long, value_name = "DIR")]
+        fmu: Option<PathBuf>,
+        /// With --fmu: the FMU's model name (default: the scene's name + "Plan").
+        #[arg(long, requires = "fmu")]
+        name: Option<String>,
+        /// With --fmu: the compiled FMU library (default: libmembrane.so next to this executable).
+        #[arg(long, requires = "fmu")]
+        lib: Option<PathBuf>,
     },
     /// Mesh study of the flexible quasi-static path (Fig. 12): for each mesh every converged
     /// increment to DIR/flexible_<n>x<n>.csv and the fold angle along every crease at the ends of the load steps to DIR/profile_<n>x<n>.csv, the rigid path to DIR/rigid.csv, and the table of
@@ -509,6 +520,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
             path_steps,
             mesh,
             crease_grading,
+            fmu,
+            name,
+            lib,
         } => {
             let mut sc = load_scene(&scene)?;
             if let Some(p) = crease_grading {
@@ -553,6 +567,26 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 .map_err(|e| Failure::Solver(e.to_string()))?
             };
             let plan = path.plan(rho_end, time, samples).map_err(Failure::Solver)?;
+            if let Some(out) = fmu {
+                let source = match sc.simulation.fidelity {
+                    Fidelity::Rigid => format!("quasi-static path of the rigid model, {path_steps} steps"),
+                    Fidelity::Flexible => format!(
+                        "quasi-static path of the flexible model, mesh {n} x {n}, crease grading p = {p}",
+                        n = sc.mesh.n,
+                        p = sc.mesh.crease_grading
+                    ),
+                };
+                let name = name.unwrap_or_else(|| format!("{}Plan", sc.name));
+                let rho0 = path.points.first().map_or(0.0, |p| p.1);
+                let plan_sc = membrane::plan::plan_scene(&sc, &name, &plan, rho0, rho_end, &source);
+                let lib = match lib {
+                    Some(l) => l,
+                    None => default_lib()?,
+                };
+                let p = membrane::fmi::package::build_scene_fmu(&plan_sc, dir, &lib, &out)
+                    .map_err(Failure::Input)?;
+                eprintln!("plan FMU: {}", p.display());
+            }
             print!("{}", membrane::plan::to_csv(&plan, &sc.actuators[0].name));
         }
         Cmd::Bench {

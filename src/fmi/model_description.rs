@@ -77,19 +77,25 @@ fn write(scene: &Scene, guid: &str) -> String {
     root.push_attribute(("numberOfEventIndicators", "0"));
     ev(&mut w, Event::Start(root));
 
+    // A plan has no inputs: nothing to interpolate or differentiate by.
+    let has_inputs = if scene.plan.is_some() {
+        "false"
+    } else {
+        "true"
+    };
     let mut cs = BytesStart::new("CoSimulation");
     for (k, v) in [
         ("modelIdentifier", scene.name.as_str()),
         ("needsExecutionTool", "false"),
         ("canHandleVariableCommunicationStepSize", "true"),
-        ("canInterpolateInputs", "true"),
+        ("canInterpolateInputs", has_inputs),
         ("maxOutputDerivativeOrder", "0"),
         ("canRunAsynchronuously", "false"),
         ("canBeInstantiatedOnlyOncePerProcess", "false"),
         ("canNotUseMemoryManagementFunctions", "true"),
         ("canGetAndSetFMUstate", "true"),
         ("canSerializeFMUstate", "true"),
-        ("providesDirectionalDerivative", "true"),
+        ("providesDirectionalDerivative", has_inputs),
     ] {
         cs.push_attribute((k, v));
     }
@@ -256,10 +262,57 @@ pub fn guid(scene: &Scene) -> String {
     ) {
         text.push_str(&format!("{:?}", scene.geometry));
     }
+    // A plan's samples are not in its variables.
+    if let Some(p) = &scene.plan {
+        text.push_str(&format!("{p:?}"));
+    }
     guid_of(text.as_bytes())
 }
 
 /// The complete modelDescription.xml of a scene.
 pub fn model_description(scene: &Scene) -> String {
     write(scene, &guid(scene))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::scene::ForcePlan;
+
+    fn plan_scene() -> Scene {
+        let base = Scene::from_toml_str(include_str!("../../fmu/scenes/miura.toml")).unwrap();
+        crate::plan::plan_scene(
+            &base,
+            "MiuraOriPlan",
+            &[(0.0, 0.0), (5.0, 1.0), (10.0, 3.0)],
+            0.02,
+            0.95,
+            "test",
+        )
+    }
+
+    #[test]
+    fn a_plan_declares_its_outputs_and_no_inputs() {
+        let s = plan_scene();
+        let md = model_description(&s);
+        let vars = table(&s);
+        let names: Vec<&str> = vars.iter().map(|v| v.name.as_str()).collect();
+        assert_eq!(names, ["F1", "rho_ref", "shift_time"]);
+        assert!(vars.iter().all(|v| v.causality != Causality::Input));
+        for cap in ["canInterpolateInputs", "providesDirectionalDerivative"] {
+            assert!(md.contains(&format!("{cap}=\"false\"")), "{cap}");
+        }
+        assert!(md.contains("stopTime=\"10.0\""));
+        let p: &ForcePlan = s.plan.as_ref().unwrap();
+        assert_eq!((p.rho[0], p.rho[2]), (0.02, 0.95));
+        assert!((p.rho[1] - 0.485).abs() < 1e-15);
+        // The samples are in the GUID though not in the variables.
+        let mut other = s.clone();
+        other.plan.as_mut().unwrap().value[1] = 1.5;
+        assert_eq!(write(&s, ""), write(&other, ""));
+        assert_ne!(guid(&s), guid(&other));
+        // The structure's FMU keeps its capabilities.
+        let base = Scene::from_toml_str(include_str!("../../fmu/scenes/miura.toml")).unwrap();
+        assert!(model_description(&base).contains("canInterpolateInputs=\"true\""));
+    }
 }

@@ -26,6 +26,22 @@ pub fn documentation(scene: &Scene) -> String {
             html_escape(&v.description)
         ));
     }
+    if let Some(p) = &scene.plan {
+        return format!(
+            "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n\
+<h1>{name}</h1>\n<p>{desc}</p>\n\
+<p>A driving-force plan as a table source: no inputs, no physics. The output <code>{input}</code> is the \
+planned input at t &minus; <code>shift_time</code>, linear between the plan's {n} samples and held beyond them; \
+connect it to the input of the same name of the structure's FMU. <code>rho_ref</code> is the deployment ratio \
+the plan aims at. How the plan was made: {source}.</p>\n\
+<table border=\"1\"><tr><th>name</th><th>causality</th><th>unit</th><th>description</th></tr>\n{rows}</table>\n</body></html>\n",
+            name = html_escape(&scene.name),
+            desc = html_escape(&scene.description),
+            input = html_escape(&p.input),
+            n = p.time.len(),
+            source = html_escape(&p.source),
+        );
+    }
     format!(
         "<!DOCTYPE html>\n<html><head><meta charset=\"utf-8\"><title>{name}</title></head><body>\n\
 <h1>{name}</h1>\n<p>{desc}</p>\n\
@@ -51,8 +67,32 @@ a corrupted or truncated byte image is refused, as is a state of another model o
 pub fn build_fmu(scene_path: &Path, library: &Path, out_dir: &Path) -> Result<PathBuf, String> {
     let text = std::fs::read_to_string(scene_path)
         .map_err(|e| format!("cannot read {}: {e}", scene_path.display()))?;
-    let mut scene = Scene::from_file(scene_path).map_err(|e| e.to_string())?;
+    let scene = Scene::from_file(scene_path).map_err(|e| e.to_string())?;
     let dir = scene_path.parent().unwrap_or(Path::new("."));
+    package(scene, Some(text), dir, library, out_dir)
+}
+
+/// Builds `<out_dir>/<name>.fmu` from a scene made in code (a plan, `membrane plan --fmu`);
+/// `dir` resolves its crease law files, which ship with it.
+pub fn build_scene_fmu(
+    scene: &Scene,
+    dir: &Path,
+    library: &Path,
+    out_dir: &Path,
+) -> Result<PathBuf, String> {
+    scene.validate().map_err(|e| e.to_string())?;
+    package(scene.clone(), None, dir, library, out_dir)
+}
+
+/// The archive of a scene; `text` is the scene file as written (`None`: the scene is written
+/// out).
+fn package(
+    mut scene: Scene,
+    text: Option<String>,
+    dir: &Path,
+    library: &Path,
+    out_dir: &Path,
+) -> Result<PathBuf, String> {
     let law_path = scene.crease_law_path(dir);
     // The crease law goes to resources/ by its file name. The scene ships as written, unless it
     // names its law by a path or reads a FOLD file: then as resolved (the pattern inline).
@@ -86,15 +126,19 @@ pub fn build_fmu(scene_path: &Path, library: &Path, out_dir: &Path) -> Result<Pa
         }
         renamed.insert(name.clone(), base);
     }
-    let text = if law_name != scene.crease_law.file
-        || renamed != scene.crease_law.laws
-        || matches!(scene.geometry, crate::scene::Geometry::Pattern { .. })
-    {
-        scene.crease_law.file = law_name;
-        scene.crease_law.laws = renamed;
-        scene.to_toml_string()
-    } else {
-        text
+    let text = match text {
+        Some(text)
+            if law_name == scene.crease_law.file
+                && renamed == scene.crease_law.laws
+                && !matches!(scene.geometry, crate::scene::Geometry::Pattern { .. }) =>
+        {
+            text
+        }
+        _ => {
+            scene.crease_law.file = law_name;
+            scene.crease_law.laws = renamed;
+            scene.to_toml_string()
+        }
     };
     // Check the law loads before shipping it.
     crate::crease::CreaseLaw::from_csv_file(&law_path).map_err(|e| e.to_string())?;

@@ -109,6 +109,8 @@ pub enum ParamKey {
     VtkInterval,
     VtkSubdivisions,
     RhoTolerance,
+    /// A plan FMU's time shift (`plan.shift_time`).
+    ShiftTime,
 }
 
 /// A value as held by a variable.
@@ -232,6 +234,10 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
     use Causality::*;
     use VarType::*;
     let mut t = TableBuilder { vars: Vec::new() };
+    if let Some(plan) = &scene.plan {
+        plan_table(&mut t, scene, plan);
+        return t.vars;
+    }
     for (i, a) in scene.actuators.iter().enumerate() {
         let (unit, desc) = match a.pattern {
             crate::scene::LoadPattern::DiagonalCorners => (
@@ -663,6 +669,53 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
     t.vars
 }
 
+/// The variables of a plan FMU: the planned input, the deployment ratio it aims at, the time
+/// shift.
+fn plan_table(t: &mut TableBuilder, scene: &Scene, plan: &crate::scene::ForcePlan) {
+    use Causality::*;
+    use VarType::*;
+    let (i, a) = scene
+        .actuators
+        .iter()
+        .enumerate()
+        .find(|(_, a)| a.name == plan.input)
+        .expect("a validated plan names an actuator");
+    let unit = match (a.control, a.pattern) {
+        (crate::scene::ActuatorControl::Displacement, _) => "m",
+        (_, crate::scene::LoadPattern::FreeEdges) => "N/m",
+        _ => "N",
+    };
+    let (t0, t1) = (plan.time[0], plan.time[plan.time.len() - 1]);
+    t.push(
+        &plan.input,
+        Real,
+        Output,
+        Some(unit),
+        &format!(
+            "planned input {} at t - shift_time: linear between the plan's {} samples over {t0}..{t1} s, held beyond them; connect it to the structure FMU's input of the same name",
+            plan.input,
+            plan.time.len()
+        ),
+        Binding::Output(OutputKey::Force(i)),
+    );
+    t.push(
+        "rho_ref",
+        Real,
+        Output,
+        None,
+        "the deployment ratio the plan aims at, at t - shift_time (a reference for feedback)",
+        Binding::Output(OutputKey::Rho),
+    );
+    t.push(
+        "shift_time",
+        Real,
+        Parameter,
+        Some("s"),
+        "the table is read at t - shift_time: a negative value leads the plan, e.g. -h to make up for a master's one-step delay of the connection when the driven FMU is quasi-static (its state at t_k+1 is the equilibrium for the input set at t_k)",
+        Binding::Param(ParamKey::ShiftTime),
+    );
+}
+
 /// Reads a parameter from the scene.
 pub fn get_param(scene: &Scene, key: ParamKey) -> Value {
     use Value::*;
@@ -717,6 +770,7 @@ pub fn get_param(scene: &Scene, key: ParamKey) -> Value {
         ParamKey::VtkInterval => Real(scene.output.vtk_interval),
         ParamKey::VtkSubdivisions => Integer(scene.output.vtk_subdivisions as i32),
         ParamKey::RhoTolerance => Real(scene.simulation.rho_tolerance),
+        ParamKey::ShiftTime => Real(scene.plan.as_ref().map_or(f64::NAN, |p| p.shift_time)),
     }
 }
 
@@ -806,6 +860,10 @@ pub fn set_param(scene: &mut Scene, name: &str, key: ParamKey, v: &Value) -> Res
         (ParamKey::VtkDirectory, Value::String(d)) => s.output.vtk_directory = d.clone(),
         (ParamKey::VtkInterval, Value::Real(x)) => s.output.vtk_interval = *x,
         (ParamKey::RhoTolerance, Value::Real(x)) => s.simulation.rho_tolerance = *x,
+        (ParamKey::ShiftTime, Value::Real(x)) => match s.plan.as_mut() {
+            Some(p) => p.shift_time = *x,
+            None => return Err(bad()),
+        },
         (ParamKey::VtkSubdivisions, Value::Integer(i)) => {
             if !(1..=16).contains(i) {
                 return Err(format!("{name}: {i} must be in 1..=16"));

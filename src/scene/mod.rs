@@ -498,6 +498,100 @@ pub struct Scene {
     pub solver: SolverSettings,
     #[serde(default)]
     pub output: OutputSettings,
+    /// A driving-force plan (`membrane plan --fmu`): the scene is then a table source whose FMU
+    /// outputs the planned input of one actuator against time; the rest of the scene says which
+    /// structure the plan was made for, and no physics runs.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub plan: Option<ForcePlan>,
+}
+
+/// A planned input history: samples of an actuator's input and of the deployment ratio the plan
+/// aims at, against time, interpolated linearly between samples and held beyond the first and
+/// the last (as a system simulator's time table, e.g. Modelica's CombiTimeTable with
+/// `extrapolation = HoldLastPoint`).
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ForcePlan {
+    /// The actuator whose input is planned (its name is the FMU's output).
+    pub input: String,
+    /// How the plan was made (model, mesh, target), for the FMU's description.
+    #[serde(default)]
+    pub source: String,
+    /// Sample times (s), strictly increasing.
+    pub time: Vec<f64>,
+    /// The planned input at the sample times (the actuator's unit: N, N/m).
+    pub value: Vec<f64>,
+    /// The deployment ratio the plan aims at, at the sample times (1).
+    pub rho: Vec<f64>,
+    /// The table is read at t − shift_time (s): a negative shift leads the plan, e.g. by one
+    /// communication step to make up for a master's one-step delay of a connection.
+    #[serde(default)]
+    pub shift_time: f64,
+}
+
+/// Most samples a plan may hold.
+pub const MAX_PLAN_SAMPLES: usize = 1_000_000;
+
+impl ForcePlan {
+    /// The planned (input, ρ) at time t: linear between samples, held beyond the ends.
+    pub fn at(&self, t: f64) -> (f64, f64) {
+        let x = t - self.shift_time;
+        let n = self.time.len();
+        if x <= self.time[0] {
+            return (self.value[0], self.rho[0]);
+        }
+        if x >= self.time[n - 1] {
+            return (self.value[n - 1], self.rho[n - 1]);
+        }
+        // The interval [time[k], time[k+1]) holding x.
+        let k = self.time.partition_point(|&s| s <= x) - 1;
+        let (t0, t1) = (self.time[k], self.time[k + 1]);
+        let w = (x - t0) / (t1 - t0);
+        let lerp = |a: &[f64]| a[k] + w * (a[k + 1] - a[k]);
+        (lerp(&self.value), lerp(&self.rho))
+    }
+
+    fn validate(&self, actuators: &[Actuator]) -> Result<(), SceneError> {
+        if !actuators.iter().any(|a| a.name == self.input) {
+            return Err(err(
+                "plan.input",
+                format!("{:?} names no actuator of the scene", self.input),
+            ));
+        }
+        let n = self.time.len();
+        if !(2..=MAX_PLAN_SAMPLES).contains(&n) {
+            return Err(err(
+                "plan.time",
+                format!("a plan needs 2 to {MAX_PLAN_SAMPLES} samples, got {n}"),
+            ));
+        }
+        for (key, v) in [("plan.value", &self.value), ("plan.rho", &self.rho)] {
+            if v.len() != n {
+                return Err(err(key, format!("{} samples, plan.time has {n}", v.len())));
+            }
+        }
+        for (key, v) in [
+            ("plan.time", &self.time),
+            ("plan.value", &self.value),
+            ("plan.rho", &self.rho),
+        ] {
+            if let Some(i) = v.iter().position(|x| !x.is_finite()) {
+                return Err(err(key, format!("sample {i} is not finite")));
+            }
+        }
+        if let Some(i) = self.time.windows(2).position(|w| w[1] <= w[0]) {
+            return Err(err(
+                "plan.time",
+                format!(
+                    "times must increase strictly: sample {} ({}) follows {}",
+                    i + 1,
+                    self.time[i + 1],
+                    self.time[i]
+                ),
+            ));
+        }
+        check_range("plan.shift_time", self.shift_time, -1e9, 1e9, true, true)
+    }
 }
 
 /// A problem with a scene, naming the key.
@@ -1090,6 +1184,9 @@ impl Scene {
             true,
             true,
         )?;
+        if let Some(p) = &self.plan {
+            p.validate(&self.actuators)?;
+        }
         Ok(())
     }
 }

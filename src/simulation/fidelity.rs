@@ -200,7 +200,7 @@ pub fn choose(scene: &Scene, tol: f64) -> Choice {
 /// it is a warning.
 pub fn apply(scene: &Scene) -> (Scene, Option<(bool, String)>) {
     let tol = scene.simulation.rho_tolerance;
-    if tol <= 0.0 {
+    if tol <= 0.0 || scene.plan.is_some() {
         return (scene.clone(), None);
     }
     match choose(scene, tol) {

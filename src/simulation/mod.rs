@@ -11,6 +11,7 @@ use std::path::Path;
 
 pub mod fidelity;
 pub mod plate;
+pub mod table;
 
 /// The dynamic state of a model. Workspaces (factorizations, buffers) are not part of it.
 #[derive(Clone, Debug, PartialEq, Default)]
@@ -452,6 +453,9 @@ pub fn ramped_inputs(
 /// Builds the model of a scene; `scene_dir` resolves the crease law file.
 pub fn build(scene: &Scene, scene_dir: &Path) -> Result<Box<dyn Model>, BuildError> {
     scene.validate()?;
+    if let Some(m) = table::PlanModel::new(scene) {
+        return Ok(Box::new(m));
+    }
     let law = CreaseLaw::from_csv_file(&scene.crease_law_path(scene_dir))?;
     let mut extra = Vec::new();
     for (name, file) in &scene.crease_law.laws {
