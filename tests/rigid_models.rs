@@ -178,6 +178,64 @@ fn dynamic_energy_balance_with_work_from_corner_positions() {
     assert!(o.e_kinetic > 0.0);
 }
 
+/// Input derivatives in dynamic mode: one 10 ms step with the load ramped over it is the load
+/// ramped continuously (100 held substeps of 0.1 ms at their mid values agree to 1e-6 of the
+/// deployment), its work ∫F dU closes the energy balance, and it ends with the input at the end
+/// of the ramp. Holding the step's mid value instead (what the model did before) misses the
+/// unit's 50–100 Hz mode by orders of magnitude more.
+#[test]
+fn a_ramped_dynamic_step_follows_the_ramp_inside_the_step() {
+    let (h, n, fine) = (1e-2, 50, 100);
+    let slope = 0.5; // N/s
+    let mut ramped = miura(Mode::Dynamic);
+    let mut substeps = miura(Mode::Dynamic);
+    let mut mid = miura(Mode::Dynamic);
+    let e0 = ramped.outputs().e_crease;
+    let (mut worst, mut worst_mid) = (0.0_f64, 0.0_f64);
+    for k in 0..n {
+        let f = slope * h * k as f64;
+        ramped.step_ramp(&[f], &[slope], h).unwrap();
+        for j in 0..fine {
+            let fj = f + slope * h * (j as f64 + 0.5) / fine as f64;
+            substeps.step(&[fj], h / fine as f64).unwrap();
+        }
+        mid.step(&[f + 0.5 * slope * h], h).unwrap();
+        let rho = substeps.outputs().rho;
+        worst = worst.max((ramped.outputs().rho - rho).abs());
+        worst_mid = worst_mid.max((mid.outputs().rho - rho).abs());
+    }
+    let err = energy_balance(&ramped, e0);
+    println!(
+        "ramped steps against 0.1 ms substeps: {worst:.2e} in rho (mid-step value held: {worst_mid:.2e}); energy balance error {err:.2e}"
+    );
+    assert!(worst < 1e-6 && worst_mid > 100.0 * worst);
+    assert!(err < 1e-6, "energy balance error {err}");
+    assert!((ramped.outputs().actuator_force[0] - slope * h * n as f64).abs() < 1e-12);
+    assert!((ramped.state().time - h * n as f64).abs() < 1e-12);
+}
+
+/// A ramp that stops pressing the panels into the folded-flat stop releases them inside the step.
+#[test]
+fn a_ramped_load_releases_the_folded_flat_stop_inside_the_step() {
+    let mut m = miura(Mode::Dynamic);
+    let e0 = m.outputs().e_crease;
+    for _ in 0..400 {
+        m.step(&[-5.0], 1e-3).unwrap();
+    }
+    let (q_stop, _) = m.sys.mech.q_range();
+    println!("after -5 N: q = {:e} rad", m.state().q[0]);
+    assert_eq!(m.state().q[0], q_stop, "the stop was not reached");
+    m.step(&[-5.0], 0.1).unwrap();
+    assert_eq!(m.state().q[0], q_stop, "a held load left the stop");
+    // -5 N up to 5 N over 0.1 s: the load stops pressing halfway.
+    m.step_ramp(&[-5.0], &[100.0], 0.1).unwrap();
+    let q = m.state().q[0];
+    let err = energy_balance(&m, e0);
+    println!("after the ramp: q = {q:.6} rad, balance error {err:.2e}");
+    assert!(q > q_stop, "still on the stop: q = {q}");
+    assert!(err < 1e-6, "energy balance error {err}");
+}
+
 #[test]
 fn flat_hard_stop_dissipates_and_keeps_the_state_valid() {
     let mut m = miura(Mode::Dynamic);

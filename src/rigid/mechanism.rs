@@ -184,10 +184,16 @@ impl RigidSystem {
 
     /// q̈ from the Lagrange equation.
     pub fn acceleration(&self, q: f64, v: f64, load: f64) -> f64 {
+        self.acceleration_and_power(q, v, load).0
+    }
+
+    /// q̈ from the Lagrange equation and the actuator's power F·U'(q)·q̇ (W), from one pose.
+    pub fn acceleration_and_power(&self, q: f64, v: f64, load: f64) -> (f64, f64) {
         let pose = self.mech.pose(Jet::variable(q));
         let (r, _) = self.crease_resistance(&pose);
         let (j, dj) = self.inertia(&pose);
-        (load * pose.work_conjugate.d - r - 0.5 * dj * v * v) / j
+        let g = pose.work_conjugate.d;
+        ((load * g - r - 0.5 * dj * v * v) / j, load * g * v)
     }
 
     pub fn kinetic_energy(&self, q: f64, v: f64) -> f64 {

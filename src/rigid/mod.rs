@@ -187,9 +187,12 @@ impl RigidModel {
         self.sys.mech.pose(Jet::constant(q)).work_conjugate.v
     }
 
-    /// One Dormand–Prince 5(4) step of (q, v)' = (v, a(q, v)): (q5, v5, error estimate).
-    fn dopri_step(&self, q: f64, v: f64, load: f64, h: f64) -> (f64, f64, f64) {
-        // The right-hand side does not depend on time, so the stage times c_s are not needed.
+    /// One Dormand–Prince 5(4) step of (q, v)' = (v, a(q, v, F(τ))) with the load ramped over
+    /// the step, F(τ) = load + slope·τ: (q5, v5, error estimate, the actuator's work ∫F dU by
+    /// the 5th-order weights).
+    fn dopri_step(&self, q: f64, v: f64, load: f64, slope: f64, h: f64) -> (f64, f64, f64, f64) {
+        // The stage times: the right-hand side depends on time through the ramped load alone.
+        const C: [f64; 7] = [0.0, 0.2, 0.3, 0.8, 8.0 / 9.0, 1.0, 1.0];
         const A: [[f64; 6]; 7] = [
             [0.0; 6],
             [0.2, 0.0, 0.0, 0.0, 0.0, 0.0],
@@ -231,6 +234,7 @@ impl RigidModel {
         ];
         let mut kq = [0.0; 7];
         let mut kv = [0.0; 7];
+        let mut kw = [0.0; 7];
         for s in 0..7 {
             let mut qs = q;
             let mut vs = v;
@@ -239,16 +243,20 @@ impl RigidModel {
                 vs += h * A[s][r] * kv[r];
             }
             kq[s] = vs;
-            kv[s] = self.sys.acceleration(qs, vs, load);
+            (kv[s], kw[s]) = self
+                .sys
+                .acceleration_and_power(qs, vs, load + slope * C[s] * h);
         }
         let mut q5 = q;
         let mut v5 = v;
+        let mut w5 = 0.0;
         let mut eq = 0.0;
         let mut ev = 0.0;
         // First same as last: the 5th-order weights are row 6 of A (b7 = 0).
         for s in 0..6 {
             q5 += h * A[6][s] * kq[s];
             v5 += h * A[6][s] * kv[s];
+            w5 += h * A[6][s] * kw[s];
         }
         for s in 0..7 {
             eq += h * E[s] * kq[s];
@@ -256,21 +264,26 @@ impl RigidModel {
         }
         let err = (eq.abs() / (self.tol + self.tol * q.abs()))
             .max(ev.abs() / (self.tol * self.omega + self.tol * v.abs()));
-        (q5, v5, err)
+        (q5, v5, err, w5)
     }
 
-    /// Integrates over [0, h] with the load held; inelastic hard stops at the ends of the range.
+    /// Integrates over [0, h] with the load ramped, F(t) = load + slope·t (held where slope = 0);
+    /// inelastic hard stops at the ends of the range: (q, v, energy lost at the stops, the
+    /// actuator's work ∫F dU over the step).
     fn integrate(
         &self,
         mut q: f64,
         mut v: f64,
-        load: f64,
+        load0: f64,
+        slope: f64,
         h: f64,
-    ) -> Result<(f64, f64, f64), StepError> {
+    ) -> Result<(f64, f64, f64, f64), StepError> {
         let (qmin, qmax) = self.sys.mech.q_range();
         let mut t = 0.0;
         let mut dt = (0.05 / self.omega).min(h);
         let mut lost = 0.0;
+        let mut work = 0.0;
+        let u_start = self.work_conjugate(q);
         let mut steps = 0usize;
         // A work budget: 1000 times the substeps of the nominal size 0.05/ω, so that a load that
         // makes the motion far faster than the structure's own (a fraction of a microsecond per
@@ -286,16 +299,29 @@ impl RigidModel {
                     ),
                 });
             }
-            // Resting on a stop while the load presses into it: stays there.
+            let load = load0 + slope * t;
+            // Resting on a stop while the load presses into it: stays there (a held load to the
+            // end of the step, a ramped one until it stops pressing).
             let at_stop = v == 0.0 && (q == qmax || q == qmin);
             if at_stop {
                 let (f, _) = self.sys.generalized_force(q, load);
                 if (q == qmax && f >= 0.0) || (q == qmin && f <= 0.0) {
-                    break;
+                    // Q = F·U' − R is linear in F: it changes sign at F = R/U'.
+                    let release = match self.sys.equilibrium_load(q) {
+                        Some(f_eq) if slope != 0.0 => (f_eq - load0) / slope,
+                        _ => f64::INFINITY,
+                    };
+                    // Linear in time too: pressing now and released before, it presses to the
+                    // end of the step.
+                    if release.is_nan() || release >= h || release < t - 1e-9 * h {
+                        break;
+                    }
+                    t = release.max(t + 1e-12 * h);
+                    continue;
                 }
             }
             let hh = dt.min(h - t);
-            let (q1, v1, err) = self.dopri_step(q, v, load, hh);
+            let (q1, v1, err, w1) = self.dopri_step(q, v, load, slope, hh);
             if !(err.is_finite()) || err > 1.0 {
                 dt = hh * (0.9 * err.powf(-0.2)).clamp(0.1, 0.9);
                 if !err.is_finite() {
@@ -314,20 +340,23 @@ impl RigidModel {
                 let (mut lo, mut hi) = (0.0, hh);
                 // Velocity at the end of the substep of length `hi` (v1 for the whole substep).
                 let mut vb = v1;
+                let mut wb = w1;
                 for _ in 0..200 {
                     let mid = 0.5 * (lo + hi);
-                    let (qm, vm, _) = self.dopri_step(q, v, load, mid);
+                    let (qm, vm, _, wm) = self.dopri_step(q, v, load, slope, mid);
                     if (qm - bound) * (q - bound) > 0.0 {
                         lo = mid;
                     } else {
                         hi = mid;
                         vb = vm;
+                        wb = wm;
                     }
                     if hi - lo < 1e-15 * h.max(1e-3) {
                         break;
                     }
                 }
                 lost += self.sys.kinetic_energy(bound, vb);
+                work += wb;
                 q = bound;
                 v = 0.0;
                 t += hi;
@@ -335,10 +364,65 @@ impl RigidModel {
             }
             q = q1;
             v = v1;
+            work += w1;
             t += hh;
             dt = hh * (0.9 * err.max(1e-10).powf(-0.2)).clamp(0.2, 5.0);
         }
-        Ok((q, v, lost))
+        if slope == 0.0 {
+            // A held load: its work is exactly F·ΔU (the quadrature above approximates it).
+            work = load0 * (self.work_conjugate(q) - u_start);
+        }
+        Ok((q, v, lost, work))
+    }
+
+    /// One step from the present state with the load F(t) = inputs[0] + slope·(t − t_n) over it
+    /// (dynamic mode; quasi-static mode takes the inputs as they are, slope 0).
+    fn advance(&mut self, inputs: &[f64], slope: f64, h: f64) -> Result<(), StepError> {
+        if inputs.len() != self.n_inputs() || inputs.iter().any(|x| !x.is_finite()) {
+            return Err(StepError::BadArgument(format!(
+                "inputs must be {} finite numbers, got {inputs:?}",
+                self.n_inputs()
+            )));
+        }
+        if !(h > 0.0 && h.is_finite()) {
+            return Err(StepError::BadArgument(format!(
+                "step size must be positive and finite, got {h}"
+            )));
+        }
+        let load = inputs[0];
+        let (q0, v0) = (self.state.q[0], self.state.v[0]);
+        let u0 = self.work_conjugate(q0);
+        let (q1, v1, lost, work) = match self.mode {
+            Mode::Quasistatic => {
+                let q1 = self
+                    .sys
+                    .follow_equilibrium(q0, self.state.inputs[0], load)
+                    .map_err(|e| match e {
+                        StaticError::LimitPoint { load: l, .. } => StepError::LimitPoint {
+                            input: load,
+                            limit_input: l,
+                        },
+                        StaticError::NoEquilibrium => StepError::NotConverged {
+                            detail: format!("no equilibrium for input {load}"),
+                        },
+                    })?;
+                // The load is applied at the start of the step and held: the work F·ΔU exceeds
+                // the stored energy by what the quasi-static assumption damps out.
+                let de = self.sys.crease_energy(q1) - self.sys.crease_energy(q0);
+                let w = load * (self.work_conjugate(q1) - u0);
+                (q1, 0.0, w - de, w)
+            }
+            Mode::Dynamic => self.integrate(q0, v0, load, slope, h)?,
+        };
+        let s = &mut self.state;
+        s.w_ext += work;
+        s.e_dissipated += lost;
+        s.q[0] = q1;
+        s.v[0] = v1;
+        s.inputs.copy_from_slice(inputs);
+        s.inputs[0] += slope * h;
+        s.time += h;
+        Ok(())
     }
 }
 
@@ -365,61 +449,16 @@ impl Model for RigidModel {
     }
 
     fn step(&mut self, inputs: &[f64], h: f64) -> Result<(), StepError> {
-        if inputs.len() != self.n_inputs() || inputs.iter().any(|x| !x.is_finite()) {
-            return Err(StepError::BadArgument(format!(
-                "inputs must be {} finite numbers, got {inputs:?}",
-                self.n_inputs()
-            )));
-        }
-        if !(h > 0.0 && h.is_finite()) {
-            return Err(StepError::BadArgument(format!(
-                "step size must be positive and finite, got {h}"
-            )));
-        }
-        let load = inputs[0];
-        let (q0, v0) = (self.state.q[0], self.state.v[0]);
-        let u0 = self.work_conjugate(q0);
-        let (q1, v1, lost) = match self.mode {
-            Mode::Quasistatic => {
-                let q1 = self
-                    .sys
-                    .follow_equilibrium(q0, self.state.inputs[0], load)
-                    .map_err(|e| match e {
-                        StaticError::LimitPoint { load: l, .. } => StepError::LimitPoint {
-                            input: load,
-                            limit_input: l,
-                        },
-                        StaticError::NoEquilibrium => StepError::NotConverged {
-                            detail: format!("no equilibrium for input {load}"),
-                        },
-                    })?;
-                // The load is applied at the start of the step and held: the work F·ΔU exceeds
-                // the stored energy by what the quasi-static assumption damps out.
-                let de = self.sys.crease_energy(q1) - self.sys.crease_energy(q0);
-                let w = load * (self.work_conjugate(q1) - u0);
-                (q1, 0.0, w - de)
-            }
-            Mode::Dynamic => self.integrate(q0, v0, load, h)?,
-        };
-        let u1 = self.work_conjugate(q1);
-        let s = &mut self.state;
-        s.w_ext += load * (u1 - u0);
-        s.e_dissipated += lost;
-        s.q[0] = q1;
-        s.v[0] = v1;
-        s.inputs.copy_from_slice(inputs);
-        s.time += h;
-        Ok(())
+        self.advance(inputs, 0.0, h)
     }
 
-    /// Dynamic mode holds the input at the middle of the step (the one-DOF integrator takes a
-    /// constant load; for a ramp that is second-order accurate); quasi-static mode goes to the
-    /// equilibrium of the end value.
+    /// Dynamic mode integrates with the input ramped over the step, F(t) = F + Ḟ·(t − t_n), and
+    /// the actuator's work ∫F dU; quasi-static mode goes to the equilibrium of the end value.
     fn step_ramp(&mut self, inputs: &[f64], slopes: &[f64], h: f64) -> Result<(), StepError> {
-        let at = if self.mode == Mode::Dynamic { 0.5 } else { 1.0 };
-        match crate::simulation::ramped_inputs(inputs, slopes, at * h)? {
+        match crate::simulation::ramped_inputs(inputs, slopes, h)? {
             None => self.step(inputs, h),
-            Some(u) => self.step(&u, h),
+            Some(end) if self.mode == Mode::Quasistatic => self.step(&end, h),
+            Some(_) => self.advance(inputs, slopes[0], h),
         }
     }
 
