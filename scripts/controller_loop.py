@@ -17,15 +17,33 @@ Rigid panels by default; --fidelity flexible runs the ANCF model (mesh --mesh) w
 the same model (--plan-fidelity rigid gives it the rigid plan, which it does not follow: the
 flexible membrane deploys at a small fraction of the rigid unit's force). --actuator-gain G makes
 the actuator deliver G times the command, an error the plan does not know of and the feedback
-must make up. --mode dynamic steps the equations of motion instead of the quasi-static
-equilibrium.
+must make up.
+
+--mode dynamic steps the equations of motion instead of the quasi-static equilibrium. The rigid
+unit then has an undamped mode whose frequency sweeps from about 90 Hz at rest down to 44 Hz at
+rho = 0.5 and back to 90 Hz at 0.9, around the loop's Nyquist frequency (50 Hz) and its sampling
+frequency (100 Hz). The loop is therefore built so that it neither excites the mode nor feeds it
+back (the defaults of dynamic mode):
+  - the command is a ramp, not a staircase: each step it sends the slope (u_k - F1(t_k))/h with
+    fmi2SetRealInputDerivatives, so that F1 reaches the new command u_k at t_k+1 along a straight
+    line (a first-order hold: its spectrum has double zeros at multiples of 100 Hz, where the
+    staircase's steps add up in phase with a mode near 100 Hz); --staircase holds u_k instead;
+  - integral feedback only (--kp defaults to 0: a proportional path passes the mode, aliased near
+    the Nyquist frequency, straight back into the command), on the error averaged over the last
+    two samples (a zero at the Nyquist frequency), and the feedback's correction low-passed at
+    --feedback-filter Hz (5: the loop's crossover is about Ki/(2 pi) = 3 Hz); --no-filter drops
+    both filters.
+The feed-forward stays the quasi-static plan: the inertial force of this 1.4 g unit along a 10 s
+rise is far below the plan's force (open loop, the dynamic unit follows the plan's ramp within
+4e-4 in rho).
 
 Prints the RMS and the largest |rho - rho_ref| over 1-10 s, writes <out>/controller_loop.csv and
 <out>/controller_loop.png (rho(t) against rho_ref(t); F1(t) against the open-loop plan).
 
 Usage: python scripts/controller_loop.py [--fidelity rigid|flexible] [--mode quasistatic|dynamic]
-           [--mesh N] [--plan-fidelity rigid|flexible] [--actuator-gain G] [--kp 0.5]
-           [--ki 20] [--no-feedback] [--out results]
+           [--mesh N] [--plan-fidelity rigid|flexible] [--actuator-gain G] [--kp 0.5 (dynamic: 0)]
+           [--ki 20] [--feedback-filter 5] [--staircase] [--no-filter] [--no-feedback]
+           [--out results]
 """
 
 from __future__ import annotations
@@ -60,7 +78,10 @@ def plan(fidelity: str, membrane: Path, mesh: int | None = None):
 
 
 def run(fmu: str, fidelity: str, mode: str, mesh: int, kp: float, ki: float, feedback: bool,
-        plan_t, plan_f, actuator_gain=1.0, progress=True):
+        plan_t, plan_f, actuator_gain=1.0, progress=True, ramp=False, filter_hz=None):
+    """Steps the loop. ramp: send the command as a ramp over each step (input derivatives);
+    filter_hz: average the error over two samples and low-pass the feedback's correction at
+    filter_hz (None: the raw error and correction)."""
     from fmpy.fmi1 import FMICallException
 
     from fmu_host import slave
@@ -89,17 +110,29 @@ def run(fmu: str, fidelity: str, mode: str, mesh: int, kp: float, ki: float, fee
 
         rows = [(0.0, rho0, rho_ref(0.0), 0.0, 0.0)]
         integral, why = 0.0, ""
+        e_last, correction, force = 0.0, 0.0, 0.0
+        smooth = 1.0 - math.exp(-2.0 * math.pi * filter_hz * h) if filter_hz else None
         clock = time.perf_counter()
         for k in range(n):
             t = k * h
             rho = rows[-1][1]
             e = rho_ref(t) - rho
+            if filter_hz:
+                e, e_last = 0.5 * (e + e_last), e
             integral += e * h
             u = f_plan(t + h)
             if feedback:
-                u += slope(t + h) * (kp * e + ki * integral)
+                c = slope(t + h) * (kp * e + ki * integral)
+                correction = correction + smooth * (c - correction) if filter_hz else c
+                u += correction
             u = max(u, 0.0)
-            s.setReal([vr["F1"]], [actuator_gain * u])
+            if ramp:
+                # F1 goes from where the last ramp ended to the new command along a line.
+                s.setReal([vr["F1"]], [force])
+                s.setRealInputDerivatives([vr["F1"]], [1], [(actuator_gain * u - force) / h])
+            else:
+                s.setReal([vr["F1"]], [actuator_gain * u])
+            force = actuator_gain * u
             try:
                 s.doStep(currentCommunicationPoint=t, communicationStepSize=h)
             except FMICallException as ex:
@@ -159,8 +192,17 @@ def main(argv=None):
                     help="the actuator delivers this times the commanded force (a calibration "
                          "error the plan does not know of)")
     ap.add_argument("--mesh", type=int, default=6, help="flexible: elements per facet edge")
-    ap.add_argument("--kp", type=float, default=0.5, help="proportional gain (dimensionless)")
+    ap.add_argument("--kp", type=float,
+                    help="proportional gain (dimensionless; default 0.5 quasi-static, 0 dynamic)")
     ap.add_argument("--ki", type=float, default=20.0, help="integral gain (1/s)")
+    ap.add_argument("--feedback-filter", type=float, default=5.0, metavar="HZ",
+                    help="dynamic mode: the feedback's correction is low-passed at this frequency "
+                         "and the error averaged over two samples (default 5 Hz)")
+    ap.add_argument("--staircase", action="store_true",
+                    help="dynamic mode: hold the command over each step instead of ramping to it "
+                         "(no input derivatives)")
+    ap.add_argument("--no-filter", action="store_true",
+                    help="dynamic mode: feedback on the raw error, correction unfiltered")
     ap.add_argument("--no-feedback", action="store_true", help="the open-loop plan alone")
     ap.add_argument("--out", default="results")
     a = ap.parse_args(argv)
@@ -168,9 +210,14 @@ def main(argv=None):
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     a.plan_fidelity = a.plan_fidelity or a.fidelity
+    dynamic = a.mode == "dynamic"
+    if a.kp is None:
+        a.kp = 0.0 if dynamic else 0.5
+    ramp = dynamic and not a.staircase
+    filter_hz = a.feedback_filter if dynamic and not a.no_filter else None
     pt, pf = plan(a.plan_fidelity, Path(a.membrane), a.mesh)
     rows, why, wall = run(a.fmu, a.fidelity, a.mode, a.mesh, a.kp, a.ki, not a.no_feedback, pt, pf,
-                          a.actuator_gain)
+                          a.actuator_gain, ramp=ramp, filter_hz=filter_hz)
     with open(out / "controller_loop.csv", "w", newline="") as fh:
         w = csv.writer(fh)
         w.writerow(["time [s]", "rho [-]", "rho_ref [-]", "F1 [N]", "F1_plan [N]"])
@@ -178,7 +225,10 @@ def main(argv=None):
     what = (f"{a.fidelity}" + (f" {a.mesh}x{a.mesh}" if a.fidelity == "flexible" else "")
             + f", {a.mode}, plan from the {a.plan_fidelity} model, "
             + ("open loop" if a.no_feedback else f"feed-forward + PI (Kp {a.kp}, Ki {a.ki}/s)")
-            + (f", actuator gain {a.actuator_gain:g}" if a.actuator_gain != 1.0 else ""))
+            + (f", actuator gain {a.actuator_gain:g}" if a.actuator_gain != 1.0 else "")
+            + ((", command ramped" if ramp else ", command held (staircase)") if dynamic else "")
+            + (f", feedback filtered at {filter_hz:g} Hz" if dynamic and filter_hz
+               and not a.no_feedback else ""))
     if why:
         print(why)
     if rows[-1, 0] < T_END - 1e-9:

@@ -42,3 +42,26 @@ def test_the_feedback_makes_up_an_actuator_error_the_plan_does_not_know(miura_pa
     closed_rms, closed_max = loop(tmp_path, "--actuator-gain", "0.8")
     assert open_rms > 0.05
     assert closed_rms <= 0.01 and closed_max <= 0.02
+
+
+def test_the_rigid_loop_tracks_the_linear_rise_in_dynamic_mode(miura_path, tmp_path):
+    """Dynamic mode (the equations of motion, an undamped 44-100 Hz mode): the command ramped
+    over each step by input derivatives and low-bandwidth integral feedback track the rise; the
+    old loop (staircase command, PI on the raw error) does not."""
+    rms, worst = loop(tmp_path, "--mode", "dynamic")
+    assert rms <= 0.01 and worst <= 0.02
+    with open(tmp_path / "controller_loop.csv") as f:
+        data = [[float(x) for x in r] for r in list(csv.reader(f))[1:]]
+    assert len(data) == 1001 and data[-1][0] == pytest.approx(10.0)
+    assert data[-1][1] == pytest.approx(0.95, abs=0.01)
+    # the command stays near the plan: the feedback corrects, it does not fight the mode
+    assert max(abs(r[3] - r[4]) for r in data) < 0.05 * max(r[4] for r in data)
+    old_rms, _ = loop(tmp_path, "--mode", "dynamic", "--staircase", "--no-filter", "--kp", "0.5")
+    assert old_rms > 0.05
+
+
+def test_the_dynamic_loop_makes_up_an_actuator_error(miura_path, tmp_path):
+    open_rms, _ = loop(tmp_path, "--mode", "dynamic", "--actuator-gain", "0.8", "--no-feedback")
+    rms, worst = loop(tmp_path, "--mode", "dynamic", "--actuator-gain", "0.8")
+    assert open_rms > 0.05
+    assert rms <= 0.01 and worst <= 0.02
