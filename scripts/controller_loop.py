@@ -34,8 +34,8 @@ back (the defaults of dynamic mode):
     --feedback-filter Hz (5: the loop's crossover is about Ki/(2 pi) = 3 Hz); --no-filter drops
     both filters.
 The feed-forward stays the quasi-static plan: the inertial force of this 1.4 g unit along a 10 s
-rise is far below the plan's force (open loop, the dynamic unit follows the plan's ramp within
-4e-4 in rho).
+rise is far below the plan's force (open loop with the ramped command, rho - rho_ref over 1-10 s
+has a mean of 2e-6 and an RMS of 4e-4, the mode rung up at the start).
 
 Prints the RMS and the largest |rho - rho_ref| over 1-10 s, writes <out>/controller_loop.csv and
 <out>/controller_loop.png (rho(t) against rho_ref(t); F1(t) against the open-loop plan).
