@@ -224,7 +224,8 @@ def main(argv=None):
         w.writerows([[f"{x:.10g}" for x in r] for r in rows])
     what = (f"{a.fidelity}" + (f" {a.mesh}x{a.mesh}" if a.fidelity == "flexible" else "")
             + f", {a.mode}, plan from the {a.plan_fidelity} model, "
-            + ("open loop" if a.no_feedback else f"feed-forward + PI (Kp {a.kp}, Ki {a.ki}/s)")
+            + ("open loop" if a.no_feedback else
+               f"feed-forward + {'PI' if a.kp else 'I'} (Kp {a.kp}, Ki {a.ki}/s)")
             + (f", actuator gain {a.actuator_gain:g}" if a.actuator_gain != 1.0 else "")
             + ((", command ramped" if ramp else ", command held (staircase)") if dynamic else "")
             + (f", feedback filtered at {filter_hz:g} Hz" if dynamic and filter_hz

@@ -93,6 +93,53 @@ fn exit_status_tells_failures_apart() {
     let (c, e) = status(&["plan", &scene, "--fmu", "/tmp", "--name", "1P"]);
     assert_eq!(c, Some(2), "{e}");
     assert!(e.contains("C identifier"), "{e}");
+    let (c, e) = status(&["plan", &scene, "--fmu", "/tmp", "--name", "MiuraOri"]);
+    assert_eq!(c, Some(2), "{e}");
+    assert!(e.contains("would replace"), "{e}");
+    // A plan scene is a table source: the commands that simulate a structure refuse it, the
+    // packaging ones take it.
+    let dir = std::env::temp_dir().join(format!("membrane-cli-plan-{}", std::process::id()));
+    let (c, e) = status(&[
+        "plan",
+        &scene,
+        "--samples",
+        "4",
+        "--fmu",
+        dir.to_str().unwrap(),
+    ]);
+    assert_eq!(c, Some(0), "{e}");
+    let base = membrane::Scene::from_file(std::path::Path::new(&scene)).unwrap();
+    let mut plan = base.clone();
+    plan.name = "P".into();
+    plan.plan = Some(membrane::scene::ForcePlan {
+        input: "F1".into(),
+        source: String::new(),
+        time: vec![0.0, 1.0],
+        value: vec![0.0, 1.0],
+        rho: vec![0.02, 0.5],
+        shift_time: 0.0,
+    });
+    let plan_toml = dir.join("plan.toml");
+    std::fs::write(&plan_toml, plan.to_toml_string()).unwrap();
+    std::fs::copy(
+        format!("{root}/fmu/scenes/crease_law.csv"),
+        dir.join("crease_law.csv"),
+    )
+    .unwrap();
+    let p = plan_toml.to_str().unwrap();
+    for args in [
+        vec!["run", p],
+        vec!["plan", p],
+        vec!["study", p, "--meshes", "2"],
+        vec!["rigid", p],
+    ] {
+        let (c, e) = status(&args);
+        assert_eq!(c, Some(2), "{args:?}: {e}");
+        assert!(e.contains("plan scene"), "{args:?}: {e}");
+    }
+    let (c, e) = status(&["model-description", p]);
+    assert_eq!(c, Some(0), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
 }
 
 /// `membrane run PLATE_SCENE --mode dynamic`: the falling plate's free corner falls freely at

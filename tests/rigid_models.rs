@@ -227,13 +227,46 @@ fn a_ramped_load_releases_the_folded_flat_stop_inside_the_step() {
     assert_eq!(m.state().q[0], q_stop, "the stop was not reached");
     m.step(&[-5.0], 0.1).unwrap();
     assert_eq!(m.state().q[0], q_stop, "a held load left the stop");
-    // -5 N up to 5 N over 0.1 s: the load stops pressing halfway.
-    m.step_ramp(&[-5.0], &[100.0], 0.1).unwrap();
+    // A second unit in the same state, for the reference below.
+    let mut r = miura(Mode::Dynamic);
+    for _ in 0..400 {
+        r.step(&[-5.0], 1e-3).unwrap();
+    }
+    r.step(&[-5.0], 0.1).unwrap();
+    assert_eq!(r.state(), m.state());
+    // -5 N up to 0 N over 0.1 s: the load stops pressing at 95% of the step (F = R/U' =
+    // -0.26 N), so that its mid-step value (-2.5 N, the old hold) still presses.
+    m.step_ramp(&[-5.0], &[50.0], 0.1).unwrap();
     let q = m.state().q[0];
     let err = energy_balance(&m, e0);
-    println!("after the ramp: q = {q:.6} rad, balance error {err:.2e}");
-    assert!(q > q_stop, "still on the stop: q = {q}");
+    // The reference: 20 000 substeps, each holding the ramp's value at its middle.
+    let n = 20_000;
+    let dt = 0.1 / n as f64;
+    for k in 0..n {
+        r.step(&[-5.0 + 50.0 * (k as f64 + 0.5) * dt], dt).unwrap();
+    }
+    let (qr, wr) = (r.state().q[0], r.outputs().w_ext);
+    let w = m.outputs().w_ext;
+    println!(
+        "after the ramp: q - q_stop = {:.6e} rad (substeps {:.6e}), W_ext {w:.9e} J (substeps {wr:.9e}), balance error {err:.2e}",
+        q - q_stop,
+        qr - q_stop
+    );
+    assert!(q - q_stop > 1e-6, "still on the stop: q = {q}");
+    assert!((q - qr).abs() < 1e-3 * (qr - q_stop), "q {q} against {qr}");
+    assert!(
+        (w - wr).abs() < 1e-6 * wr.abs().max(1e-12),
+        "W_ext {w} against {wr}"
+    );
     assert!(err < 1e-6, "energy balance error {err}");
+    // The mid-step hold of the old code does not leave the stop in this step.
+    let mut old = miura(Mode::Dynamic);
+    for _ in 0..400 {
+        old.step(&[-5.0], 1e-3).unwrap();
+    }
+    old.step(&[-5.0], 0.1).unwrap();
+    old.step(&[-2.5], 0.1).unwrap();
+    assert_eq!(old.state().q[0], q_stop);
 }
 
 #[test]

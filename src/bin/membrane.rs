@@ -345,7 +345,21 @@ fn input_units(sc: &Scene) -> (String, String) {
     (input, load)
 }
 
+/// A scene of a structure; a plan scene (a table source, `[plan]`) is refused: the commands
+/// that take this simulate or export the structure.
 fn load_scene(p: &Path) -> Result<Scene, String> {
+    let sc = load_any_scene(p)?;
+    if sc.plan.is_some() {
+        return Err(format!(
+            "{}: a plan scene ([plan], a table source for a plan FMU) has no structure to simulate: give the scene the plan was made for",
+            p.display()
+        ));
+    }
+    Ok(sc)
+}
+
+/// A scene of a structure or a plan (what `model-description` and `fmu` package).
+fn load_any_scene(p: &Path) -> Result<Scene, String> {
     Scene::from_file(p).map_err(|e| e.to_string())
 }
 
@@ -577,6 +591,11 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     ),
                 };
                 let name = name.unwrap_or_else(|| format!("{}Plan", sc.name));
+                if name == sc.name {
+                    return Err(Failure::Input(format!(
+                        "--name {name}: the plan FMU would replace the structure's FMU of the same name"
+                    )));
+                }
                 let rho0 = path.points.first().map_or(0.0, |p| p.1);
                 let plan_sc = membrane::plan::plan_scene(&sc, &name, &plan, rho0, rho_end, &source);
                 let lib = match lib {
@@ -642,7 +661,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
             spin.finish_and_clear();
             r.map_err(Failure::Solver)?
         }
-        Cmd::ModelDescription { scene } => print!("{}", model_description(&load_scene(&scene)?)),
+        Cmd::ModelDescription { scene } => {
+            print!("{}", model_description(&load_any_scene(&scene)?))
+        }
         Cmd::Law { out } => {
             std::fs::write(&out, AnalyticLaw::default().to_csv()).map_err(|e| e.to_string())?
         }

@@ -285,6 +285,8 @@ impl RigidModel {
         let mut work = 0.0;
         let u_start = self.work_conjugate(q);
         let mut steps = 0usize;
+        // A ramped load has just stopped pressing into the stop the state rests on.
+        let mut released = false;
         // A work budget: 1000 times the substeps of the nominal size 0.05/ω, so that a load that
         // makes the motion far faster than the structure's own (a fraction of a microsecond per
         // substep) ends in a refused step, not in a host that waits for hours.
@@ -303,7 +305,7 @@ impl RigidModel {
             // Resting on a stop while the load presses into it: stays there (a held load to the
             // end of the step, a ramped one until it stops pressing).
             let at_stop = v == 0.0 && (q == qmax || q == qmin);
-            if at_stop {
+            if at_stop && !released {
                 let (f, _) = self.sys.generalized_force(q, load);
                 if (q == qmax && f >= 0.0) || (q == qmin && f <= 0.0) {
                     // Q = F·U' − R is linear in F: it changes sign at F = R/U'.
@@ -316,7 +318,11 @@ impl RigidModel {
                     if release.is_nan() || release >= h || release < t - 1e-9 * h {
                         break;
                     }
-                    t = release.max(t + 1e-12 * h);
+                    // Released at that time (or now, where the sign above is rounding): from
+                    // there the substep is integrated without testing the sign again, so that
+                    // rounding at the release time cannot hold the state on the stop.
+                    t = release.max(t);
+                    released = true;
                     continue;
                 }
             }
@@ -334,9 +340,16 @@ impl RigidModel {
                 }
                 continue;
             }
+            released = false;
             if q1 > qmax || q1 < qmin {
-                // Find the arrival at the stop by bisection on the substep length.
                 let bound = if q1 > qmax { qmax } else { qmin };
+                if q == bound && v == 0.0 {
+                    // Released from this stop by rounding only: the substep still presses into
+                    // it, and the state rests there through it (the sign is tested again after).
+                    t += hh;
+                    continue;
+                }
+                // Find the arrival at the stop by bisection on the substep length.
                 let (mut lo, mut hi) = (0.0, hh);
                 // Velocity at the end of the substep of length `hi` (v1 for the whole substep).
                 let mut vb = v1;
