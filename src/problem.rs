@@ -75,6 +75,7 @@ use crate::element::{
     flat_reference, Curvature, Mat36, PlateMaterial, PlateScratch, Quadrature, ThinPlate, Vec36,
 };
 use crate::mesh::{slot, DofMap, DofMapBuilder, Facet, Mesh};
+use crate::solve::linear::SparseSolver;
 use crate::solve::newton::{NonlinearSystem, ResidualNorms};
 use nalgebra::{SMatrix, SVector};
 
@@ -204,6 +205,10 @@ pub struct PlateProblem {
     pub crease_law: Option<CreaseLaw>,
     /// Further laws that couples name by `law` ≥ 1.
     pub extra_laws: Vec<CreaseLaw>,
+    /// A symmetric half model: the axis (0, 1, 2) of the normal of a mirror plane through the
+    /// origin that maps the structure, its supports and its loads onto themselves. The unknowns
+    /// are those of the facets on one side ([`Mirror`]); `None`: the whole structure.
+    pub mirror: Option<usize>,
 }
 
 impl PlateProblem {
@@ -222,6 +227,7 @@ impl PlateProblem {
             creases: Vec::new(),
             crease_law: None,
             extra_laws: Vec::new(),
+            mirror: None,
         }
     }
 }
@@ -244,6 +250,8 @@ pub enum ModelError {
     MissingCreaseLaw,
     /// A follower edge moment on an edge whose cross-edge direction is not perpendicular to it.
     SkewFollower { facet: usize, edge: usize },
+    /// The structure, its mesh, supports or loads are not mirror-symmetric: what is not.
+    NotSymmetric(String),
 }
 
 impl std::fmt::Display for ModelError {
@@ -270,6 +278,9 @@ impl std::fmt::Display for ModelError {
                 node_i.0, node_i.1, node_j.0, node_j.1
             ),
             ModelError::MissingCreaseLaw => write!(f, "creases need a crease law"),
+            ModelError::NotSymmetric(what) => {
+                write!(f, "no symmetric half model: {what}")
+            }
             ModelError::SkewFollower { facet, edge } => write!(
                 f,
                 "facet {facet}, edge {edge}: a follower edge moment needs a rectangular facet (the edge perpendicular to the facet's other edge)"
@@ -289,6 +300,162 @@ fn normal_axis(f: &Facet, fi: usize) -> Result<usize, ModelError> {
     } else {
         Err(ModelError::SupportNotAxisAligned { facet: fi })
     }
+}
+
+/// The mirror symmetry of a half model ([`PlateProblem::mirror`]): which facets carry the
+/// unknowns, and how the coordinates of the others follow from them.
+///
+/// A symmetric state of the whole structure has, at the mirror image of every node of a kept
+/// facet, the position and gradients reflected (the component along the plane's normal
+/// reversed; a gradient also takes the sign of how the image facet's edge direction maps). The
+/// DOF map makes each image coordinate the signed copy of its kept one; a coordinate that is its
+/// own negated copy (the normal component of a position or along-plane gradient on the plane)
+/// is zero. The elements of the image facets, and the crease couples between two image facets,
+/// are not evaluated: each kept one counts twice (`weight` 2), which gives the residual Tᵀr(Tx)
+/// and the tangent TᵀK(Tx)T of the whole structure exactly, T the expansion; a couple between a
+/// kept facet and its image (a crease on the plane) counts once. With the signs of the image
+/// coordinates reversed the same assembly is the tangent against antisymmetric perturbations.
+#[derive(Clone, Debug)]
+pub struct Mirror {
+    /// Axis of the plane's normal.
+    pub axis: usize,
+    /// Per facet: true if it carries unknowns, false if it is the image of one that does.
+    pub kept: Vec<bool>,
+    /// `(kept slot, image slot, sign)`: `q[image] = sign·q[kept]` in a symmetric state.
+    pub links: Vec<(usize, usize, f64)>,
+}
+
+impl Mirror {
+    /// Pairs every facet with its mirror image (the lower index is kept) and links the image
+    /// facets' coordinates to the kept ones; an error names what is not symmetric.
+    pub fn new(mesh: &Mesh, axis: usize) -> Result<Mirror, ModelError> {
+        if axis > 2 {
+            return Err(ModelError::NotSymmetric(format!("mirror axis {axis}")));
+        }
+        let reflect = |v: &Vector3<f64>| {
+            let mut w = *v;
+            w[axis] = -w[axis];
+            w
+        };
+        let size = mesh
+            .facets
+            .iter()
+            .map(|f| f.facet.a.norm().max(f.facet.b.norm()))
+            .fold(0.0, f64::max);
+        let tol = 1e-9 * size;
+        let nf = mesh.facets.len();
+        let corners = |f: usize| -> Vec<Vector3<f64>> {
+            (0..4)
+                .map(|c| mesh.facets[f].positions[mesh.facets[f].corner_node(c)])
+                .collect()
+        };
+        let image = (0..nf)
+            .map(|f| {
+                let cf = corners(f);
+                (0..nf)
+                    .find(|&g| {
+                        g != f
+                            && corners(g)
+                                .iter()
+                                .all(|p| cf.iter().any(|q| (reflect(p) - q).norm() <= tol))
+                    })
+                    .ok_or_else(|| {
+                        ModelError::NotSymmetric(format!(
+                            "facet {f} has no mirror image about the plane through the origin normal to axis {axis}"
+                        ))
+                    })
+            })
+            .collect::<Result<Vec<usize>, ModelError>>()?;
+        let kept: Vec<bool> = (0..nf).map(|f| f < image[f]).collect();
+        let mut links = Vec::new();
+        for g in (0..nf).filter(|&g| !kept[g]) {
+            let f = image[g];
+            let (fm, gm) = (&mesh.facets[f], &mesh.facets[g]);
+            // Each image gradient (r_x, r_y of facet g) is ± one of facet f's, reflected.
+            let hats = [fm.a_hat, fm.b_hat];
+            let mut grad = [(0usize, 0.0f64); 2];
+            for (k, gh) in [gm.a_hat, gm.b_hat].iter().enumerate() {
+                let r = reflect(gh);
+                let m = (0..2)
+                    .flat_map(|j| [(j, 1.0), (j, -1.0)])
+                    .find(|&(j, sg)| (r - hats[j] * sg).norm() <= 1e-9);
+                grad[k] = m.ok_or_else(|| {
+                    ModelError::NotSymmetric(format!(
+                        "the edges of facet {g} are not the mirror images of those of facet {f}"
+                    ))
+                })?;
+            }
+            for (ln, p) in gm.positions.iter().enumerate() {
+                let r = reflect(p);
+                let n = fm
+                    .positions
+                    .iter()
+                    .position(|q| (q - r).norm() <= tol)
+                    .ok_or_else(|| {
+                        ModelError::NotSymmetric(format!(
+                            "node {ln} of facet {g} is not the mirror image of a node of facet {f} (the meshes of the two facets are not mirror images: mesh and grading)"
+                        ))
+                    })?;
+                let (sn, sg) = (mesh.global_node(f, n), mesh.global_node(g, ln));
+                for c in 0..3 {
+                    let flip = if c == axis { -1.0 } else { 1.0 };
+                    links.push((slot(sn, c), slot(sg, c), flip));
+                    for (k, &(j, sign)) in grad.iter().enumerate() {
+                        links.push((
+                            slot(sn, 3 + 3 * j + c),
+                            slot(sg, 3 + 3 * k + c),
+                            flip * sign,
+                        ));
+                    }
+                }
+            }
+        }
+        Ok(Mirror { axis, kept, links })
+    }
+
+    /// How often a term between facets `a` and `b` counts: twice between kept facets (once
+    /// for its image), never between images, once between a kept facet and an image (a crease
+    /// on the plane, its own image).
+    fn weight_of_facets(&self, a: usize, b: usize) -> f64 {
+        match (self.kept[a], self.kept[b]) {
+            (true, true) => 2.0,
+            (false, false) => 0.0,
+            _ => 1.0,
+        }
+    }
+}
+
+/// The antisymmetric check of a half model: the DOF map of the antisymmetric perturbations, its
+/// pattern, tangent and solver.
+struct Antisymmetric {
+    dofs: DofMap,
+    pattern: SparsePattern,
+    tangent: SparseMatrix,
+    solver: SparseSolver,
+    element_signs: Vec<Option<Box<[f64; 36]>>>,
+    spring_signs: Vec<Option<[f64; 12]>>,
+}
+
+/// Scales the local matrix by `w` and, where given, by the signs of its coordinates
+/// (`m_ab ← w·σ_a·σ_b·m_ab`).
+fn weigh<const N: usize>(m: &mut SMatrix<f64, N, N>, w: f64, signs: Option<&[f64; N]>) {
+    match signs {
+        Some(sg) => {
+            for b in 0..N {
+                for a in 0..N {
+                    m[(a, b)] *= w * sg[a] * sg[b];
+                }
+            }
+        }
+        None if w != 1.0 => *m *= w,
+        None => {}
+    }
+}
+
+/// The signs of the slots where any is −1.
+fn signs_of<const N: usize>(dofs: &DofMap, slots: &[usize; N]) -> Option<[f64; N]> {
+    let sg = slots.map(|s| dofs.slot_sign[s]);
+    sg.iter().any(|v| *v != 1.0).then_some(sg)
 }
 
 /// Mesh + DOF map + elements + pattern + loads, and the residual/tangent.
@@ -332,6 +499,14 @@ pub struct StaticModel {
     position_unknowns: Vec<[Option<usize>; 3]>,
     /// Follower edge moments, one per loaded edge node.
     followers: Vec<Follower>,
+    /// Per element: how often it counts (1; a half model: 2 kept, 0 image, [`Mirror`]).
+    element_weight: Vec<f64>,
+    /// Per element: the signs of its slots where any is −1 (a half model's image slots).
+    element_signs: Vec<Option<Box<[f64; 36]>>>,
+    /// The mirror of a half model.
+    mirror: Option<Mirror>,
+    /// The antisymmetric check of a half model.
+    antisymmetric: Option<Box<Antisymmetric>>,
 }
 
 /// One edge node of a [`Load::FollowerEdgeMoment`]: the potential −λ·mw·θ of the rotation θ of
@@ -376,6 +551,10 @@ struct Spring {
     slots: [usize; 12],
     /// Sign s of θ = π − s·γ, fixed so that the reference fold angle lies in (0, π).
     orientation: f64,
+    /// How often it counts (1; a half model: [`Mirror`]).
+    weight: f64,
+    /// The signs of its slots where any is −1.
+    signs: Option<[f64; 12]>,
 }
 
 impl StaticModel {
@@ -420,61 +599,85 @@ impl StaticModel {
             });
         }
         let mesh = Mesh::new(&p.facets);
-        let mut b = DofMapBuilder::new(mesh.reference_coordinates());
-        for (fi, sup) in p.supports.iter().enumerate() {
-            for (edge, s) in sup.iter().enumerate() {
-                if *s == EdgeSupport::Free {
-                    continue;
+        let mirror = match p.mirror {
+            Some(axis) => {
+                if p.loads
+                    .iter()
+                    .any(|l| matches!(l, Load::FollowerEdgeMoment { .. }))
+                {
+                    return Err(ModelError::NotSymmetric(
+                        "follower edge moments are not supported by the half model".into(),
+                    ));
                 }
-                let fm = &mesh.facets[fi];
-                let (_, kt, kc) = fm.edge_tangent(edge);
-                let mut coords: Vec<usize> = match s {
-                    EdgeSupport::FullyFixed => (0..9).collect(),
-                    _ => {
-                        let ax = normal_axis(&fm.facet, fi)?;
-                        let mut c = vec![ax, 3 * kt + ax];
-                        if *s == EdgeSupport::Clamped {
-                            c.push(3 * kc + ax);
+                Some(Mirror::new(&mesh, axis)?)
+            }
+            None => None,
+        };
+        // The DOF map from the supports, fixes, shares and the mirror links (`flip` −1: the
+        // antisymmetric perturbations of a half model, on a zero reference).
+        let build_dofs = |reference: Vec<f64>, flip: f64| -> Result<DofMap, ModelError> {
+            let mut b = DofMapBuilder::new(reference);
+            for (fi, sup) in p.supports.iter().enumerate() {
+                for (edge, s) in sup.iter().enumerate() {
+                    if *s == EdgeSupport::Free {
+                        continue;
+                    }
+                    let fm = &mesh.facets[fi];
+                    let (_, kt, kc) = fm.edge_tangent(edge);
+                    let mut coords: Vec<usize> = match s {
+                        EdgeSupport::FullyFixed => (0..9).collect(),
+                        _ => {
+                            let ax = normal_axis(&fm.facet, fi)?;
+                            let mut c = vec![ax, 3 * kt + ax];
+                            if *s == EdgeSupport::Clamped {
+                                c.push(3 * kc + ax);
+                            }
+                            c
                         }
-                        c
-                    }
-                };
-                coords.sort_unstable();
-                for n in mesh.edge_nodes(fi, edge) {
-                    for &c in &coords {
-                        b.fix(slot(n, c));
+                    };
+                    coords.sort_unstable();
+                    for n in mesh.edge_nodes(fi, edge) {
+                        for &c in &coords {
+                            b.fix(slot(n, c));
+                        }
                     }
                 }
             }
-        }
-        for f in &p.fixes {
-            b.fix(slot(mesh.global_node(f.facet, f.node), f.coord));
-        }
-        for (s1, s2) in &p.shares {
-            b.share(
-                slot(mesh.global_node(s1.facet, s1.node), s1.coord),
-                slot(mesh.global_node(s2.facet, s2.node), s2.coord),
-            );
-        }
-        if p.remove_inplane_rigid {
-            let f0 = &p.facets[0];
-            let ax = normal_axis(f0, 0)?;
-            let inplane: Vec<usize> = (0..3).filter(|c| *c != ax).collect();
-            let n0 = mesh.corner_node(0, 0);
-            for &c in &inplane {
-                b.fix(slot(n0, c));
+            for f in &p.fixes {
+                b.fix(slot(mesh.global_node(f.facet, f.node), f.coord));
             }
-            let n1 = mesh.corner_node(0, 1);
-            let ah = f0.a.normalize();
-            // The component least aligned with A is the one most sensitive to rotation about z.
-            let c = if ah[inplane[0]].abs() < ah[inplane[1]].abs() {
-                inplane[0]
-            } else {
-                inplane[1]
-            };
-            b.fix(slot(n1, c));
-        }
-        let dofs = b.build();
+            for (s1, s2) in &p.shares {
+                b.share(
+                    slot(mesh.global_node(s1.facet, s1.node), s1.coord),
+                    slot(mesh.global_node(s2.facet, s2.node), s2.coord),
+                );
+            }
+            if p.remove_inplane_rigid {
+                let f0 = &p.facets[0];
+                let ax = normal_axis(f0, 0)?;
+                let inplane: Vec<usize> = (0..3).filter(|c| *c != ax).collect();
+                let n0 = mesh.corner_node(0, 0);
+                for &c in &inplane {
+                    b.fix(slot(n0, c));
+                }
+                let n1 = mesh.corner_node(0, 1);
+                let ah = f0.a.normalize();
+                // The component least aligned with A is the one most sensitive to rotation about z.
+                let c = if ah[inplane[0]].abs() < ah[inplane[1]].abs() {
+                    inplane[0]
+                } else {
+                    inplane[1]
+                };
+                b.fix(slot(n1, c));
+            }
+            if let Some(m) = &mirror {
+                for &(s1, s2, sign) in &m.links {
+                    b.share_signed(s1, s2, flip * sign);
+                }
+            }
+            Ok(b.build())
+        };
+        let dofs = build_dofs(mesh.reference_coordinates(), 1.0)?;
 
         let mels = mesh.elements();
         let mut elements = Vec::with_capacity(mels.len());
@@ -517,6 +720,10 @@ impl StaticModel {
                 couple: c.clone(),
                 slots,
                 orientation: gamma.signum(),
+                weight: mirror
+                    .as_ref()
+                    .map_or(1.0, |m| m.weight_of_facets(c.node_i.0, c.node_j.0)),
+                signs: signs_of(&dofs, &slots),
             });
         }
         if !springs.is_empty() && p.crease_law.is_none() {
@@ -533,6 +740,16 @@ impl StaticModel {
         // External load at λ = 1 on slots (computed before the pattern: displacement control
         // couples the loaded unknowns through QQᵀ, one more stencil).
         let load_full = external_load(&p.loads, &mesh, &elements, &element_slots);
+        if let Some(m) = &mirror {
+            let scale = load_full.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+            if let Some(&(s1, s2, _)) = m.links.iter().find(|&&(s1, s2, sign)| {
+                (load_full[s2] - sign * load_full[s1]).abs() > 1e-9 * scale
+            }) {
+                return Err(ModelError::NotSymmetric(format!(
+                    "the loads are not mirror-symmetric (coordinate slots {s1} and {s2})"
+                )));
+            }
+        }
         let mut load = vec![0.0; dofs.num_free];
         dofs.reduce_add(&load_full, &mut load);
         let loaded: Vec<Option<usize>> = (0..dofs.num_free)
@@ -543,6 +760,51 @@ impl StaticModel {
             stencils.push(loaded);
         }
         let pattern = SparsePattern::new(dofs.num_free, &stencils);
+        let element_weight: Vec<f64> = mels
+            .iter()
+            .map(|el| {
+                mirror
+                    .as_ref()
+                    .map_or(1.0, |m| m.weight_of_facets(el.facet, el.facet))
+            })
+            .collect();
+        let element_signs = element_slots
+            .iter()
+            .map(|sl| signs_of(&dofs, sl).map(Box::new))
+            .collect();
+        let antisymmetric = match &mirror {
+            None => None,
+            Some(_) => {
+                let anti = build_dofs(vec![0.0; mesh.num_slots()], -1.0)?;
+                let mut st: Vec<Vec<Option<usize>>> = element_slots
+                    .iter()
+                    .map(|sl| sl.iter().map(|&k| anti.slot_dof[k]).collect())
+                    .collect();
+                for sp in &springs {
+                    st.push(sp.slots.iter().map(|&k| anti.slot_dof[k]).collect());
+                }
+                let pattern = SparsePattern::new(anti.num_free, &st);
+                let solver = SparseSolver::new(&pattern).map_err(|e| {
+                    ModelError::NotSymmetric(format!(
+                        "the antisymmetric check's symbolic factorization: {e:?}"
+                    ))
+                })?;
+                Some(Box::new(Antisymmetric {
+                    tangent: SparseMatrix::zeros(&pattern),
+                    element_signs: element_slots
+                        .iter()
+                        .map(|sl| signs_of(&anti, sl).map(Box::new))
+                        .collect(),
+                    spring_signs: springs
+                        .iter()
+                        .map(|sp| signs_of(&anti, &sp.slots))
+                        .collect(),
+                    dofs: anti,
+                    pattern,
+                    solver,
+                }))
+            }
+        };
         let position_unknowns = (0..mesh.num_nodes)
             .map(|n| [0, 1, 2].map(|c| dofs.slot_dof[slot(n, c)]))
             .filter(|u| u.iter().any(Option::is_some))
@@ -578,6 +840,10 @@ impl StaticModel {
             extra_laws: p.extra_laws.clone(),
             position_unknowns,
             followers,
+            element_weight,
+            element_signs,
+            mirror,
+            antisymmetric,
         };
         let x0 = model.initial_state();
         let mut r = vec![0.0; model.dofs.num_free];
@@ -912,10 +1178,86 @@ impl StaticModel {
         let mut m = SparseMatrix::zeros(&self.pattern);
         let mut me = Mat36::zeros();
         for (ei, el) in self.elements.iter().enumerate() {
+            if self.element_weight[ei] == 0.0 {
+                continue;
+            }
             el.mass_matrix_into(&mut me);
+            weigh(
+                &mut me,
+                self.element_weight[ei],
+                self.element_signs[ei].as_deref(),
+            );
             m.add(&self.pattern, StencilId(ei), me.as_slice());
         }
         m
+    }
+
+    /// A half model ([`PlateProblem::mirror`]): whether the tangent at `x` is positive definite
+    /// against antisymmetric perturbations (the symmetric state is stable against breaking the
+    /// symmetry); `None` for a whole structure. One assembly and one LLᵀ factorization of the
+    /// antisymmetric system, the size of the half model's.
+    pub fn antisymmetric_stable(&mut self, x: &[f64]) -> Option<bool> {
+        let mut anti = self.antisymmetric.take()?;
+        self.dofs.expand_into(x, &mut self.q);
+        anti.tangent.clear();
+        for ei in 0..self.elements.len() {
+            let w = self.element_weight[ei];
+            if w == 0.0 {
+                continue;
+            }
+            let s = &self.element_slots[ei];
+            let e = Vec36::from_fn(|i, _| self.q[s[i]]);
+            self.elements[ei].force_and_tangent_with(
+                &e,
+                &mut self.fe,
+                &mut self.ke,
+                &mut self.scratch,
+            );
+            weigh(&mut self.ke, w, anti.element_signs[ei].as_deref());
+            anti.pattern
+                .scatter_add(StencilId(ei), self.ke.as_slice(), &mut anti.tangent.values);
+        }
+        let n_el = self.elements.len();
+        let mut qc = SVector::<f64, 12>::zeros();
+        let mut kc = SMatrix::<f64, 12, 12>::zeros();
+        for (si, s) in self.springs.iter().enumerate() {
+            if s.weight == 0.0 {
+                continue;
+            }
+            let law = law_of(&self.law, &self.extra_laws, s.couple.law).expect("checked in new");
+            let xs = SVector::<f64, 12>::from_fn(|k, _| self.q[s.slots[k]]);
+            let l = s.couple.length;
+            let theta = fold_angle_value(&xs, s.couple.tangent, s.orientation);
+            let (m, dm) = law.moment_theta(theta);
+            spring_force_tangent(
+                &xs,
+                s.couple.tangent,
+                s.orientation,
+                l * m,
+                l * dm,
+                &mut qc,
+                &mut kc,
+            );
+            weigh(&mut kc, s.weight, anti.spring_signs[si].as_ref());
+            anti.pattern.scatter_add(
+                StencilId(n_el + si),
+                kc.as_slice(),
+                &mut anti.tangent.values,
+            );
+        }
+        let stable = anti.dofs.num_free == 0 || anti.solver.factorize_llt(&anti.tangent.values);
+        self.antisymmetric = Some(anti);
+        Some(stable)
+    }
+
+    /// The mirror of a half model.
+    pub fn mirror(&self) -> Option<&Mirror> {
+        self.mirror.as_ref()
+    }
+
+    /// Unknowns of the antisymmetric perturbations of a half model.
+    pub fn antisymmetric_unknowns(&self) -> Option<usize> {
+        self.antisymmetric.as_ref().map(|a| a.dofs.num_free)
     }
 
     /// Reduced generalized force of a uniform acceleration field `g` (m/s², gravity) on the
@@ -967,6 +1309,10 @@ impl StaticModel {
         }
         let mut energy = 0.0;
         for ei in 0..self.elements.len() {
+            let w = self.element_weight[ei];
+            if w == 0.0 {
+                continue;
+            }
             let s = &self.element_slots[ei];
             let e = Vec36::from_fn(|i, _| self.q[s[i]]);
             match what {
@@ -977,6 +1323,7 @@ impl StaticModel {
                         &mut self.ke,
                         &mut self.scratch,
                     );
+                    weigh(&mut self.ke, w, self.element_signs[ei].as_deref());
                     self.pattern.scatter_add(
                         StencilId(ei),
                         self.ke.as_slice(),
@@ -984,18 +1331,21 @@ impl StaticModel {
                     );
                 }
                 Evaluation::EnergyForce => {
-                    energy += self.elements[ei].energy_and_force_into(&e, &mut self.fe);
+                    energy += w * self.elements[ei].energy_and_force_into(&e, &mut self.fe);
                 }
                 Evaluation::Force => self.elements[ei].elastic_force_into(&e, &mut self.fe),
             }
             for (&slot, f) in s.iter().zip(self.fe.iter()) {
-                self.f_full[slot] += f;
+                self.f_full[slot] += w * f;
             }
         }
         let n_el = self.elements.len();
         let mut qc = SVector::<f64, 12>::zeros();
         let mut kc = SMatrix::<f64, 12, 12>::zeros();
         for (si, s) in self.springs.iter().enumerate() {
+            if s.weight == 0.0 {
+                continue;
+            }
             let law = law_of(&self.law, &self.extra_laws, s.couple.law).expect("checked in new");
             let x = SVector::<f64, 12>::from_fn(|k, _| self.q[s.slots[k]]);
             let l = s.couple.length;
@@ -1011,6 +1361,7 @@ impl StaticModel {
                     &mut qc,
                     &mut kc,
                 );
+                weigh(&mut kc, s.weight, s.signs.as_ref());
                 self.pattern.scatter_add(
                     StencilId(n_el + si),
                     kc.as_slice(),
@@ -1025,11 +1376,11 @@ impl StaticModel {
                     &mut qc,
                 );
                 if what == Evaluation::EnergyForce {
-                    energy += l * law.energy_theta(theta);
+                    energy += s.weight * l * law.energy_theta(theta);
                 }
             }
             for (&slot, f) in s.slots.iter().zip(qc.iter()) {
-                self.f_full[slot] += f;
+                self.f_full[slot] += s.weight * f;
             }
         }
         for fl in &self.followers {
@@ -1052,7 +1403,7 @@ impl StaticModel {
         let mut reaction = 0.0;
         for (s, d) in self.dofs.slot_dof.iter().enumerate() {
             match d {
-                Some(k) => r[*k] += self.f_full[s],
+                Some(k) => r[*k] += self.dofs.slot_sign[s] * self.f_full[s],
                 None => reaction += self.f_full[s] * self.f_full[s],
             }
         }

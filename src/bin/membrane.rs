@@ -78,6 +78,13 @@ enum Cmd {
         /// Relative residual tolerance of the equilibrium solves (solver.tolerance).
         #[arg(long)]
         tolerance: Option<f64>,
+        /// Flexible Miura-ori unit, quasi-static under force control: the symmetric half model
+        /// (mesh.half_model). Each accepted state is checked for stability against
+        /// antisymmetric perturbations; where that first fails, the load is printed on stderr
+        /// (the whole unit leaves the symmetric branch there, and the rows after it are of the
+        /// symmetric branch only).
+        #[arg(long)]
+        half_model: bool,
         /// Flexible: trace the equilibrium path under displacement control of the load pattern
         /// (through limit points of the input) until the input reaches --load; CSV per step.
         #[arg(long)]
@@ -678,6 +685,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             young,
             crease_grading,
             tolerance,
+            half_model,
             is_static,
             displacement,
             integrator_tolerance,
@@ -746,6 +754,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
             }
             if let Some(t) = tolerance {
                 sc.solver.tolerance = t;
+            }
+            if half_model {
+                sc.mesh.half_model = true;
             }
             if let Some(t) = integrator_tolerance {
                 sc.solver.integrator_tolerance = t;
@@ -921,6 +932,14 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     Failure::Solver(format!("t = {}: {e}", k as f64 * step))
                 })?;
                 print(k as f64 * step, f, model.as_ref());
+                if let Some(at) = model.step_work().symmetry_lost {
+                    bar.suspend(|| {
+                        eprintln!(
+                            "membrane: warning: t = {}: the half model's state at input {at:.6e} is unstable against antisymmetric perturbations: the whole unit leaves the symmetric branch there, and the rows from here on are of the symmetric branch only",
+                            k as f64 * step
+                        )
+                    });
+                }
                 bar.set_position(k as u64);
                 if !bar.is_hidden() {
                     // Outputs again only where the bar is drawn (a terminal).

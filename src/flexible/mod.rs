@@ -162,6 +162,17 @@ pub struct FlexibleModel {
     pub snaps: usize,
     /// The snaps of the last step (input, largest node jump).
     last_snaps: Vec<crate::simulation::SnapEvent>,
+    /// A half model: the first input at which an accepted state was unstable against
+    /// antisymmetric perturbations (the whole unit leaves the symmetric branch there); the
+    /// states after it are of a branch the unit does not follow. Not part of [`State`]: it is
+    /// the history of this instance's path.
+    pub symmetry_lost: Option<f64>,
+    /// Antisymmetric checks made (one per accepted increment until the first failure).
+    pub antisymmetric_checks: usize,
+    /// The last input at which the antisymmetric check passed (0 before any).
+    pub symmetric_stable_at: f64,
+    /// `symmetry_lost` if the last step lost it.
+    lost_in_step: Option<f64>,
     /// When set, every converged path increment is appended as (input, unknowns).
     pub recorder: Option<Vec<(f64, Vec<f64>)>>,
     /// The actuator's input is the work-conjugate displacement U (from the initial state).
@@ -291,6 +302,14 @@ pub fn plate_problem_with_laws(
                 }
             }
         }
+    }
+    if scene.mesh.half_model && !matches!(scene.geometry, crate::scene::Geometry::MiuraUnit { .. })
+    {
+        return Err(scene_err(
+            "mesh.half_model",
+            "the symmetric half model is the Miura-ori unit's (mirror plane y = 0 through o)"
+                .into(),
+        ));
     }
     if scene.actuators.is_empty() || layout.loads.len() != scene.actuators.len() {
         return Err(scene_err(
@@ -471,6 +490,8 @@ pub fn plate_problem_with_laws(
         creases,
         crease_law: Some(law),
         extra_laws: extra.iter().map(|(_, l)| l.clone()).collect(),
+        // The Miura-ori unit's mirror plane y = 0 through o holds the creases x1 and x3.
+        mirror: scene.mesh.half_model.then_some(1),
     })
 }
 
@@ -490,6 +511,14 @@ impl FlexibleModel {
         {
             return Err(BuildError::NotImplemented(
                 "fidelity = flexible with mode = dynamic and control = displacement: a prescribed U(t) of the work-conjugate displacement is a constraint on the motion (an index-3 DAE with the force as its multiplier), which the integrator does not have; drive the dynamic unit by force (MiuraOri.fmu) or use mode = quasistatic".into(),
+            ));
+        }
+        if scene.mesh.half_model
+            && (scene.simulation.mode == Mode::Dynamic
+                || scene.actuators[0].control == ActuatorControl::Displacement)
+        {
+            return Err(BuildError::NotImplemented(
+                "mesh.half_model = true with mode = dynamic or control = displacement: the half model checks its states for stability against antisymmetric perturbations on the quasi-static path under force control only; use the whole unit".into(),
             ));
         }
         // The stress-free reference: a pattern's folded rest state, else the rigid rest state.
@@ -628,6 +657,10 @@ impl FlexibleModel {
             input_scale,
             snaps: 0,
             last_snaps: Vec::new(),
+            symmetry_lost: None,
+            antisymmetric_checks: 0,
+            symmetric_stable_at: 0.0,
+            lost_in_step: None,
             recorder: None,
             displacement: scene.actuators[0].control == ActuatorControl::Displacement,
             u_ref: 0.0,
@@ -1037,6 +1070,16 @@ impl FlexibleModel {
                     }
                     history.push((st, trial.clone()));
                     x.copy_from_slice(&trial);
+                    if self.symmetry_lost.is_none() && !displacement {
+                        if let Some(stable) = self.sys.antisymmetric_stable(&trial) {
+                            self.antisymmetric_checks += 1;
+                            if stable {
+                                self.symmetric_stable_at = st;
+                            } else {
+                                self.symmetry_lost = Some(st);
+                            }
+                        }
+                    }
                     if let Some(r) = &mut self.recorder {
                         r.push((ft, trial.clone()));
                     }
@@ -1425,7 +1468,14 @@ impl Model for FlexibleModel {
             self.force = self.reaction(&x);
             w
         } else {
-            self.last_iterations = self.follow(&mut x, f0, f1)?;
+            let lost = self.symmetry_lost;
+            self.lost_in_step = None;
+            self.last_iterations = self.follow(&mut x, f0, f1).inspect_err(|_| {
+                self.symmetry_lost = lost;
+            })?;
+            if lost.is_none() {
+                self.lost_in_step = self.symmetry_lost;
+            }
             self.force = f1;
             let q_after = self.sys.coordinates(&x);
             f1 * (self.work_conjugate(&q_after) - self.work_conjugate(&q_before))
@@ -1547,6 +1597,7 @@ impl Model for FlexibleModel {
             iterations: self.last_iterations,
             increments: self.last_increments,
             snaps: self.last_snaps.clone(),
+            symmetry_lost: self.lost_in_step,
         }
     }
 

@@ -396,6 +396,12 @@ pub struct Mesh {
     /// (node fractions t^p from a crease edge; 1 = uniform, the paper's meshes). The facets bend
     /// in a boundary layer along each crease that uniform meshes do not resolve. Default 1.
     pub crease_grading: f64,
+    /// Flexible Miura-ori unit, quasi-static under force control: the symmetric half model
+    /// (facets on one side of the mirror plane y = 0 through o, where the creases x1 and x3 lie).
+    /// It follows the symmetric branch only: each accepted state is checked for stability against
+    /// antisymmetric perturbations, and from the first input where that fails the whole unit
+    /// would leave the branch (the outputs say so). Default false.
+    pub half_model: bool,
 }
 
 impl Default for Mesh {
@@ -405,6 +411,7 @@ impl Default for Mesh {
             nx: 20,
             ny: 10,
             crease_grading: 1.0,
+            half_model: false,
         }
     }
 }

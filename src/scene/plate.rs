@@ -518,6 +518,7 @@ impl PlateScene {
             creases: Vec::new(),
             crease_law: None,
             extra_laws: Vec::new(),
+            mirror: None,
         })
     }
 }

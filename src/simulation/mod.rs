@@ -213,6 +213,10 @@ pub struct StepWork {
     pub increments: usize,
     /// Snaps, in order.
     pub snaps: Vec<SnapEvent>,
+    /// A symmetric half model: the input at which, in this step, a state was first found
+    /// unstable against antisymmetric perturbations (the whole structure leaves the symmetric
+    /// branch there).
+    pub symmetry_lost: Option<f64>,
 }
 
 impl StepWork {
