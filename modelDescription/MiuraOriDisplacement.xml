@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MiuraOriDisplacement" guid="{4e337451-fb2a-0fb6-053a-295db3ac6b40}" description="Miura-ori unit membrane deployed by a position-controlled drive: the work-conjugate displacement U of the corner dragging forces is prescribed, the force F1 is an output (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraOriDisplacement" guid="{749f34ea-e588-100c-5f29-ec07f0c34bc6}" description="Miura-ori unit membrane deployed by a position-controlled drive: the work-conjugate displacement U of the corner dragging forces is prescribed, the force F1 is an output (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MiuraOriDisplacement" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -183,6 +183,12 @@
     <ScalarVariable name="rho_tolerance" valueReference="42" description="fidelity from a tolerance: when &gt; 0, the model is built with the fidelity, mesh and grading of the cheapest setting whose measured error in rho (from 10% of the load on, against a converged reference) is within it, whatever those parameters are set to (they read back as set); measured on the shipped Miura-ori unit and Z-fold, quasi-static; the choice is logged, and fmi2ExitInitializationMode returns a warning where the data do not apply or no setting meets it (0: off)" causality="parameter" variability="fixed" initial="exact">
       <Real start="0.0"/>
     </ScalarVariable>
+    <ScalarVariable name="half_model" valueReference="43" description="flexible, quasi-static under force control: 1 = the symmetric half model (the facets on one side of the mirror plane y = 0, where creases x1 and x3 lie): the unit held in z at D as well as at B (the paper holds B alone, which then carries the loads&apos; moment about y and makes the whole unit asymmetric: up to 0.034 in rho and 3.9 deg in the crease angles on 4x4 to 8x8 meshes, p = 3; the half model logs this as a warning at initialization); on the unit held at B and D it equals the whole unit (rho within 1e-6) at 1.3 to 2.7x less cost, and each accepted state is checked for stability against antisymmetric perturbations (symmetry_unstable, logged with its input); 0 = the whole unit" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="symmetry_unstable" valueReference="44" description="half model (half_model = 1): 1 while the state is unstable against antisymmetric perturbations (the whole unit is off the symmetric branch there, and the outputs are of the symmetric branch only; each change is logged with its input); always 0 for the whole unit" causality="output" variability="discrete" initial="calculated">
+      <Integer/>
+    </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
     <Outputs>
@@ -206,6 +212,7 @@
       <Unknown index="39"/>
       <Unknown index="40"/>
       <Unknown index="41"/>
+      <Unknown index="44"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="2"/>
@@ -228,6 +235,7 @@
       <Unknown index="39"/>
       <Unknown index="40"/>
       <Unknown index="41"/>
+      <Unknown index="44"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

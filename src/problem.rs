@@ -507,6 +507,9 @@ pub struct StaticModel {
     mirror: Option<Mirror>,
     /// The antisymmetric check of a half model.
     antisymmetric: Option<Box<Antisymmetric>>,
+    /// A half model: the slots fixed only because their mirror image is (supports that the
+    /// problem states on one side only).
+    mirrored_fixes: Vec<usize>,
 }
 
 /// One edge node of a [`Load::FollowerEdgeMoment`]: the potential −λ·mw·θ of the rotation θ of
@@ -615,69 +618,91 @@ impl StaticModel {
         };
         // The DOF map from the supports, fixes, shares and the mirror links (`flip` −1: the
         // antisymmetric perturbations of a half model, on a zero reference).
-        let build_dofs = |reference: Vec<f64>, flip: f64| -> Result<DofMap, ModelError> {
-            let mut b = DofMapBuilder::new(reference);
-            for (fi, sup) in p.supports.iter().enumerate() {
-                for (edge, s) in sup.iter().enumerate() {
-                    if *s == EdgeSupport::Free {
-                        continue;
-                    }
-                    let fm = &mesh.facets[fi];
-                    let (_, kt, kc) = fm.edge_tangent(edge);
-                    let mut coords: Vec<usize> = match s {
-                        EdgeSupport::FullyFixed => (0..9).collect(),
-                        _ => {
-                            let ax = normal_axis(&fm.facet, fi)?;
-                            let mut c = vec![ax, 3 * kt + ax];
-                            if *s == EdgeSupport::Clamped {
-                                c.push(3 * kc + ax);
+        let build_dofs_mirrored =
+            |reference: Vec<f64>, flip: f64, mirrored: bool| -> Result<DofMap, ModelError> {
+                let mut b = DofMapBuilder::new(reference);
+                for (fi, sup) in p.supports.iter().enumerate() {
+                    for (edge, s) in sup.iter().enumerate() {
+                        if *s == EdgeSupport::Free {
+                            continue;
+                        }
+                        let fm = &mesh.facets[fi];
+                        let (_, kt, kc) = fm.edge_tangent(edge);
+                        let mut coords: Vec<usize> = match s {
+                            EdgeSupport::FullyFixed => (0..9).collect(),
+                            _ => {
+                                let ax = normal_axis(&fm.facet, fi)?;
+                                let mut c = vec![ax, 3 * kt + ax];
+                                if *s == EdgeSupport::Clamped {
+                                    c.push(3 * kc + ax);
+                                }
+                                c
                             }
-                            c
-                        }
-                    };
-                    coords.sort_unstable();
-                    for n in mesh.edge_nodes(fi, edge) {
-                        for &c in &coords {
-                            b.fix(slot(n, c));
+                        };
+                        coords.sort_unstable();
+                        for n in mesh.edge_nodes(fi, edge) {
+                            for &c in &coords {
+                                b.fix(slot(n, c));
+                            }
                         }
                     }
                 }
-            }
-            for f in &p.fixes {
-                b.fix(slot(mesh.global_node(f.facet, f.node), f.coord));
-            }
-            for (s1, s2) in &p.shares {
-                b.share(
-                    slot(mesh.global_node(s1.facet, s1.node), s1.coord),
-                    slot(mesh.global_node(s2.facet, s2.node), s2.coord),
-                );
-            }
-            if p.remove_inplane_rigid {
-                let f0 = &p.facets[0];
-                let ax = normal_axis(f0, 0)?;
-                let inplane: Vec<usize> = (0..3).filter(|c| *c != ax).collect();
-                let n0 = mesh.corner_node(0, 0);
-                for &c in &inplane {
-                    b.fix(slot(n0, c));
+                for f in &p.fixes {
+                    b.fix(slot(mesh.global_node(f.facet, f.node), f.coord));
                 }
-                let n1 = mesh.corner_node(0, 1);
-                let ah = f0.a.normalize();
-                // The component least aligned with A is the one most sensitive to rotation about z.
-                let c = if ah[inplane[0]].abs() < ah[inplane[1]].abs() {
-                    inplane[0]
-                } else {
-                    inplane[1]
-                };
-                b.fix(slot(n1, c));
-            }
-            if let Some(m) = &mirror {
-                for &(s1, s2, sign) in &m.links {
-                    b.share_signed(s1, s2, flip * sign);
+                for (s1, s2) in &p.shares {
+                    b.share(
+                        slot(mesh.global_node(s1.facet, s1.node), s1.coord),
+                        slot(mesh.global_node(s2.facet, s2.node), s2.coord),
+                    );
                 }
-            }
-            Ok(b.build())
+                if p.remove_inplane_rigid {
+                    let f0 = &p.facets[0];
+                    let ax = normal_axis(f0, 0)?;
+                    let inplane: Vec<usize> = (0..3).filter(|c| *c != ax).collect();
+                    let n0 = mesh.corner_node(0, 0);
+                    for &c in &inplane {
+                        b.fix(slot(n0, c));
+                    }
+                    let n1 = mesh.corner_node(0, 1);
+                    let ah = f0.a.normalize();
+                    // The component least aligned with A is the one most sensitive to rotation about z.
+                    let c = if ah[inplane[0]].abs() < ah[inplane[1]].abs() {
+                        inplane[0]
+                    } else {
+                        inplane[1]
+                    };
+                    b.fix(slot(n1, c));
+                }
+                if let (Some(m), true) = (&mirror, mirrored) {
+                    for &(s1, s2, sign) in &m.links {
+                        b.share_signed(s1, s2, flip * sign);
+                    }
+                }
+                Ok(b.build())
+            };
+        let build_dofs = |reference: Vec<f64>, flip: f64| -> Result<DofMap, ModelError> {
+            build_dofs_mirrored(reference, flip, true)
         };
         let dofs = build_dofs(mesh.reference_coordinates(), 1.0)?;
+        // Supports of a half model whose mirror images the problem does not hold: the half model
+        // holds them (each image coordinate is its kept one's copy).
+        let mirrored_fixes: Vec<usize> = match &mirror {
+            Some(m) => {
+                let plain = build_dofs_mirrored(mesh.reference_coordinates(), 1.0, false)?;
+                let fixed = |s: usize| plain.slot_dof[s].is_none();
+                let mut v: Vec<usize> = m
+                    .links
+                    .iter()
+                    .filter(|&&(s1, s2, _)| fixed(s1) != fixed(s2))
+                    .map(|&(s1, s2, _)| if fixed(s1) { s2 } else { s1 })
+                    .collect();
+                v.sort_unstable();
+                v.dedup();
+                v
+            }
+            None => Vec::new(),
+        };
 
         let mels = mesh.elements();
         let mut elements = Vec::with_capacity(mels.len());
@@ -844,6 +869,7 @@ impl StaticModel {
             element_signs,
             mirror,
             antisymmetric,
+            mirrored_fixes,
         };
         let x0 = model.initial_state();
         let mut r = vec![0.0; model.dofs.num_free];
@@ -1248,6 +1274,13 @@ impl StaticModel {
         let stable = anti.dofs.num_free == 0 || anti.solver.factorize_llt(&anti.tangent.values);
         self.antisymmetric = Some(anti);
         Some(stable)
+    }
+
+    /// A half model: the coordinate slots that are fixed only because their mirror image is (a
+    /// support the problem states on one side of the plane only; empty when the supports are
+    /// symmetric).
+    pub fn mirrored_fixes(&self) -> &[usize] {
+        &self.mirrored_fixes
     }
 
     /// The mirror of a half model.

@@ -11,7 +11,18 @@ use membrane::solve::linear::SparseSolver;
 use membrane::solve::newton::{newton_solve, NewtonOptions, NonlinearSystem};
 use membrane::{Model, Scene};
 
+/// The shipped unit, flexible, with the mirror image of B's support (D fixed in z as well), so
+/// that the whole unit is symmetric: with B alone it carries the loads' moment about y at B.
 fn scene(n: u32, p: f64) -> Scene {
+    let mut sc = shipped(n, p);
+    sc.supports.push(membrane::scene::Support {
+        at: "D".into(),
+        fix: vec!["z".into()],
+    });
+    sc
+}
+
+fn shipped(n: u32, p: f64) -> Scene {
     let mut sc = Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
     sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
     sc.mesh.n = n;
@@ -164,8 +175,8 @@ fn the_antisymmetric_check_is_the_whole_units_stability() {
 }
 
 /// The flexible models: the half model's path is the whole unit's while the whole unit stays
-/// symmetric (4×4, p = 3: to 0.005 N), and it reports the input where the antisymmetric check
-/// first fails, bracketing where the whole unit's θ2 and θ4 separate.
+/// symmetric (4×4, p = 3), and it reports the input where the antisymmetric check first fails,
+/// where the whole unit's θ2 and θ4 separate.
 #[test]
 fn the_half_model_follows_the_whole_unit_until_the_symmetry_breaks() {
     let law = CreaseLaw::default_law();
@@ -174,9 +185,13 @@ fn the_half_model_follows_the_whole_unit_until_the_symmetry_breaks() {
     sh.mesh.half_model = true;
     let mut full = FlexibleModel::new(&sc, law.clone()).unwrap();
     let mut half = FlexibleModel::new(&sh, law).unwrap();
+    assert!(
+        half.build_note().is_none(),
+        "symmetric supports: nothing to say"
+    );
     let o = (full.outputs(), half.outputs());
     assert!((o.0.rho - o.1.rho).abs() < 1e-12, "{} {}", o.0.rho, o.1.rho);
-    let mut separated = None;
+    let (mut last_symmetric, mut first_split) = (0.0, None);
     for k in 1..=20 {
         let f = 0.001 * k as f64;
         full.step(&[f], 0.1).unwrap();
@@ -190,28 +205,67 @@ fn the_half_model_follows_the_whole_unit_until_the_symmetry_breaks() {
             (b.theta[1] - b.theta[3]).abs().to_degrees()
         );
         assert!((b.theta[1] - b.theta[3]).abs() < 1e-12);
-        if f <= 0.005 {
-            assert!((a.rho - b.rho).abs() < 1e-8, "{} {}", a.rho, b.rho);
-            // The whole unit is not exactly symmetric in rounding: near the bifurcation that
-            // imperfection grows (|θ2 − θ4| 1e-5° at 0.005 N).
+        if split < 1e-9 {
+            // Symmetric: the same state.
+            assert!(first_split.is_none());
+            assert!((a.rho - b.rho).abs() < 1e-9, "{} {}", a.rho, b.rho);
             for (x, y) in a.theta.iter().zip(&b.theta) {
-                assert!((x - y).abs() < 1e-6, "{x} {y}");
+                assert!((x - y).abs() < 1e-9, "{x} {y}");
             }
-        }
-        if separated.is_none() && split > 1e-3 {
-            separated = Some(f);
+            assert!((a.e_strain - b.e_strain).abs() <= 1e-6 * a.e_strain);
+            last_symmetric = f;
+        } else if first_split.is_none() {
+            first_split = Some(f);
         }
     }
     let lost = half
         .symmetry_lost
         .expect("the symmetric branch loses stability");
-    let sep = separated.expect("the whole unit's creases 2 and 4 separate");
+    let split = first_split.expect("the whole unit breaks the symmetry");
     println!(
-        "antisymmetric check: stable at {:.5} N, unstable at {lost:.5} N; the whole unit's theta2 and theta4 separate by 1e-3 deg by {sep:.3} N",
+        "antisymmetric check: stable at {:.5} N, unstable at {lost:.5} N; the whole unit symmetric at {last_symmetric:.3} N, not at {split:.3} N",
         half.symmetric_stable_at
     );
-    assert!(half.symmetric_stable_at < lost);
-    assert!(half.symmetric_stable_at <= sep + 1e-12 && lost <= sep + 0.002);
+    // The bifurcation lies in both brackets.
+    assert!(half.symmetric_stable_at < split && last_symmetric < lost);
+    assert!(half.step_work().symmetry_unstable);
+    // The symmetric branch is stable again from about 0.33 N (4×4, p = 3), and the whole unit
+    // comes back to it: the half model is the whole unit again there.
+    let mut back = None;
+    for k in 1..=10 {
+        let f = 0.02 + 0.05 * k as f64;
+        full.step(&[f], 0.1).unwrap();
+        half.step(&[f], 0.1).unwrap();
+        let (a, b) = (full.outputs(), half.outputs());
+        let split = (a.theta[1] - a.theta[3]).abs().to_degrees();
+        let unstable = half.step_work().symmetry_unstable;
+        println!(
+            "F1 = {f:.3} N: rho {:.12} / {:.12}, whole unit |theta2 - theta4| {split:.2e} deg, half model antisymmetric unstable {unstable}",
+            a.rho, b.rho
+        );
+        if !unstable && back.is_none() {
+            back = Some(f);
+        }
+        if back.is_some_and(|b| f > b) {
+            assert!(!unstable);
+            assert!(split < 1e-9, "{split}");
+            // The same equilibrium, to the solver's tolerance (both paths converge to 1e-10
+            // of the load scale in the residual, from different iterates).
+            assert!((a.rho - b.rho).abs() < 1e-7, "{} {}", a.rho, b.rho);
+        }
+    }
+    assert!(back.is_some_and(|b| b < 0.5), "stable again by 0.5 N");
+}
+
+/// With the shipped supports (B alone fixed in z) the half model says that it holds D too.
+#[test]
+fn the_half_model_says_when_it_mirrors_a_support() {
+    let mut sh = shipped(2, 1.0);
+    sh.mesh.half_model = true;
+    let half = FlexibleModel::new(&sh, CreaseLaw::default_law()).unwrap();
+    let note = half.build_note().expect("a note");
+    println!("{note}");
+    assert!(note.contains("D in z"), "{note}");
 }
 
 /// Refusals: the half model of another scene, in dynamics, under displacement control.
@@ -234,4 +288,74 @@ fn the_half_model_is_refused_where_it_does_not_apply() {
         panic!("the Z-fold has no half model");
     };
     assert!(e.to_string().contains("Miura-ori unit"), "{e}");
+}
+
+/// Experiment (ignored): along the half model's path on a mesh, the whole unit's LLᵀ at the
+/// expanded states against the half model's antisymmetric check.
+#[test]
+#[ignore]
+fn experiment_whole_unit_stability_along_the_half_path() {
+    let n: u32 = std::env::var("HALF_N").map_or(8, |v| v.parse().unwrap());
+    let p: f64 = std::env::var("HALF_P").map_or(1.0, |v| v.parse().unwrap());
+    let sc = scene(n, p);
+    let (mut full, _) = models(&sc);
+    let mut sh = sc.clone();
+    sh.mesh.half_model = true;
+    let mut half = FlexibleModel::new(&sh, CreaseLaw::default_law()).unwrap();
+    let mut whole = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
+    let mut solver = SparseSolver::new(&full.pattern).unwrap();
+    for k in 1..=20 {
+        let f = 0.05 * k as f64;
+        half.step(&[f], 0.1).unwrap();
+        whole.step(&[f], 0.1).unwrap();
+        let x = half.state().q.clone();
+        let xf = expand(&full, &half.sys, &x);
+        let mut r = vec![0.0; xf.len()];
+        let norms = full.residual_and_tangent(&xf, f, &mut r);
+        let pd = solver.factorize_llt(full_tangent(&full));
+        if k == 1 {
+            let mut idx: Vec<usize> = (0..r.len()).collect();
+            idx.sort_by(|&i, &j| r[j].abs().total_cmp(&r[i].abs()));
+            for &i in idx.iter().take(6) {
+                let s = full.dofs.dof_slot[i];
+                let (node, c) = (s / 9, s % 9);
+                let fi = full
+                    .mesh
+                    .node_offset
+                    .iter()
+                    .rposition(|&o| o <= node)
+                    .unwrap();
+                println!(
+                    "  r[{i}] = {:.3e}: slot {s}, node {node} (facet {fi}), coordinate {c}, reference position {:?}",
+                    r[i],
+                    full.mesh.reference_position(node).as_slice()
+                );
+            }
+        }
+        let anti = half.sys.antisymmetric_stable(&x).unwrap();
+        let (a, b) = (whole.outputs(), half.outputs());
+        println!(
+            "F1 = {f:.2}: whole-unit residual at the half state {:.2e} (load {:.2e}), LLT {pd}, anti {anti}; rho whole {:.8} half {:.8}, whole theta2-theta4 {:.4} deg",
+            norms.residual, norms.load, a.rho, b.rho, (a.theta[1] - a.theta[3]).to_degrees()
+        );
+    }
+}
+
+fn full_tangent(m: &StaticModel) -> &[f64] {
+    m.tangent_values()
+}
+
+/// Prints the unknowns of the whole unit, the half model and its antisymmetric check (ignored).
+#[test]
+#[ignore]
+fn print_unknowns() {
+    for n in [4, 6, 8] {
+        let (full, half) = models(&scene(n, 3.0));
+        println!(
+            "{n}x{n}: whole {}, half {}, antisymmetric {}",
+            full.num_unknowns(),
+            half.num_unknowns(),
+            half.antisymmetric_unknowns().unwrap()
+        );
+    }
 }

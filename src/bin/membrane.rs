@@ -833,6 +833,9 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 return r.map_err(|e| Failure::Solver(e.to_string()));
             }
             let mut model = simulation::build(&sc, dir).map_err(build_failure)?;
+            if let Some(n) = model.build_note() {
+                eprintln!("membrane: warning: {n}");
+            }
             let n = (time / step).round() as usize;
             let o = model.outputs();
             let head: Vec<String> = (1..=o.theta.len())
@@ -932,12 +935,19 @@ fn run(cli: Cli) -> Result<(), Failure> {
                     Failure::Solver(format!("t = {}: {e}", k as f64 * step))
                 })?;
                 print(k as f64 * step, f, model.as_ref());
-                if let Some(at) = model.step_work().symmetry_lost {
+                for (at, unstable) in model.step_work().symmetry_events {
                     bar.suspend(|| {
-                        eprintln!(
-                            "membrane: warning: t = {}: the half model's state at input {at:.6e} is unstable against antisymmetric perturbations: the whole unit leaves the symmetric branch there, and the rows from here on are of the symmetric branch only",
-                            k as f64 * step
-                        )
+                        if unstable {
+                            eprintln!(
+                                "membrane: warning: t = {}: the half model's state at input {at:.6e} is unstable against antisymmetric perturbations: the whole unit leaves the symmetric branch there, and the rows are of the symmetric branch only until it is stable again",
+                                k as f64 * step
+                            )
+                        } else {
+                            eprintln!(
+                                "membrane: t = {}: the half model's state at input {at:.6e} is stable against antisymmetric perturbations again",
+                                k as f64 * step
+                            )
+                        }
                     });
                 }
                 bar.set_position(k as u64);

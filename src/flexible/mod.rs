@@ -163,16 +163,17 @@ pub struct FlexibleModel {
     /// The snaps of the last step (input, largest node jump).
     last_snaps: Vec<crate::simulation::SnapEvent>,
     /// A half model: the first input at which an accepted state was unstable against
-    /// antisymmetric perturbations (the whole unit leaves the symmetric branch there); the
-    /// states after it are of a branch the unit does not follow. Not part of [`State`]: it is
-    /// the history of this instance's path.
+    /// antisymmetric perturbations (the whole unit leaves the symmetric branch there). Not part
+    /// of [`State`]: it is the history of this instance's path.
     pub symmetry_lost: Option<f64>,
-    /// Antisymmetric checks made (one per accepted increment until the first failure).
+    /// Antisymmetric checks made (one per accepted increment).
     pub antisymmetric_checks: usize,
     /// The last input at which the antisymmetric check passed (0 before any).
     pub symmetric_stable_at: f64,
-    /// `symmetry_lost` if the last step lost it.
-    lost_in_step: Option<f64>,
+    /// Whether the current state failed the antisymmetric check.
+    symmetry_unstable: bool,
+    /// Changes of `symmetry_unstable` in the last step: (input, unstable from there).
+    symmetry_events: Vec<(f64, bool)>,
     /// When set, every converged path increment is appended as (input, unknowns).
     pub recorder: Option<Vec<(f64, Vec<f64>)>>,
     /// The actuator's input is the work-conjugate displacement U (from the initial state).
@@ -660,7 +661,8 @@ impl FlexibleModel {
             symmetry_lost: None,
             antisymmetric_checks: 0,
             symmetric_stable_at: 0.0,
-            lost_in_step: None,
+            symmetry_unstable: false,
+            symmetry_events: Vec::new(),
             recorder: None,
             displacement: scene.actuators[0].control == ActuatorControl::Displacement,
             u_ref: 0.0,
@@ -1070,13 +1072,20 @@ impl FlexibleModel {
                     }
                     history.push((st, trial.clone()));
                     x.copy_from_slice(&trial);
-                    if self.symmetry_lost.is_none() && !displacement {
+                    if !displacement {
                         if let Some(stable) = self.sys.antisymmetric_stable(&trial) {
                             self.antisymmetric_checks += 1;
+                            if std::env::var_os("MEMBRANE_DEBUG_SYM").is_some() {
+                                eprintln!("antisymmetric check at {st:.6}: {stable}");
+                            }
                             if stable {
                                 self.symmetric_stable_at = st;
-                            } else {
+                            } else if self.symmetry_lost.is_none() {
                                 self.symmetry_lost = Some(st);
+                            }
+                            if stable == self.symmetry_unstable {
+                                self.symmetry_unstable = !stable;
+                                self.symmetry_events.push((st, !stable));
                             }
                         }
                     }
@@ -1419,6 +1428,12 @@ impl Model for FlexibleModel {
         } else {
             self.state.inputs[0]
         };
+        // A half model: whether the restored state is off the whole unit's path (the changes
+        // are told from it).
+        let q = self.state.q.clone();
+        if let Some(stable) = self.sys.antisymmetric_stable(&q) {
+            self.symmetry_unstable = !stable;
+        }
         Ok(())
     }
 
@@ -1468,14 +1483,21 @@ impl Model for FlexibleModel {
             self.force = self.reaction(&x);
             w
         } else {
-            let lost = self.symmetry_lost;
-            self.lost_in_step = None;
+            // A failed step leaves the symmetry record as it was.
+            let kept = (
+                self.symmetry_lost,
+                self.symmetric_stable_at,
+                self.symmetry_unstable,
+            );
+            self.symmetry_events.clear();
             self.last_iterations = self.follow(&mut x, f0, f1).inspect_err(|_| {
-                self.symmetry_lost = lost;
+                (
+                    self.symmetry_lost,
+                    self.symmetric_stable_at,
+                    self.symmetry_unstable,
+                ) = kept;
+                self.symmetry_events.clear();
             })?;
-            if lost.is_none() {
-                self.lost_in_step = self.symmetry_lost;
-            }
             self.force = f1;
             let q_after = self.sys.coordinates(&x);
             f1 * (self.work_conjugate(&q_after) - self.work_conjugate(&q_before))
@@ -1597,8 +1619,33 @@ impl Model for FlexibleModel {
             iterations: self.last_iterations,
             increments: self.last_increments,
             snaps: self.last_snaps.clone(),
-            symmetry_lost: self.lost_in_step,
+            symmetry_events: self.symmetry_events.clone(),
+            symmetry_unstable: self.symmetry_unstable,
         }
+    }
+
+    fn build_note(&self) -> Option<String> {
+        let fixes = self.sys.mirrored_fixes();
+        if fixes.is_empty() {
+            return None;
+        }
+        let mut named: Vec<String> = fixes
+            .iter()
+            .map(|&s| {
+                let (node, c) = (s / 9, s % 9);
+                let (name, _) = self.nearest_named_point(&self.sys.mesh.reference_position(node));
+                let what = [
+                    "x", "y", "z", "r_x.x", "r_x.y", "r_x.z", "r_y.x", "r_y.y", "r_y.z",
+                ][c];
+                format!("{name} in {what}")
+            })
+            .collect();
+        named.sort();
+        named.dedup();
+        Some(format!(
+            "half model: the scene's supports are not mirror-symmetric, and the half model holds the mirror images too ({} fixed as well): it is the unit with symmetric supports. With the scene's supports the whole unit carries the loads' moment about the mirror normal at one support and is not symmetric from the first load on",
+            named.join(", ")
+        ))
     }
 
     fn work_report(&self) -> Option<String> {

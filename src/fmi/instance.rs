@@ -141,7 +141,7 @@ impl Saved {
             out.extend_from_slice(&x.to_bits().to_le_bytes());
         }
         let w = &self.work;
-        for k in [w.snaps, w.iterations, w.increments] {
+        for k in [w.snaps, w.iterations, w.increments, w.symmetry_unstable] {
             out.extend_from_slice(&(k as u64).to_le_bytes());
         }
         out.extend_from_slice(&self.model.to_bytes());
@@ -200,8 +200,9 @@ impl Saved {
             snaps: count(0)?,
             iterations: count(1)?,
             increments: count(2)?,
+            symmetry_unstable: count(3)?,
         };
-        p += 24;
+        p += 32;
         let model = State::from_bytes(b.get(p..)?)?;
         Some(Saved {
             fingerprint,
@@ -328,6 +329,10 @@ impl Instance {
                 }
             }
             let mut m = simulation::build(&built, &self.scene_dir).map_err(|e| e.to_string())?;
+            if let Some(n) = m.build_note() {
+                self.init_warning = true;
+                self.log(Status::Warning, "logStatusWarning", &n);
+            }
             let mut s = m.state().clone();
             s.time = self.start_time;
             m.set_state(s)?;
@@ -654,6 +659,26 @@ impl Instance {
                         ),
                     );
                 }
+                let lost = work.symmetry_events.iter().any(|(_, unstable)| *unstable);
+                for &(at, unstable) in &work.symmetry_events {
+                    if unstable {
+                        self.log(
+                            Status::Warning,
+                            "logStatusWarning",
+                            &format!(
+                                "fmi2DoStep from t = {t}: the half model's state at input {at:.6e} is unstable against antisymmetric perturbations: the whole unit leaves the symmetric branch there, and the outputs are of the symmetric branch only while symmetry_unstable = 1 (set half_model = 0 for the whole unit)"
+                            ),
+                        );
+                    } else {
+                        self.log(
+                            Status::Ok,
+                            "logEvents",
+                            &format!(
+                                "fmi2DoStep from t = {t}: the half model's state at input {at:.6e} is stable against antisymmetric perturbations again (symmetry_unstable = 0): on the shipped meshes the whole unit was measured to come back to the symmetric branch"
+                            ),
+                        );
+                    }
+                }
                 self.write_frame();
                 // Numerical energy creation beyond 0.1% of the work flags an unstable
                 // integration (flexible dynamics): say so, the step itself stands.
@@ -669,7 +694,11 @@ impl Instance {
                     );
                     return Status::Warning;
                 }
-                Status::Ok
+                if lost {
+                    Status::Warning
+                } else {
+                    Status::Ok
+                }
             }
             Err(StepError::BadArgument(m)) => self.fail(&format!("fmi2DoStep: {m}")),
             Err(e) => {
@@ -884,6 +913,7 @@ mod tests {
                 snaps: 1,
                 iterations: 7,
                 increments: 3,
+                symmetry_unstable: 1,
             },
             model: State {
                 time: 2.0,

@@ -49,6 +49,8 @@ pub enum Binding {
 /// What [`Binding::Work`] reads from [`crate::simulation::WorkCounts`].
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum WorkKey {
+    /// 1 while a half model's state is unstable against antisymmetric perturbations.
+    SymmetryUnstable,
     Snaps,
     Iterations,
     Increments,
@@ -60,6 +62,7 @@ pub fn get_work(w: &crate::simulation::WorkCounts, key: WorkKey) -> i32 {
         WorkKey::Snaps => w.snaps,
         WorkKey::Iterations => w.iterations,
         WorkKey::Increments => w.increments,
+        WorkKey::SymmetryUnstable => w.symmetry_unstable,
     };
     i32::try_from(v).unwrap_or(i32::MAX)
 }
@@ -111,6 +114,8 @@ pub enum ParamKey {
     RhoTolerance,
     /// A plan FMU's time shift (`plan.shift_time`).
     ShiftTime,
+    /// `mesh.half_model` (0 or 1).
+    HalfModel,
 }
 
 /// A value as held by a variable.
@@ -666,6 +671,24 @@ pub fn table(scene: &Scene) -> Vec<Variable> {
         "fidelity from a tolerance: when > 0, the model is built with the fidelity, mesh and grading of the cheapest setting whose measured error in rho (from 10% of the load on, against a converged reference) is within it, whatever those parameters are set to (they read back as set); measured on the shipped Miura-ori unit and Z-fold, quasi-static; the choice is logged, and fmi2ExitInitializationMode returns a warning where the data do not apply or no setting meets it (0: off)",
         Binding::Param(ParamKey::RhoTolerance),
     );
+    if matches!(scene.geometry, Geometry::MiuraUnit { .. }) {
+        t.push(
+            "half_model",
+            Integer,
+            Parameter,
+            None,
+            "flexible, quasi-static under force control: 1 = the symmetric half model (the facets on one side of the mirror plane y = 0, where creases x1 and x3 lie): the unit held in z at D as well as at B (the paper holds B alone, which then carries the loads' moment about y and makes the whole unit asymmetric: up to 0.034 in rho and 3.9 deg in the crease angles on 4x4 to 8x8 meshes, p = 3; the half model logs this as a warning at initialization); on the unit held at B and D it equals the whole unit (rho within 1e-6) at 1.3 to 2.7x less cost, and each accepted state is checked for stability against antisymmetric perturbations (symmetry_unstable, logged with its input); 0 = the whole unit",
+            Binding::Param(ParamKey::HalfModel),
+        );
+        t.push(
+            "symmetry_unstable",
+            Integer,
+            Output,
+            None,
+            "half model (half_model = 1): 1 while the state is unstable against antisymmetric perturbations (the whole unit is off the symmetric branch there, and the outputs are of the symmetric branch only; each change is logged with its input); always 0 for the whole unit",
+            Binding::Work(WorkKey::SymmetryUnstable),
+        );
+    }
     t.vars
 }
 
@@ -771,6 +794,7 @@ pub fn get_param(scene: &Scene, key: ParamKey) -> Value {
         ParamKey::VtkSubdivisions => Integer(scene.output.vtk_subdivisions as i32),
         ParamKey::RhoTolerance => Real(scene.simulation.rho_tolerance),
         ParamKey::ShiftTime => Real(scene.plan.as_ref().map_or(f64::NAN, |p| p.shift_time)),
+        ParamKey::HalfModel => Integer(i32::from(scene.mesh.half_model)),
     }
 }
 
@@ -864,6 +888,17 @@ pub fn set_param(scene: &mut Scene, name: &str, key: ParamKey, v: &Value) -> Res
             Some(p) => p.shift_time = *x,
             None => return Err(bad()),
         },
+        (ParamKey::HalfModel, Value::Integer(i)) => {
+            s.mesh.half_model = match i {
+                0 => false,
+                1 => true,
+                _ => {
+                    return Err(format!(
+                        "{name}: {i} must be 0 (whole unit) or 1 (half model)"
+                    ))
+                }
+            }
+        }
         (ParamKey::VtkSubdivisions, Value::Integer(i)) => {
             if !(1..=16).contains(i) {
                 return Err(format!("{name}: {i} must be in 1..=16"));

@@ -16,8 +16,13 @@ pub use miura::MiuraUnit;
 pub use sheet::MiuraSheet;
 pub use zfold::ZFold;
 
-/// The supports each rigid model's kinematics builds in; a scene must state exactly these.
-fn check_supports(scene: &Scene, expected: &[(&str, &str)]) -> Result<(), SceneError> {
+/// The supports each rigid model's kinematics builds in; a scene must state exactly these, and
+/// may add the `optional` ones that the kinematics keeps anyway.
+fn check_supports(
+    scene: &Scene,
+    expected: &[(&str, &str)],
+    optional: &[(&str, &str)],
+) -> Result<(), SceneError> {
     let mut got: Vec<(String, String)> = scene
         .supports
         .iter()
@@ -30,6 +35,7 @@ fn check_supports(scene: &Scene, expected: &[(&str, &str)]) -> Result<(), SceneE
         .map(|(a, c)| (a.to_string(), c.to_string()))
         .collect();
     want.sort();
+    got.retain(|(a, c)| !optional.iter().any(|(oa, oc)| a == oa && c == oc));
     if got != want {
         return Err(SceneError {
             key: "supports".into(),
@@ -65,6 +71,13 @@ pub fn mechanism_of(scene: &Scene) -> Result<Box<dyn Mechanism>, SceneError> {
                     ("C", "y"),
                     ("B", "z"),
                 ],
+                // The rigid unit folds symmetrically: D stays at z = 0 with B (the mirror image
+                // of B's support, which a symmetric half model holds).
+                if matches!(scene.geometry, Geometry::MiuraUnit { .. }) {
+                    &[("D", "z")]
+                } else {
+                    &[]
+                },
             )?;
             let m = MiuraUnit::new(*crease_length, sector_angle_deg.to_radians());
             // The kinematics folds x3 against the other three; the sheet may be seen from either side.
@@ -111,6 +124,7 @@ pub fn mechanism_of(scene: &Scene) -> Result<Box<dyn Mechanism>, SceneError> {
                     ("edge1", "z"),
                     ("edge2", "z"),
                 ],
+                &[],
             )?;
             Ok(Box::new(ZFold {
                 a: *facet_length,

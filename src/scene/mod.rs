@@ -398,9 +398,10 @@ pub struct Mesh {
     pub crease_grading: f64,
     /// Flexible Miura-ori unit, quasi-static under force control: the symmetric half model
     /// (facets on one side of the mirror plane y = 0 through o, where the creases x1 and x3 lie).
-    /// It follows the symmetric branch only: each accepted state is checked for stability against
-    /// antisymmetric perturbations, and from the first input where that fails the whole unit
-    /// would leave the branch (the outputs say so). Default false.
+    /// Its supports are the scene's and their mirror images (a support at B implies one at D:
+    /// said as a warning where the scene lacks it). It follows the symmetric branch only: each
+    /// accepted state is checked for stability against antisymmetric perturbations, and where
+    /// that fails the whole unit leaves the branch (the outputs say so). Default false.
     pub half_model: bool,
 }
 

@@ -213,10 +213,14 @@ pub struct StepWork {
     pub increments: usize,
     /// Snaps, in order.
     pub snaps: Vec<SnapEvent>,
-    /// A symmetric half model: the input at which, in this step, a state was first found
-    /// unstable against antisymmetric perturbations (the whole structure leaves the symmetric
-    /// branch there).
-    pub symmetry_lost: Option<f64>,
+    /// A symmetric half model: where in this step the accepted states became unstable against
+    /// antisymmetric perturbations (input, true: the whole structure leaves the symmetric
+    /// branch there) or stable again (false).
+    pub symmetry_events: Vec<(f64, bool)>,
+    /// A symmetric half model: the step's final state is unstable against antisymmetric
+    /// perturbations (its outputs are of the symmetric branch, which the whole structure does
+    /// not follow there).
+    pub symmetry_unstable: bool,
 }
 
 impl StepWork {
@@ -226,6 +230,7 @@ impl StepWork {
             snaps: self.snaps.len(),
             iterations: self.iterations,
             increments: self.increments,
+            symmetry_unstable: usize::from(self.symmetry_unstable),
         }
     }
 }
@@ -236,6 +241,8 @@ pub struct WorkCounts {
     pub snaps: usize,
     pub iterations: usize,
     pub increments: usize,
+    /// 1 where a half model's state is unstable against antisymmetric perturbations.
+    pub symmetry_unstable: usize,
 }
 
 /// Why a step could not be taken. The state is unchanged after any of these.
@@ -330,6 +337,11 @@ pub trait Model: Send {
     /// A line on the work done so far (time steps, iterations, factorizations), where the
     /// model counts it.
     fn work_report(&self) -> Option<String> {
+        None
+    }
+    /// What the built model does differently from the scene as written, to be said where it is
+    /// built (a warning); `None` for none.
+    fn build_note(&self) -> Option<String> {
         None
     }
     /// The solver's work in the last completed step. Default: none counted.
