@@ -76,7 +76,8 @@ class Extracted:
                         if v.causality == "output" and v.type == "Real"]
         # The solver's work of the last step (Integer outputs, variability discrete).
         self.work_outputs = [v.name for v in self.md.modelVariables
-                             if v.causality == "output" and v.type == "Integer"]
+                             if v.causality == "output" and v.type == "Integer"
+                             and v.name.startswith("solver_")]
         self.inputs = [v.name for v in self.md.modelVariables if v.causality == "input"]
 
     def slave(self, name: str = "inst", **kw) -> "Slave":
