@@ -1218,6 +1218,67 @@ impl StaticModel {
         m
     }
 
+    /// The facets' material tangent `Σ_e K_m,e` at `x` (the elements' strain-rate stiffness,
+    /// [`ThinPlate::material_tangent_into`]; the crease springs left out) on the tangent
+    /// pattern, written into `out`; `false` (and `out` unspecified) where an element has none.
+    pub fn material_tangent_into(&mut self, x: &[f64], out: &mut [f64]) -> bool {
+        self.dofs.expand_into(x, &mut self.q);
+        out.iter_mut().for_each(|v| *v = 0.0);
+        for ei in 0..self.elements.len() {
+            let w = self.element_weight[ei];
+            if w == 0.0 {
+                continue;
+            }
+            let s = &self.element_slots[ei];
+            let e = Vec36::from_fn(|i, _| self.q[s[i]]);
+            if self.elements[ei]
+                .material_tangent_into(&e, &mut self.ke, &mut self.scratch)
+                .is_none()
+            {
+                return false;
+            }
+            weigh(&mut self.ke, w, self.element_signs[ei].as_deref());
+            self.pattern
+                .scatter_add(StencilId(ei), self.ke.as_slice(), out);
+        }
+        true
+    }
+
+    /// The facets' strain-rate force `K_m(x) v` (reduced) at unknowns `x` and velocities `v`,
+    /// written into `out` ([`ThinPlate::material_force_into`]); `false` where an element has
+    /// none.
+    pub fn material_force_into(&mut self, x: &[f64], v: &[f64], out: &mut [f64]) -> bool {
+        self.dofs.expand_into(x, &mut self.q);
+        let mut qv = std::mem::take(&mut self.f_full);
+        qv.resize(self.q.len(), 0.0);
+        self.dofs.expand_change_into(v, &mut qv);
+        let mut f_full = vec![0.0; self.q.len()];
+        let mut ok = true;
+        for ei in 0..self.elements.len() {
+            let w = self.element_weight[ei];
+            if w == 0.0 {
+                continue;
+            }
+            let s = &self.element_slots[ei];
+            let e = Vec36::from_fn(|i, _| self.q[s[i]]);
+            let ed = Vec36::from_fn(|i, _| qv[s[i]]);
+            if self.elements[ei]
+                .material_force_into(&e, &ed, &mut self.fe)
+                .is_none()
+            {
+                ok = false;
+                break;
+            }
+            for (&slot, f) in s.iter().zip(self.fe.iter()) {
+                f_full[slot] += w * f;
+            }
+        }
+        self.f_full = qv;
+        out.iter_mut().for_each(|o| *o = 0.0);
+        self.dofs.reduce_add(&f_full, out);
+        ok
+    }
+
     /// A half model ([`PlateProblem::mirror`]): whether the tangent at `x` is positive definite
     /// against antisymmetric perturbations (the symmetric state is stable against breaking the
     /// symmetry); `None` for a whole structure. One assembly and one LLᵀ factorization of the
@@ -1540,6 +1601,14 @@ impl crate::solve::minimize::EnergySystem for StaticModel {
             }
         }
         Ok(())
+    }
+
+    fn material_stiffness(&mut self, x: &[f64], out: &mut [f64]) -> bool {
+        self.material_tangent_into(x, out)
+    }
+
+    fn material_force(&mut self, x: &[f64], v: &[f64], out: &mut [f64]) -> bool {
+        self.material_force_into(x, v, out)
     }
 
     fn motion(&self, dx: &[f64]) -> f64 {

@@ -104,6 +104,14 @@ enum Cmd {
         /// Flexible dynamics: generalized-α spectral radius ρ∞ (solver.spectral_radius).
         #[arg(long)]
         spectral_radius: Option<f64>,
+        /// Flexible dynamics: stiffness-proportional damping β_K (s) (solver.rayleigh_beta).
+        #[arg(long)]
+        rayleigh_beta: Option<f64>,
+        /// Flexible dynamics: β_K on the facets' material stiffness at each step's start (strain
+        /// rates only, zero on rigid motion) instead of the initial tangent
+        /// (solver.material_damping).
+        #[arg(long)]
+        material_damping: bool,
         /// Flexible dynamics: fixed time step (s) instead of adaptive steps
         /// (solver.integrator_fixed_step).
         #[arg(long)]
@@ -691,6 +699,8 @@ fn run(cli: Cli) -> Result<(), Failure> {
             integrator_tolerance,
             rho_tolerance,
             spectral_radius,
+            rayleigh_beta,
+            material_damping,
             fixed_step,
             input,
             stress_at,
@@ -763,6 +773,12 @@ fn run(cli: Cli) -> Result<(), Failure> {
             }
             if let Some(r) = spectral_radius {
                 sc.solver.spectral_radius = r;
+            }
+            if let Some(b) = rayleigh_beta {
+                sc.solver.rayleigh_beta = b;
+            }
+            if material_damping {
+                sc.solver.material_damping = true;
             }
             if let Some(h) = fixed_step {
                 sc.solver.integrator_fixed_step = h;

@@ -908,17 +908,36 @@ impl ThinPlate {
         tangent: &mut Mat36,
         scratch: &mut PlateScratch,
     ) {
+        self.tangent_body::<false>(e, force, tangent, scratch)
+    }
+
+    /// The tangent (`MATERIAL` false: with the elastic force) or its material part
+    /// ([`Self::material_tangent_into`]; `force` untouched).
+    #[inline(always)]
+    fn tangent_body<const MATERIAL: bool>(
+        &self,
+        e: &Vec36,
+        force: &mut Vec36,
+        tangent: &mut Mat36,
+        scratch: &mut PlateScratch,
+    ) {
         const PAIRS: [(usize, usize); 6] = [(0, 0), (1, 1), (2, 2), (0, 1), (0, 2), (1, 2)];
         let nr = 5 * self.gauss.len();
         scratch.t.resize(nr * 72, 0.0);
         scratch.k.resize(72 * 12, 0.0);
-        force.fill(0.0);
+        if !MATERIAL {
+            force.fill(0.0);
+        }
         let mut hm: Hess15 = [[Matrix3::zeros(); 5]; 5];
         for (gi, gp) in self.gauss.iter().enumerate() {
             let g = Self::gather_g(e, &gp.d);
-            let (_, grad) = self.density(&g, &gp.t0, &gp.k0, Some(&mut hm));
             let w = gp.weight;
-            add_gauss_force(force, &grad, &gp.d, w);
+            if MATERIAL {
+                Self::material_hessian(&self.d_mem, &self.d_bend, &g, &mut hm);
+            } else {
+                let (_, grad) = self.density(&g, &gp.t0, &gp.k0, Some(&mut hm));
+                add_gauss_force(force, &grad, &gp.d, w);
+            }
             for p in 0..5 {
                 // Column 5g + p of the left factor: for each pair, row p of w·H^{ab}·S.
                 let col = &mut scratch.t[72 * (5 * gi + p)..72 * (5 * gi + p + 1)];
@@ -949,6 +968,122 @@ impl ThinPlate {
                     out[i + 36 * j] = v;
                     out[j + 36 * i] = v;
                 }
+            }
+        }
+    }
+
+    /// The material part of the tangent, `K_m = ∫ Jᵀ D J dA0` with `J = ∂(ε, κ)/∂e` the
+    /// Jacobian of the membrane strains and curvatures ([`Curvature::SecondFundamentalForm`]):
+    /// the tangent without its stress terms. Positive semi-definite at any state, and zero on
+    /// rigid velocities at that state (their strain rates vanish), so `β K_m(q) v` is the
+    /// objective (Kelvin–Voigt) damping force of strain rates, where `β K(q0) v` resists rigid
+    /// rotations away from `q0`. With [`Curvature::StretchNormalized`] the curvature's Jacobian
+    /// is not this one: `None`.
+    pub fn material_tangent_into(
+        &self,
+        e: &Vec36,
+        out: &mut Mat36,
+        scratch: &mut PlateScratch,
+    ) -> Option<()> {
+        if self.curvature != Curvature::SecondFundamentalForm {
+            return None;
+        }
+        let mut unused = Vec36::zeros();
+        self.tangent_body::<true>(e, &mut unused, out, scratch);
+        Some(())
+    }
+
+    /// The strain-rate force `K_m(e) ė = ∫ Jᵀ D (J ė) dA0` at coordinates `e` and velocities
+    /// `ė` ([`Self::material_tangent_into`] times `ė`, without forming it), written into `out`;
+    /// `None` as there.
+    pub fn material_force_into(&self, e: &Vec36, ed: &Vec36, out: &mut Vec36) -> Option<()> {
+        if self.curvature != Curvature::SecondFundamentalForm {
+            return None;
+        }
+        out.fill(0.0);
+        let mut hm: Hess15 = [[Matrix3::zeros(); 5]; 5];
+        for gp in &self.gauss {
+            let g = Self::gather_g(e, &gp.d);
+            let gd = Self::gather_g(ed, &gp.d);
+            Self::material_hessian(&self.d_mem, &self.d_bend, &g, &mut hm);
+            let mut f = [Vector3::zeros(); 5];
+            for (p, fp) in f.iter_mut().enumerate() {
+                for (q, gq) in gd.iter().enumerate() {
+                    *fp += hm[p][q] * gq;
+                }
+            }
+            add_gauss_force(out, &f, &gp.d, gp.weight);
+        }
+        Some(())
+    }
+
+    /// `Jᵀ D J` of the density at `g` (the Hessian of [`Self::density`] without the stress
+    /// terms): membrane `Gtᵀ D_m Gt` and bending `Gkᵀ D_b Gk`, `Gk`'s rows
+    /// `(∂n̂ᵀ/∂r_x r_{2+i}, ∂n̂ᵀ/∂r_y r_{2+i}, n̂ in slot 2+i)`.
+    #[inline(always)]
+    fn material_hessian(
+        d_mem: &Matrix3<f64>,
+        d_bend: &Matrix3<f64>,
+        g: &[Vector3<f64>; 5],
+        hm: &mut Hess15,
+    ) {
+        for row in hm.iter_mut() {
+            for blk in row.iter_mut() {
+                *blk = Matrix3::zeros();
+            }
+        }
+        let (rx, ry) = (g[0], g[1]);
+        let z = Vector3::zeros();
+        let gt = [[rx, z], [z, ry], [ry * 0.5, rx * 0.5]];
+        for p in 0..2 {
+            for q in 0..2 {
+                let mut blk = Matrix3::zeros();
+                for i in 0..3 {
+                    let mut u = Vector3::zeros();
+                    for j in 0..3 {
+                        u += gt[j][q] * d_mem[(i, j)];
+                    }
+                    blk += gt[i][p] * u.transpose();
+                }
+                hm[p][q] += blk;
+            }
+        }
+        let c = rx.cross(&ry);
+        let cn = c.norm();
+        let n = c / cn;
+        let proj = Matrix3::identity() - n * n.transpose();
+        let nx = proj * (-skew(&ry)) / cn;
+        let ny = proj * skew(&rx) / cn;
+        let (nxt, nyt) = (nx.transpose(), ny.transpose());
+        let mut gk = [[Vector3::zeros(); 2]; 3];
+        for i in 0..3 {
+            gk[i][0] = nxt * g[2 + i];
+            gk[i][1] = nyt * g[2 + i];
+        }
+        let mut dg = [[Vector3::zeros(); 2]; 3];
+        for j in 0..3 {
+            for p in 0..2 {
+                dg[j][p] = gk[0][p] * d_bend[(j, 0)]
+                    + gk[1][p] * d_bend[(j, 1)]
+                    + gk[2][p] * d_bend[(j, 2)];
+            }
+        }
+        for p in 0..2 {
+            for q in 0..2 {
+                hm[p][q] += gk[0][p] * dg[0][q].transpose()
+                    + gk[1][p] * dg[1][q].transpose()
+                    + gk[2][p] * dg[2][q].transpose();
+            }
+            for j in 0..3 {
+                let blk = dg[j][p] * n.transpose();
+                hm[p][2 + j] += blk;
+                hm[2 + j][p] += blk.transpose();
+            }
+        }
+        let nn = n * n.transpose();
+        for i in 0..3 {
+            for j in 0..3 {
+                hm[2 + i][2 + j] += nn * d_bend[(i, j)];
             }
         }
     }
@@ -1266,6 +1401,74 @@ mod tests {
         }
         #[cfg(target_arch = "x86_64")]
         println!("AVX2+FMA variant in use: {}", super::simd::avx2_fma());
+    }
+
+    /// The material tangent at a stressed state `e` is the tangent at `e` of the same plate
+    /// whose stress-free reference is `e` (its stress terms vanish there); it is positive
+    /// semi-definite and annihilates rigid velocities at `e` (objective damping).
+    #[test]
+    fn material_tangent_is_the_stress_free_tangent_and_objective() {
+        let mut rng = XorShift(0x005E_ED0F_DA4B);
+        for mat in materials() {
+            for &al in &ANGLES {
+                let rot = rng.rotation();
+                let p = make_plate(0.9, 1.4, al, &rot, Vector3::new(-1.0, 2.0, 0.1), mat);
+                let e = perturbed(&mut rng, p.reference(), 0.3);
+                let mut km = Mat36::zeros();
+                p.material_tangent_into(&e, &mut km, &mut PlateScratch::default())
+                    .unwrap();
+                let at_e = ThinPlate::new(p.a(), p.b(), p.alpha(), &e, mat, Quadrature::default());
+                let mut k = Mat36::zeros();
+                at_e.tangent_into(&e, &mut k);
+                let rel = (km - k).norm() / k.norm();
+                assert!(rel < 1e-12, "alpha {al}: {rel:e}");
+                // The full tangent at e differs (the stress terms).
+                let mut kf = Mat36::zeros();
+                p.tangent_into(&e, &mut kf);
+                assert!((kf - km).norm() > 1e-6 * kf.norm());
+                let eig = km.symmetric_eigenvalues();
+                assert!(eig.min() >= -1e-10 * eig.max(), "{}", eig.min());
+                // Rigid velocities: every nodal vector turns (ω×) and positions also translate.
+                let w = rng.unit();
+                let u = rng.unit();
+                let mut v = Vec36::zeros();
+                for blk in 0..12 {
+                    let r = Vector3::new(e[3 * blk], e[3 * blk + 1], e[3 * blk + 2]);
+                    let mut d = w.cross(&r);
+                    if blk % 3 == 0 {
+                        d += u;
+                    }
+                    v.fixed_rows_mut::<3>(3 * blk).copy_from(&d);
+                }
+                let mut fv = Vec36::zeros();
+                p.material_force_into(&e, &v, &mut fv).unwrap();
+                let vr = perturbed(&mut rng, &Vec36::zeros(), 1.0);
+                let mut fr = Vec36::zeros();
+                p.material_force_into(&e, &vr, &mut fr).unwrap();
+                assert!((fr - km * vr).norm() <= 1e-12 * (km * vr).norm());
+                let r = (km * v).norm() / (km.norm() * v.norm());
+                assert!(fv.norm() <= 1e-12 * km.norm() * v.norm());
+                let rf = (kf * v).norm() / (kf.norm() * v.norm());
+                println!("alpha {al}: |K_m v_rigid| {r:.1e}, |K v_rigid| {rf:.1e} (relative)");
+                assert!(r < 1e-12, "{r:e}");
+            }
+        }
+        let p = make_plate(
+            1.0,
+            1.0,
+            90.0,
+            &Rotation3::identity(),
+            Vector3::zeros(),
+            materials()[0],
+        )
+        .with_curvature(Curvature::StretchNormalized);
+        assert!(p
+            .material_tangent_into(
+                p.reference(),
+                &mut Mat36::zeros(),
+                &mut PlateScratch::default()
+            )
+            .is_none());
     }
 
     #[test]

@@ -685,6 +685,7 @@ impl FlexibleModel {
                 fixed_step: so.integrator_fixed_step,
                 rayleigh_mass: so.rayleigh_alpha,
                 rayleigh_stiffness: so.rayleigh_beta,
+                material_damping: so.material_damping,
                 ..IntegratorOptions::default()
             };
             // Dynamics starts at rest in a stable equilibrium: the form-found state is a

@@ -210,6 +210,17 @@ impl DofMap {
         }
     }
 
+    /// Expands a change (a velocity) of the unknowns: like [`Self::expand_into`] with the
+    /// fixed slots 0.
+    pub fn expand_change_into(&self, dx: &[f64], q: &mut [f64]) {
+        for (s, d) in self.slot_dof.iter().enumerate() {
+            q[s] = match d {
+                Some(k) => self.slot_sign[s] * dx[*k],
+                None => 0.0,
+            };
+        }
+    }
+
     /// Full slot vector from unknowns (allocating convenience for outputs).
     pub fn expand(&self, x: &[f64]) -> Vec<f64> {
         let mut q = vec![0.0; self.slot_dof.len()];

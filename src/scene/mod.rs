@@ -443,6 +443,11 @@ pub struct SolverSettings {
     /// adaptive steps collapse to about 50 µs (the 4×4 Miura-ori slope: 0.2 s simulated per
     /// minute); ρ(t) at 1e-6, 3e-6 and 1e-5 s converges to β → 0 (README).
     pub rayleigh_beta: f64,
+    /// Flexible dynamics: β_K multiplies the facets' material (strain-rate) stiffness at the
+    /// start of each time step instead of the tangent of the initial state: damping of the
+    /// strain rates only (Kelvin–Voigt), zero on rigid motion, where the initial tangent also
+    /// resists the facets' large rotations during folding. Default false.
+    pub material_damping: bool,
 }
 
 impl Default for SolverSettings {
@@ -455,6 +460,7 @@ impl Default for SolverSettings {
             integrator_fixed_step: 0.0,
             rayleigh_alpha: 0.0,
             rayleigh_beta: 1e-6,
+            material_damping: false,
         }
     }
 }

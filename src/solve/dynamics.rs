@@ -124,6 +124,14 @@ pub struct IntegratorOptions {
     pub rayleigh_mass: f64,
     /// β_K (s), default 0.
     pub rayleigh_stiffness: f64,
+    /// The stiffness of β_K: false, the tangent K₀ where the integrator was built (classical
+    /// Rayleigh damping; it also resists rigid rotations away from that state, K₀ being its
+    /// linearization); true, the facets' material stiffness at the current state, the damping
+    /// force β_K K_m(q) v ([`EnergySystem::material_force`]): Kelvin–Voigt damping of the
+    /// strain rates, zero on rigid motion at any state, a dissipation (K_m is positive
+    /// semi-definite). Its Jacobian in the iteration matrix is β_K K_m at the matrix's point
+    /// (the dependence on q through K_m is left to the iterations). Default false.
+    pub material_damping: bool,
 }
 
 impl Default for IntegratorOptions {
@@ -140,6 +148,7 @@ impl Default for IntegratorOptions {
             refresh_ratio: 0.25,
             rayleigh_mass: 0.0,
             rayleigh_stiffness: 0.0,
+            material_damping: false,
         }
     }
 }
@@ -272,7 +281,20 @@ impl Integrator {
         let n = sys.num_unknowns();
         let solver = SparseSolver::new(sys.pattern())?;
         let mut damping = None;
-        if opts.rayleigh_mass != 0.0 || opts.rayleigh_stiffness != 0.0 {
+        if opts.material_damping && opts.rayleigh_stiffness != 0.0 {
+            let mut c = SparseMatrix {
+                values: vec![0.0; mass.values.len()],
+            };
+            if !sys.material_stiffness(q0, &mut c.values) {
+                return Err(DynError::BadArgument(
+                    "material damping: the model has no material stiffness (the stretch-normalized curvature)".into(),
+                ));
+            }
+            for (c, m) in c.values.iter_mut().zip(&mass.values) {
+                *c = opts.rayleigh_mass * m + opts.rayleigh_stiffness * *c;
+            }
+            damping = Some(c);
+        } else if opts.rayleigh_mass != 0.0 || opts.rayleigh_stiffness != 0.0 {
             let mut r = vec![0.0; n];
             sys.residual_and_tangent(q0, 0.0, &mut r);
             damping = Some(SparseMatrix {
@@ -349,6 +371,50 @@ impl Integrator {
         self.factor_at.clear();
     }
 
+    /// Material damping: rebuilds C at `q` (counted as assembly time).
+    fn damping_at<S: EnergySystem>(&mut self, sys: &mut S, q: &[f64]) {
+        let t = Instant::now();
+        if let Some(c) = &mut self.damping {
+            if sys.material_stiffness(q, &mut c.values) {
+                let (a, b) = (self.opts.rayleigh_mass, self.opts.rayleigh_stiffness);
+                for (c, m) in c.values.iter_mut().zip(&self.mass.values) {
+                    *c = a * m + b * *c;
+                }
+            }
+        }
+        self.counters.damping_assemblies += 1;
+        self.counters.assembly += t.elapsed().as_secs_f64();
+    }
+
+    /// Whether the damping is the material one (state-dependent).
+    fn material(&self) -> bool {
+        self.opts.material_damping && self.damping.is_some() && self.opts.rayleigh_stiffness != 0.0
+    }
+
+    /// The damping force at (q, v): C v, or α_M M v + β_K K_m(q) v (material damping).
+    fn damping_force<S: EnergySystem>(
+        &mut self,
+        sys: &mut S,
+        q: &[f64],
+        v: &[f64],
+        out: &mut [f64],
+    ) {
+        if !self.material() {
+            self.cv(sys.pattern(), v, out);
+            return;
+        }
+        let t = Instant::now();
+        sys.material_force(q, v, out);
+        let mut mv = vec![0.0; v.len()];
+        self.mass.mul_vec(sys.pattern(), v, &mut mv);
+        let (a, b) = (self.opts.rayleigh_mass, self.opts.rayleigh_stiffness);
+        for (o, m) in out.iter_mut().zip(&mv) {
+            *o = a * m + b * *o;
+        }
+        self.counters.residuals += 1;
+        self.counters.residual += t.elapsed().as_secs_f64();
+    }
+
     fn cv(&self, pattern: &SparsePattern, v: &[f64], out: &mut [f64]) {
         match &self.damping {
             Some(c) => c.mul_vec(pattern, v, out),
@@ -382,7 +448,8 @@ impl Integrator {
         if st.v.len() != n {
             st.v = vec![0.0; n];
         }
-        self.cv(sys.pattern(), &st.v, &mut cv);
+        let (q, v) = (st.q.clone(), st.v.clone());
+        self.damping_force(sys, &q, &v, &mut cv);
         let mut rhs: Vec<f64> = (0..n).map(|i| self.gravity[i] - r[i] - cv[i]).collect();
         self.mass_solver
             .as_mut()
@@ -406,6 +473,11 @@ impl Integrator {
         sys.residual_and_tangent(x, lambda, &mut self.scratch);
         self.counters.tangents += 1;
         self.counters.assembly += t0.elapsed().as_secs_f64();
+        if self.material() {
+            // The Jacobian of the damping force at this point.
+            let x = x.to_vec();
+            self.damping_at(sys, &x);
+        }
         let (cm, cc) = (self.coef.mass_shift(h), self.coef.damping_shift(h));
         let k = sys.tangent_values();
         match &self.damping {
@@ -540,6 +612,7 @@ impl Integrator {
         let c = self.coef;
         let n = s.q.len();
         let lam1 = load(s.t + h);
+
         let debug = std::env::var_os("MEMBRANE_DEBUG").is_some();
         let newton_tol = self.opts.newton_fraction * self.opts.tolerance * self.size;
         // Predictor: constant velocity, q = q_n + h v_n. Measured on the 4×4 Miura-ori slope
@@ -604,6 +677,7 @@ impl Integrator {
         let mut r_static = vec![0.0; n];
         let mut mrow = vec![0.0; n];
         let mut cvv = vec![0.0; n];
+        let mut corr = vec![0.0; n];
         let t = Instant::now();
         let (mut w, _) = sys.energy_and_residual(&q, lam1, &mut r_static);
         self.counters.residuals += 1;
@@ -634,11 +708,27 @@ impl Integrator {
                 }
                 refreshed_at = Some(it);
                 need_refresh = false;
+                if self.material() {
+                    // Φ's damping term is the matrix's C, which the refresh moved.
+                    phi_q = phi(self, sys.pattern(), &q, w);
+                }
             }
             self.steps.iterations += 1;
             kin(&q, &mut alg, &mut v, &mut acc);
             self.mass.mul_vec(sys.pattern(), &acc, &mut mrow);
-            self.cv(sys.pattern(), &v, &mut cvv);
+            self.damping_force(sys, &q, &v, &mut cvv);
+            // Material damping is not the gradient of Φ's quadratic C term: Φ gets the linear
+            // correction (f_d − C v)·(q' − q) at this iterate, so that its slope along the
+            // direction is the residual's.
+            let corr_slope = if self.material() {
+                self.cv(sys.pattern(), &v, &mut corr);
+                for (c, f) in corr.iter_mut().zip(&cvv) {
+                    *c = f - *c;
+                }
+                true
+            } else {
+                false
+            };
             // grad = R(q) = ∇Φ(q); the direction solves S p = −R.
             for i in 0..n {
                 grad[i] = r_static[i] + mrow[i] + cvv[i] - self.gravity[i];
@@ -675,12 +765,20 @@ impl Integrator {
                 let (w_t, _) = sys.energy_and_residual(&trial, lam1, &mut r_trial);
                 self.counters.residuals += 1;
                 self.counters.residual += t.elapsed().as_secs_f64();
-                let phi_t = phi(self, sys.pattern(), &trial, w_t);
+                let mut phi_t = phi(self, sys.pattern(), &trial, w_t);
+                if corr_slope {
+                    phi_t += alpha * dot(&corr, &p);
+                }
                 if phi_t.is_finite() && phi_t <= phi_q + 1e-4 * alpha * slope + slack {
                     std::mem::swap(&mut q, &mut trial);
                     std::mem::swap(&mut r_static, &mut r_trial);
                     w = w_t;
-                    phi_q = phi_t;
+                    // Φ itself at the new iterate (the next correction is zero there).
+                    phi_q = if corr_slope {
+                        phi_t - alpha * dot(&corr, &p)
+                    } else {
+                        phi_t
+                    };
                     accepted = true;
                     break;
                 }
@@ -712,7 +810,11 @@ impl Integrator {
                 } else {
                     m <= 1e-3 * newton_tol
                 };
-            if done || m == 0.0 {
+            // Material damping: Φ is a model of the step's equations, not their potential, and
+            // at rounding level the line search cuts a step whose full length is far below the
+            // tolerance; that is converged too.
+            let rounding = corr_slope && m / alpha <= 0.1 * newton_tol;
+            if done || m == 0.0 || rounding {
                 converged = true;
                 break;
             }
@@ -744,7 +846,14 @@ impl Integrator {
             w += (0.5 * (s.lambda + lam1) * q_load[i] + self.gravity[i]) * dq;
         }
         // Damping work ∫ (Cv)·dq by the trapezoidal rule, as W_ext is: ½C(v_n + v_{n+1})·Δq.
-        let e_d = if self.damping.is_some() {
+        let e_d = if self.material() {
+            let (mut f0, mut f1) = (vec![0.0; n], vec![0.0; n]);
+            self.damping_force(sys, &s.q, &s.v, &mut f0);
+            self.damping_force(sys, &q, &v, &mut f1);
+            (0..n)
+                .map(|i| 0.5 * (f0[i] + f1[i]) * (q[i] - s.q[i]))
+                .sum()
+        } else if self.damping.is_some() {
             let v_sum: Vec<f64> = (0..n).map(|i| s.v[i] + v[i]).collect();
             let mut cv_sum = vec![0.0; n];
             self.cv(sys.pattern(), &v_sum, &mut cv_sum);

@@ -64,6 +64,17 @@ pub trait EnergySystem: NonlinearSystem {
     fn admissible(&self, _from: &[f64], _to: &[f64]) -> Result<(), String> {
         Ok(())
     }
+    /// The material (strain-rate) stiffness at `x` on the tangent pattern, written into `out`:
+    /// the tangent without its stress terms, zero on rigid velocities (objective damping).
+    /// `false` where the model has none.
+    fn material_stiffness(&mut self, _x: &[f64], _out: &mut [f64]) -> bool {
+        false
+    }
+    /// The material stiffness at `x` times velocities `v` ([`Self::material_stiffness`] without
+    /// forming it), written into `out`; `false` where the model has none.
+    fn material_force(&mut self, _x: &[f64], _v: &[f64], _out: &mut [f64]) -> bool {
+        false
+    }
 }
 
 /// What is prescribed.

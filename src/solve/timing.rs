@@ -72,6 +72,9 @@ pub struct Counters {
     pub solve: f64,
     /// Time in residual evaluations (s).
     pub residual: f64,
+    /// Assemblies of a state-dependent damping matrix (material damping; their time is in
+    /// `assembly`).
+    pub damping_assemblies: usize,
 }
 
 impl Counters {
@@ -86,6 +89,7 @@ impl Counters {
             factorization: self.factorization - earlier.factorization,
             solve: self.solve - earlier.solve,
             residual: self.residual - earlier.residual,
+            damping_assemblies: self.damping_assemblies - earlier.damping_assemblies,
         }
     }
 }
@@ -99,6 +103,7 @@ impl std::ops::AddAssign for Counters {
         self.assembly += o.assembly;
         self.factorization += o.factorization;
         self.solve += o.solve;
+        self.damping_assemblies += o.damping_assemblies;
         self.residual += o.residual;
     }
 }
