@@ -410,6 +410,16 @@ impl Mirror {
                 }
             }
         }
+        // The DOF map asserts these (the same criterion): refuse here instead.
+        let reference = mesh.reference_coordinates();
+        if let Some(&(s1, s2, _)) = links.iter().find(|&&(s1, s2, sign)| {
+            let (v1, v2) = (sign * reference[s1], reference[s2]);
+            (v1 - v2).abs() > 1e-9 * (1.0 + v1.abs().max(v2.abs()))
+        }) {
+            return Err(ModelError::NotSymmetric(format!(
+                "coordinate slots {s1} and {s2} are not mirror images in the reference (1e-9)"
+            )));
+        }
         Ok(Mirror { axis, kept, links })
     }
 
@@ -558,6 +568,36 @@ struct Spring {
     weight: f64,
     /// The signs of its slots where any is −1.
     signs: Option<[f64; 12]>,
+}
+
+impl Spring {
+    /// Its coordinates `[p1, p2, q1, q2]` in the slot vector `q`.
+    fn gather(&self, q: &[f64]) -> SVector<f64, 12> {
+        SVector::<f64, 12>::from_fn(|k, _| q[self.slots[k]])
+    }
+
+    /// Its generalized force and tangent (of one couple, unweighted) at slot coordinates `q`.
+    fn force_tangent(
+        &self,
+        q: &[f64],
+        law: &CreaseLaw,
+        qc: &mut SVector<f64, 12>,
+        kc: &mut SMatrix<f64, 12, 12>,
+    ) {
+        let x = self.gather(q);
+        let theta = fold_angle_value(&x, self.couple.tangent, self.orientation);
+        let (m, dm) = law.moment_theta(theta);
+        let l = self.couple.length;
+        spring_force_tangent(
+            &x,
+            self.couple.tangent,
+            self.orientation,
+            l * m,
+            l * dm,
+            qc,
+            kc,
+        );
+    }
 }
 
 impl StaticModel {
@@ -1312,19 +1352,7 @@ impl StaticModel {
                 continue;
             }
             let law = law_of(&self.law, &self.extra_laws, s.couple.law).expect("checked in new");
-            let xs = SVector::<f64, 12>::from_fn(|k, _| self.q[s.slots[k]]);
-            let l = s.couple.length;
-            let theta = fold_angle_value(&xs, s.couple.tangent, s.orientation);
-            let (m, dm) = law.moment_theta(theta);
-            spring_force_tangent(
-                &xs,
-                s.couple.tangent,
-                s.orientation,
-                l * m,
-                l * dm,
-                &mut qc,
-                &mut kc,
-            );
+            s.force_tangent(&self.q, law, &mut qc, &mut kc);
             weigh(&mut kc, s.weight, anti.spring_signs[si].as_ref());
             anti.pattern.scatter_add(
                 StencilId(n_el + si),
@@ -1441,20 +1469,8 @@ impl StaticModel {
                 continue;
             }
             let law = law_of(&self.law, &self.extra_laws, s.couple.law).expect("checked in new");
-            let x = SVector::<f64, 12>::from_fn(|k, _| self.q[s.slots[k]]);
-            let l = s.couple.length;
             if with_tangent {
-                let theta = fold_angle_value(&x, s.couple.tangent, s.orientation);
-                let (m, dm) = law.moment_theta(theta);
-                spring_force_tangent(
-                    &x,
-                    s.couple.tangent,
-                    s.orientation,
-                    l * m,
-                    l * dm,
-                    &mut qc,
-                    &mut kc,
-                );
+                s.force_tangent(&self.q, law, &mut qc, &mut kc);
                 weigh(&mut kc, s.weight, s.signs.as_ref());
                 self.pattern.scatter_add(
                     StencilId(n_el + si),
@@ -1462,6 +1478,8 @@ impl StaticModel {
                     &mut self.tangent.values,
                 );
             } else {
+                let x = s.gather(&self.q);
+                let l = s.couple.length;
                 let theta = spring_force(
                     &x,
                     s.couple.tangent,
@@ -1498,6 +1516,9 @@ impl StaticModel {
         for (s, d) in self.dofs.slot_dof.iter().enumerate() {
             match d {
                 Some(k) => r[*k] += self.dofs.slot_sign[s] * self.f_full[s],
+                // A half model's coordinates held at 0 by the mirror carry internal forces that
+                // the image cancels, not reactions.
+                None if self.dofs.zero[s] => {}
                 None => reaction += self.f_full[s] * self.f_full[s],
             }
         }

@@ -2,6 +2,8 @@
 //! states it is the whole unit (residual, tangent, energy, outputs), and its antisymmetric check
 //! says exactly when the whole unit's tangent is not positive definite.
 
+mod common;
+use common::noise;
 use membrane::crease::CreaseLaw;
 use membrane::flexible::layout::Layout;
 use membrane::flexible::{plate_problem, FlexibleModel};
@@ -50,19 +52,6 @@ fn expand(full: &StaticModel, half: &StaticModel, xh: &[f64]) -> Vec<f64> {
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
-}
-
-/// A deterministic pseudo-random vector in [−1, 1].
-fn noise(n: usize, seed: u64) -> Vec<f64> {
-    let mut s = seed;
-    (0..n)
-        .map(|_| {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 2_000_001) as f64 / 1e6 - 1.0
-        })
-        .collect()
 }
 
 /// Virtual work and the second variation agree: for half directions d, e and their expansions
@@ -288,74 +277,4 @@ fn the_half_model_is_refused_where_it_does_not_apply() {
         panic!("the Z-fold has no half model");
     };
     assert!(e.to_string().contains("Miura-ori unit"), "{e}");
-}
-
-/// Experiment (ignored): along the half model's path on a mesh, the whole unit's LLᵀ at the
-/// expanded states against the half model's antisymmetric check.
-#[test]
-#[ignore]
-fn experiment_whole_unit_stability_along_the_half_path() {
-    let n: u32 = std::env::var("HALF_N").map_or(8, |v| v.parse().unwrap());
-    let p: f64 = std::env::var("HALF_P").map_or(1.0, |v| v.parse().unwrap());
-    let sc = scene(n, p);
-    let (mut full, _) = models(&sc);
-    let mut sh = sc.clone();
-    sh.mesh.half_model = true;
-    let mut half = FlexibleModel::new(&sh, CreaseLaw::default_law()).unwrap();
-    let mut whole = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
-    let mut solver = SparseSolver::new(&full.pattern).unwrap();
-    for k in 1..=20 {
-        let f = 0.05 * k as f64;
-        half.step(&[f], 0.1).unwrap();
-        whole.step(&[f], 0.1).unwrap();
-        let x = half.state().q.clone();
-        let xf = expand(&full, &half.sys, &x);
-        let mut r = vec![0.0; xf.len()];
-        let norms = full.residual_and_tangent(&xf, f, &mut r);
-        let pd = solver.factorize_llt(full_tangent(&full));
-        if k == 1 {
-            let mut idx: Vec<usize> = (0..r.len()).collect();
-            idx.sort_by(|&i, &j| r[j].abs().total_cmp(&r[i].abs()));
-            for &i in idx.iter().take(6) {
-                let s = full.dofs.dof_slot[i];
-                let (node, c) = (s / 9, s % 9);
-                let fi = full
-                    .mesh
-                    .node_offset
-                    .iter()
-                    .rposition(|&o| o <= node)
-                    .unwrap();
-                println!(
-                    "  r[{i}] = {:.3e}: slot {s}, node {node} (facet {fi}), coordinate {c}, reference position {:?}",
-                    r[i],
-                    full.mesh.reference_position(node).as_slice()
-                );
-            }
-        }
-        let anti = half.sys.antisymmetric_stable(&x).unwrap();
-        let (a, b) = (whole.outputs(), half.outputs());
-        println!(
-            "F1 = {f:.2}: whole-unit residual at the half state {:.2e} (load {:.2e}), LLT {pd}, anti {anti}; rho whole {:.8} half {:.8}, whole theta2-theta4 {:.4} deg",
-            norms.residual, norms.load, a.rho, b.rho, (a.theta[1] - a.theta[3]).to_degrees()
-        );
-    }
-}
-
-fn full_tangent(m: &StaticModel) -> &[f64] {
-    m.tangent_values()
-}
-
-/// Prints the unknowns of the whole unit, the half model and its antisymmetric check (ignored).
-#[test]
-#[ignore]
-fn print_unknowns() {
-    for n in [4, 6, 8] {
-        let (full, half) = models(&scene(n, 3.0));
-        println!(
-            "{n}x{n}: whole {}, half {}, antisymmetric {}",
-            full.num_unknowns(),
-            half.num_unknowns(),
-            half.antisymmetric_unknowns().unwrap()
-        );
-    }
 }

@@ -1,13 +1,14 @@
 //! Material (strain-rate) damping of the facets (issue 10): the assembled material stiffness
 //! and the matrix-free damping force agree, and the force vanishes on rigid motion.
 
+mod common;
+use common::noise;
 use membrane::assembly::SparseMatrix;
 use membrane::crease::CreaseLaw;
 use membrane::flexible::layout::Layout;
 use membrane::flexible::plate_problem;
 use membrane::problem::StaticModel;
 use membrane::rigid::RigidModel;
-use membrane::solve::newton::NonlinearSystem;
 use membrane::Scene;
 
 fn unit(n: u32) -> StaticModel {
@@ -18,18 +19,6 @@ fn unit(n: u32) -> StaticModel {
     let rest = RigidModel::new(&sc, law.clone()).unwrap().rest_coordinate();
     let layout = Layout::new(&sc, rest).unwrap();
     StaticModel::try_new(&plate_problem(&sc, &layout, law).unwrap()).unwrap()
-}
-
-fn noise(n: usize, seed: u64) -> Vec<f64> {
-    let mut s = seed;
-    (0..n)
-        .map(|_| {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s % 2_000_001) as f64 / 1e6 - 1.0
-        })
-        .collect()
 }
 
 #[test]
@@ -56,7 +45,6 @@ fn the_damping_force_is_the_material_stiffness_times_the_velocity() {
     let scale = kv.iter().fold(0.0f64, |a, b| a.max(b.abs()));
     println!("max |K_m v - f_d| {err:.3e} of {scale:.3e}");
     assert!(err <= 1e-10 * scale, "{err} {scale}");
-    let _ = m.num_unknowns();
 }
 
 /// A free square plate spinning in its plane (ω = 2π rad/s, a quarter turn): the material
@@ -104,6 +92,8 @@ fn a_spinning_plate_is_not_damped_by_its_rotation() {
             rayleigh_stiffness: 1e-4,
             material_damping: material,
             fixed_step: 1e-3,
+            // Newton to 1e-2 of 1e-8 × 50 mm per step: the energy is then the damping's alone.
+            tolerance: 1e-8,
             ..IntegratorOptions::default()
         };
         let mut integ = Integrator::new(&mut sys, mass, Vec::new(), 0.05, &q0, opts).unwrap();

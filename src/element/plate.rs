@@ -523,38 +523,7 @@ impl ThinPlate {
             let jcy = skew(&rx);
             let nx = proj * jcx / cn; // ∂n̂/∂r_x
             let ny = proj * jcy / cn; // ∂n̂/∂r_y
-            let (nxt, nyt) = (nx.transpose(), ny.transpose());
-            let mut gk = [[Vector3::zeros(); 2]; 3];
-            for i in 0..3 {
-                gk[i][0] = nxt * g[2 + i];
-                gk[i][1] = nyt * g[2 + i];
-            }
-            let db = &self.d_bend;
-            let mut dg = [[Vector3::zeros(); 2]; 3];
-            for j in 0..3 {
-                for p in 0..2 {
-                    dg[j][p] =
-                        gk[0][p] * db[(j, 0)] + gk[1][p] * db[(j, 1)] + gk[2][p] * db[(j, 2)];
-                }
-            }
-            for p in 0..2 {
-                for q in 0..2 {
-                    hm[p][q] += gk[0][p] * dg[0][q].transpose()
-                        + gk[1][p] * dg[1][q].transpose()
-                        + gk[2][p] * dg[2][q].transpose();
-                }
-                for j in 0..3 {
-                    let blk = dg[j][p] * n.transpose();
-                    hm[p][2 + j] += blk;
-                    hm[2 + j][p] += blk.transpose();
-                }
-            }
-            let nn = n * n.transpose();
-            for i in 0..3 {
-                for j in 0..3 {
-                    hm[2 + i][2 + j] += nn * db[(i, j)];
-                }
-            }
+            Self::bending_material(&self.d_bend, g, &n, &nx, &ny, hm);
             Self::normal_hessian(hm, &n, &v, &wc, cn, &rx, &ry, &sb);
         }
         (w, grad)
@@ -570,22 +539,8 @@ impl ThinPlate {
         ry: &Vector3<f64>,
         sm: &Vector3<f64>,
     ) {
-        let z = Vector3::zeros();
         let id = Matrix3::identity();
-        let gt = [[*rx, z], [z, *ry], [ry * 0.5, rx * 0.5]];
-        for p in 0..2 {
-            for q in 0..2 {
-                let mut blk = Matrix3::zeros();
-                for i in 0..3 {
-                    let mut u = Vector3::zeros();
-                    for j in 0..3 {
-                        u += gt[j][q] * self.d_mem[(i, j)];
-                    }
-                    blk += gt[i][p] * u.transpose();
-                }
-                hm[p][q] += blk;
-            }
-        }
+        Self::membrane_material(&self.d_mem, rx, ry, hm);
         hm[0][0] += id * sm[0];
         hm[1][1] += id * sm[1];
         hm[0][1] += id * (0.5 * sm[2]);
@@ -1033,8 +988,26 @@ impl ThinPlate {
             }
         }
         let (rx, ry) = (g[0], g[1]);
+        Self::membrane_material(d_mem, &rx, &ry, hm);
+        let c = rx.cross(&ry);
+        let cn = c.norm();
+        let n = c / cn;
+        let proj = Matrix3::identity() - n * n.transpose();
+        let nx = proj * (-skew(&ry)) / cn;
+        let ny = proj * skew(&rx) / cn;
+        Self::bending_material(d_bend, g, &n, &nx, &ny, hm);
+    }
+
+    /// `Gtᵀ D_m Gt` (the membrane strains' Jacobian `Gt` on `(r_x, r_y)`) added to `hm`.
+    #[inline(always)]
+    fn membrane_material(
+        d_mem: &Matrix3<f64>,
+        rx: &Vector3<f64>,
+        ry: &Vector3<f64>,
+        hm: &mut Hess15,
+    ) {
         let z = Vector3::zeros();
-        let gt = [[rx, z], [z, ry], [ry * 0.5, rx * 0.5]];
+        let gt = [[*rx, z], [z, *ry], [ry * 0.5, rx * 0.5]];
         for p in 0..2 {
             for q in 0..2 {
                 let mut blk = Matrix3::zeros();
@@ -1048,12 +1021,21 @@ impl ThinPlate {
                 hm[p][q] += blk;
             }
         }
-        let c = rx.cross(&ry);
-        let cn = c.norm();
-        let n = c / cn;
-        let proj = Matrix3::identity() - n * n.transpose();
-        let nx = proj * (-skew(&ry)) / cn;
-        let ny = proj * skew(&rx) / cn;
+    }
+
+    /// `Gkᵀ D_b Gk` added to `hm`: `Gk`'s rows `gk[i] = (∂n̂ᵀ/∂r_x r_{2+i}, ∂n̂ᵀ/∂r_y r_{2+i},
+    /// n̂ in slot 2+i, zeros)`; with `dg[j][p] = Σ_i D_ij gk[i][p]` (p = 0, 1) the blocks are
+    /// `Σ_i gk[i][p] dg[i][q]ᵀ` (p, q < 2), `dg[j][p] n̂ᵀ` (q = 2 + j), `n̂ dg[i][q]ᵀ`
+    /// (p = 2 + i) and `D_ij n̂n̂ᵀ`. `nx`, `ny` are `∂n̂/∂r_x`, `∂n̂/∂r_y`.
+    #[inline(always)]
+    fn bending_material(
+        db: &Matrix3<f64>,
+        g: &[Vector3<f64>; 5],
+        n: &Vector3<f64>,
+        nx: &Matrix3<f64>,
+        ny: &Matrix3<f64>,
+        hm: &mut Hess15,
+    ) {
         let (nxt, nyt) = (nx.transpose(), ny.transpose());
         let mut gk = [[Vector3::zeros(); 2]; 3];
         for i in 0..3 {
@@ -1063,9 +1045,7 @@ impl ThinPlate {
         let mut dg = [[Vector3::zeros(); 2]; 3];
         for j in 0..3 {
             for p in 0..2 {
-                dg[j][p] = gk[0][p] * d_bend[(j, 0)]
-                    + gk[1][p] * d_bend[(j, 1)]
-                    + gk[2][p] * d_bend[(j, 2)];
+                dg[j][p] = gk[0][p] * db[(j, 0)] + gk[1][p] * db[(j, 1)] + gk[2][p] * db[(j, 2)];
             }
         }
         for p in 0..2 {
@@ -1083,7 +1063,7 @@ impl ThinPlate {
         let nn = n * n.transpose();
         for i in 0..3 {
             for j in 0..3 {
-                hm[2 + i][2 + j] += nn * d_bend[(i, j)];
+                hm[2 + i][2 + j] += nn * db[(i, j)];
             }
         }
     }

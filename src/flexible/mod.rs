@@ -516,10 +516,11 @@ impl FlexibleModel {
         }
         if scene.mesh.half_model
             && (scene.simulation.mode == Mode::Dynamic
+                || scene.actuators.len() > 1
                 || scene.actuators[0].control == ActuatorControl::Displacement)
         {
             return Err(BuildError::NotImplemented(
-                "mesh.half_model = true with mode = dynamic or control = displacement: the half model checks its states for stability against antisymmetric perturbations on the quasi-static path under force control only; use the whole unit".into(),
+                "mesh.half_model = true with mode = dynamic, control = displacement or several actuators: the half model checks its states for stability against antisymmetric perturbations on the quasi-static path of one force-controlled actuator only; use the whole unit".into(),
             ));
         }
         // The stress-free reference: a pattern's folded rest state, else the rigid rest state.

@@ -124,11 +124,11 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 impl Saved {
-    const MAGIC: &'static [u8; 8] = b"MEMFMUS3";
+    const MAGIC: &'static [u8; 8] = b"MEMFMUS4";
 
     /// The byte image: magic, fingerprint, FMI state, inputs, the solver's work (snaps,
-    /// iterations, increments), the model state, and last the FNV-1a checksum of everything
-    /// before it.
+    /// iterations, increments, symmetry_unstable), the model state, and last the FNV-1a
+    /// checksum of everything before it.
     pub fn to_bytes(&self) -> Vec<u8> {
         let mut out = Vec::new();
         out.extend_from_slice(Self::MAGIC);
@@ -200,7 +200,7 @@ impl Saved {
             snaps: count(0)?,
             iterations: count(1)?,
             increments: count(2)?,
-            symmetry_unstable: count(3)?,
+            symmetry_unstable: count(3).filter(|u| *u <= 1)?,
         };
         p += 32;
         let model = State::from_bytes(b.get(p..)?)?;

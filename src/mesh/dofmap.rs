@@ -47,6 +47,8 @@ pub struct DofMap {
     pub dof_slot: Vec<usize>,
     /// Per slot: `q[s] = slot_sign[s]·x[dof(s)]` (±1; −1 only for mirrored slots).
     pub slot_sign: Vec<f64>,
+    /// Per slot: in a zero class (held at 0 by the mirror, not by a support).
+    pub zero: Vec<bool>,
 }
 
 impl DofMapBuilder {
@@ -182,12 +184,14 @@ impl DofMapBuilder {
             slot_dof[s] = Some(root_dof[r]);
             slot_sign[s] = sign;
         }
+        let zero = found.iter().map(|&(r, _)| self.zero[r]).collect();
         DofMap {
             num_free: dof_slot.len(),
             slot_dof,
             fixed_value,
             dof_slot,
             slot_sign,
+            zero,
         }
     }
 }

@@ -653,7 +653,7 @@ impl Integrator {
         self.mass.mul_vec(sys.pattern(), &d, &mut md);
         let mut ce = vec![0.0; n];
         self.cv(sys.pattern(), &e, &mut ce);
-        let lin_term: Vec<f64> = (0..n).map(|i| md[i] + ce[i]).collect();
+        let mut lin_term: Vec<f64> = (0..n).map(|i| md[i] + ce[i]).collect();
         let f_ext: Vec<f64> = {
             let ql = sys.load_vector();
             (0..n).map(|i| lam1 * ql[i] + self.gravity[i]).collect()
@@ -662,18 +662,20 @@ impl Integrator {
         let mut mdq = vec![0.0; n];
         let mut cdq = vec![0.0; n];
         // Φ of q given W(q); also writes dq = q − b.
-        let mut phi = |this: &Self, pat: &SparsePattern, q: &[f64], w: f64| -> f64 {
-            for i in 0..n {
-                dq[i] = q[i] - base[i];
-            }
-            this.mass.mul_vec(pat, &dq, &mut mdq);
-            this.cv(pat, &dq, &mut cdq);
-            let mut p = w;
-            for i in 0..n {
-                p += dq[i] * (0.5 * (cm * mdq[i] + cc * cdq[i]) + lin_term[i]) - f_ext[i] * q[i];
-            }
-            p
-        };
+        let mut phi =
+            |this: &Self, pat: &SparsePattern, q: &[f64], w: f64, lin_term: &[f64]| -> f64 {
+                for i in 0..n {
+                    dq[i] = q[i] - base[i];
+                }
+                this.mass.mul_vec(pat, &dq, &mut mdq);
+                this.cv(pat, &dq, &mut cdq);
+                let mut p = w;
+                for i in 0..n {
+                    p +=
+                        dq[i] * (0.5 * (cm * mdq[i] + cc * cdq[i]) + lin_term[i]) - f_ext[i] * q[i];
+                }
+                p
+            };
         let mut r_static = vec![0.0; n];
         let mut mrow = vec![0.0; n];
         let mut cvv = vec![0.0; n];
@@ -682,7 +684,7 @@ impl Integrator {
         let (mut w, _) = sys.energy_and_residual(&q, lam1, &mut r_static);
         self.counters.residuals += 1;
         self.counters.residual += t.elapsed().as_secs_f64();
-        let mut phi_q = phi(self, sys.pattern(), &q, w);
+        let mut phi_q = phi(self, sys.pattern(), &q, w, &lin_term);
         if debug {
             let dq: Vec<f64> = (0..n).map(|i| q[i] - s.q[i]).collect();
             let acc_max = s.acc.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -709,8 +711,13 @@ impl Integrator {
                 refreshed_at = Some(it);
                 need_refresh = false;
                 if self.material() {
-                    // Φ's damping term is the matrix's C, which the refresh moved.
-                    phi_q = phi(self, sys.pattern(), &q, w);
+                    // Φ's damping terms (C e and the quadratic one) are the matrix's C, which
+                    // the refresh moved.
+                    self.cv(sys.pattern(), &e, &mut ce);
+                    for i in 0..n {
+                        lin_term[i] = md[i] + ce[i];
+                    }
+                    phi_q = phi(self, sys.pattern(), &q, w, &lin_term);
                 }
             }
             self.steps.iterations += 1;
@@ -765,7 +772,7 @@ impl Integrator {
                 let (w_t, _) = sys.energy_and_residual(&trial, lam1, &mut r_trial);
                 self.counters.residuals += 1;
                 self.counters.residual += t.elapsed().as_secs_f64();
-                let mut phi_t = phi(self, sys.pattern(), &trial, w_t);
+                let mut phi_t = phi(self, sys.pattern(), &trial, w_t, &lin_term);
                 if corr_slope {
                     phi_t += alpha * dot(&corr, &p);
                 }

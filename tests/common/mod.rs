@@ -55,3 +55,16 @@ pub fn proptest_config(default: u32, seed: u64) -> proptest::test_runner::Config
         ..base
     }
 }
+
+/// A deterministic pseudo-random vector in [−1, 1] (xorshift).
+pub fn noise(n: usize, seed: u64) -> Vec<f64> {
+    let mut s = seed;
+    (0..n)
+        .map(|_| {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s % 2_000_001) as f64 / 1e6 - 1.0
+        })
+        .collect()
+}

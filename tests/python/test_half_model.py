@@ -61,3 +61,18 @@ def test_half_model_takes_0_or_1(miura, make_slave):
     with pytest.raises(FMICallException):
         s.set("half_model", 2)
     assert any("must be 0 (whole unit) or 1 (half model)" in m for _, _, m in s.log), s.log
+
+
+def test_a_half_model_state_replays_bit_for_bit(miura, make_slave):
+    s = _init(miura, make_slave, "half", {**PARAMS, "half_model": 1})
+    s.step(0.1, F1=0.005)
+    state = s.fmu.getFMUstate()
+    s.step(0.1, F1=0.02)
+    first = (s.outputs(), s.get_int("symmetry_unstable"))
+    assert first[1] == 1
+    s.fmu.setFMUstate(state)
+    s.fmu.freeFMUstate(state)
+    s.t -= 0.1
+    assert s.get_int("symmetry_unstable") == 0
+    s.step(0.1, F1=0.02)
+    assert (s.outputs(), s.get_int("symmetry_unstable")) == first
