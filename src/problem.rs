@@ -468,6 +468,41 @@ fn signs_of<const N: usize>(dofs: &DofMap, slots: &[usize; N]) -> Option<[f64; N
     sg.iter().any(|v| *v != 1.0).then_some(sg)
 }
 
+/// The elements with their slots, how often each counts and the signs of its slots.
+struct ElementSet<'a> {
+    elements: &'a [ThinPlate],
+    slots: &'a [[usize; 36]],
+    weights: &'a [f64],
+    signs: &'a [Option<Box<[f64; 36]>>],
+}
+
+/// Adds every counted element's local matrix `kernel(element, e, ke)` at the slot coordinates
+/// `q`, weighted and signed, into `out` on `pattern` (element stencils `0..n_el`); `false` as
+/// soon as the kernel gives none.
+fn assemble_elements(
+    set: ElementSet,
+    q: &[f64],
+    pattern: &SparsePattern,
+    out: &mut [f64],
+    ke: &mut Mat36,
+    mut kernel: impl FnMut(&ThinPlate, &Vec36, &mut Mat36) -> Option<()>,
+) -> bool {
+    for (ei, el) in set.elements.iter().enumerate() {
+        let w = set.weights[ei];
+        if w == 0.0 {
+            continue;
+        }
+        let s = &set.slots[ei];
+        let e = Vec36::from_fn(|i, _| q[s[i]]);
+        if kernel(el, &e, ke).is_none() {
+            return false;
+        }
+        weigh(ke, w, set.signs[ei].as_deref());
+        pattern.scatter_add(StencilId(ei), ke.as_slice(), out);
+    }
+    true
+}
+
 /// Mesh + DOF map + elements + pattern + loads, and the residual/tangent.
 pub struct StaticModel {
     /// The mesh.
@@ -656,80 +691,77 @@ impl StaticModel {
             }
             None => None,
         };
-        // The DOF map from the supports, fixes, shares and the mirror links (`flip` −1: the
-        // antisymmetric perturbations of a half model, on a zero reference).
-        let build_dofs_mirrored =
-            |reference: Vec<f64>, flip: f64, mirrored: bool| -> Result<DofMap, ModelError> {
-                let mut b = DofMapBuilder::new(reference);
-                for (fi, sup) in p.supports.iter().enumerate() {
-                    for (edge, s) in sup.iter().enumerate() {
-                        if *s == EdgeSupport::Free {
-                            continue;
-                        }
-                        let fm = &mesh.facets[fi];
-                        let (_, kt, kc) = fm.edge_tangent(edge);
-                        let mut coords: Vec<usize> = match s {
-                            EdgeSupport::FullyFixed => (0..9).collect(),
-                            _ => {
-                                let ax = normal_axis(&fm.facet, fi)?;
-                                let mut c = vec![ax, 3 * kt + ax];
-                                if *s == EdgeSupport::Clamped {
-                                    c.push(3 * kc + ax);
-                                }
-                                c
-                            }
-                        };
-                        coords.sort_unstable();
-                        for n in mesh.edge_nodes(fi, edge) {
-                            for &c in &coords {
-                                b.fix(slot(n, c));
-                            }
-                        }
+        // The DOF map from the supports, fixes, shares and, with `flip`, the mirror links
+        // (`Some(-1.0)`: the antisymmetric perturbations of a half model, on a zero reference;
+        // `None`: without the links).
+        let build_dofs = |reference: Vec<f64>, flip: Option<f64>| -> Result<DofMap, ModelError> {
+            let mut b = DofMapBuilder::new(reference);
+            for (fi, sup) in p.supports.iter().enumerate() {
+                for (edge, s) in sup.iter().enumerate() {
+                    if *s == EdgeSupport::Free {
+                        continue;
                     }
-                }
-                for f in &p.fixes {
-                    b.fix(slot(mesh.global_node(f.facet, f.node), f.coord));
-                }
-                for (s1, s2) in &p.shares {
-                    b.share(
-                        slot(mesh.global_node(s1.facet, s1.node), s1.coord),
-                        slot(mesh.global_node(s2.facet, s2.node), s2.coord),
-                    );
-                }
-                if p.remove_inplane_rigid {
-                    let f0 = &p.facets[0];
-                    let ax = normal_axis(f0, 0)?;
-                    let inplane: Vec<usize> = (0..3).filter(|c| *c != ax).collect();
-                    let n0 = mesh.corner_node(0, 0);
-                    for &c in &inplane {
-                        b.fix(slot(n0, c));
-                    }
-                    let n1 = mesh.corner_node(0, 1);
-                    let ah = f0.a.normalize();
-                    // The component least aligned with A is the one most sensitive to rotation about z.
-                    let c = if ah[inplane[0]].abs() < ah[inplane[1]].abs() {
-                        inplane[0]
-                    } else {
-                        inplane[1]
+                    let fm = &mesh.facets[fi];
+                    let (_, kt, kc) = fm.edge_tangent(edge);
+                    let mut coords: Vec<usize> = match s {
+                        EdgeSupport::FullyFixed => (0..9).collect(),
+                        _ => {
+                            let ax = normal_axis(&fm.facet, fi)?;
+                            let mut c = vec![ax, 3 * kt + ax];
+                            if *s == EdgeSupport::Clamped {
+                                c.push(3 * kc + ax);
+                            }
+                            c
+                        }
                     };
-                    b.fix(slot(n1, c));
-                }
-                if let (Some(m), true) = (&mirror, mirrored) {
-                    for &(s1, s2, sign) in &m.links {
-                        b.share_signed(s1, s2, flip * sign);
+                    coords.sort_unstable();
+                    for n in mesh.edge_nodes(fi, edge) {
+                        for &c in &coords {
+                            b.fix(slot(n, c));
+                        }
                     }
                 }
-                Ok(b.build())
-            };
-        let build_dofs = |reference: Vec<f64>, flip: f64| -> Result<DofMap, ModelError> {
-            build_dofs_mirrored(reference, flip, true)
+            }
+            for f in &p.fixes {
+                b.fix(slot(mesh.global_node(f.facet, f.node), f.coord));
+            }
+            for (s1, s2) in &p.shares {
+                b.share(
+                    slot(mesh.global_node(s1.facet, s1.node), s1.coord),
+                    slot(mesh.global_node(s2.facet, s2.node), s2.coord),
+                );
+            }
+            if p.remove_inplane_rigid {
+                let f0 = &p.facets[0];
+                let ax = normal_axis(f0, 0)?;
+                let inplane: Vec<usize> = (0..3).filter(|c| *c != ax).collect();
+                let n0 = mesh.corner_node(0, 0);
+                for &c in &inplane {
+                    b.fix(slot(n0, c));
+                }
+                let n1 = mesh.corner_node(0, 1);
+                let ah = f0.a.normalize();
+                // The component least aligned with A is the one most sensitive to rotation about z.
+                let c = if ah[inplane[0]].abs() < ah[inplane[1]].abs() {
+                    inplane[0]
+                } else {
+                    inplane[1]
+                };
+                b.fix(slot(n1, c));
+            }
+            if let (Some(m), Some(flip)) = (&mirror, flip) {
+                for &(s1, s2, sign) in &m.links {
+                    b.share_signed(s1, s2, flip * sign);
+                }
+            }
+            Ok(b.build())
         };
-        let dofs = build_dofs(mesh.reference_coordinates(), 1.0)?;
+        let dofs = build_dofs(mesh.reference_coordinates(), Some(1.0))?;
         // Supports of a half model whose mirror images the problem does not hold: the half model
         // holds them (each image coordinate is its kept one's copy).
         let mirrored_fixes: Vec<usize> = match &mirror {
             Some(m) => {
-                let plain = build_dofs_mirrored(mesh.reference_coordinates(), 1.0, false)?;
+                let plain = build_dofs(mesh.reference_coordinates(), None)?;
                 let fixed = |s: usize| plain.slot_dof[s].is_none();
                 let mut v: Vec<usize> = m
                     .links
@@ -840,7 +872,7 @@ impl StaticModel {
         let antisymmetric = match &mirror {
             None => None,
             Some(_) => {
-                let anti = build_dofs(vec![0.0; mesh.num_slots()], -1.0)?;
+                let anti = build_dofs(vec![0.0; mesh.num_slots()], Some(-1.0))?;
                 let mut st: Vec<Vec<Option<usize>>> = element_slots
                     .iter()
                     .map(|sl| sl.iter().map(|&k| anti.slot_dof[k]).collect())
@@ -1264,24 +1296,20 @@ impl StaticModel {
     pub fn material_tangent_into(&mut self, x: &[f64], out: &mut [f64]) -> bool {
         self.dofs.expand_into(x, &mut self.q);
         out.iter_mut().for_each(|v| *v = 0.0);
-        for ei in 0..self.elements.len() {
-            let w = self.element_weight[ei];
-            if w == 0.0 {
-                continue;
-            }
-            let s = &self.element_slots[ei];
-            let e = Vec36::from_fn(|i, _| self.q[s[i]]);
-            if self.elements[ei]
-                .material_tangent_into(&e, &mut self.ke, &mut self.scratch)
-                .is_none()
-            {
-                return false;
-            }
-            weigh(&mut self.ke, w, self.element_signs[ei].as_deref());
-            self.pattern
-                .scatter_add(StencilId(ei), self.ke.as_slice(), out);
-        }
-        true
+        let scratch = &mut self.scratch;
+        assemble_elements(
+            ElementSet {
+                elements: &self.elements,
+                slots: &self.element_slots,
+                weights: &self.element_weight,
+                signs: &self.element_signs,
+            },
+            &self.q,
+            &self.pattern,
+            out,
+            &mut self.ke,
+            |el, e, ke| el.material_tangent_into(e, ke, scratch),
+        )
     }
 
     /// The facets' strain-rate force `K_m(x) v` (reduced) at unknowns `x` and velocities `v`,
@@ -1289,10 +1317,10 @@ impl StaticModel {
     /// none.
     pub fn material_force_into(&mut self, x: &[f64], v: &[f64], out: &mut [f64]) -> bool {
         self.dofs.expand_into(x, &mut self.q);
-        let mut qv = std::mem::take(&mut self.f_full);
-        qv.resize(self.q.len(), 0.0);
+        let mut qv = vec![0.0; self.q.len()];
         self.dofs.expand_change_into(v, &mut qv);
-        let mut f_full = vec![0.0; self.q.len()];
+        let f_full = &mut self.f_full;
+        f_full.iter_mut().for_each(|f| *f = 0.0);
         let mut ok = true;
         for ei in 0..self.elements.len() {
             let w = self.element_weight[ei];
@@ -1313,9 +1341,8 @@ impl StaticModel {
                 f_full[slot] += w * f;
             }
         }
-        self.f_full = qv;
         out.iter_mut().for_each(|o| *o = 0.0);
-        self.dofs.reduce_add(&f_full, out);
+        self.dofs.reduce_add(&self.f_full, out);
         ok
     }
 
@@ -1327,23 +1354,23 @@ impl StaticModel {
         let mut anti = self.antisymmetric.take()?;
         self.dofs.expand_into(x, &mut self.q);
         anti.tangent.clear();
-        for ei in 0..self.elements.len() {
-            let w = self.element_weight[ei];
-            if w == 0.0 {
-                continue;
-            }
-            let s = &self.element_slots[ei];
-            let e = Vec36::from_fn(|i, _| self.q[s[i]]);
-            self.elements[ei].force_and_tangent_with(
-                &e,
-                &mut self.fe,
-                &mut self.ke,
-                &mut self.scratch,
-            );
-            weigh(&mut self.ke, w, anti.element_signs[ei].as_deref());
-            anti.pattern
-                .scatter_add(StencilId(ei), self.ke.as_slice(), &mut anti.tangent.values);
-        }
+        let (fe, scratch) = (&mut self.fe, &mut self.scratch);
+        assemble_elements(
+            ElementSet {
+                elements: &self.elements,
+                slots: &self.element_slots,
+                weights: &self.element_weight,
+                signs: &anti.element_signs,
+            },
+            &self.q,
+            &anti.pattern,
+            &mut anti.tangent.values,
+            &mut self.ke,
+            |el, e, ke| {
+                el.force_and_tangent_with(e, fe, ke, scratch);
+                Some(())
+            },
+        );
         let n_el = self.elements.len();
         let mut qc = SVector::<f64, 12>::zeros();
         let mut kc = SMatrix::<f64, 12, 12>::zeros();

@@ -1077,7 +1077,7 @@ impl FlexibleModel {
                     if !displacement {
                         if let Some(stable) = self.sys.antisymmetric_stable(&trial) {
                             self.antisymmetric_checks += 1;
-                            if std::env::var_os("MEMBRANE_DEBUG_SYM").is_some() {
+                            if debug {
                                 eprintln!("antisymmetric check at {st:.6}: {stable}");
                             }
                             if stable {

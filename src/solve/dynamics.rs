@@ -264,6 +264,17 @@ pub struct Integrator {
     pub steps: StepCounters,
     /// Residual buffer of the tangent assembly in [`Self::refresh`].
     scratch: Vec<f64>,
+    /// M v buffer of material damping's force.
+    mv: Vec<f64>,
+}
+
+/// `k ← α_M m + β_K k` over the values of two matrices (or vectors) on one pattern: the
+/// Rayleigh combination of the mass and a stiffness.
+fn rayleigh(opts: &IntegratorOptions, m: &[f64], k: &mut [f64]) {
+    let (a, b) = (opts.rayleigh_mass, opts.rayleigh_stiffness);
+    for (k, m) in k.iter_mut().zip(m) {
+        *k = a * m + b * *k;
+    }
 }
 
 impl Integrator {
@@ -290,21 +301,14 @@ impl Integrator {
                     "material damping: the model has no material stiffness (the stretch-normalized curvature)".into(),
                 ));
             }
-            for (c, m) in c.values.iter_mut().zip(&mass.values) {
-                *c = opts.rayleigh_mass * m + opts.rayleigh_stiffness * *c;
-            }
+            rayleigh(&opts, &mass.values, &mut c.values);
             damping = Some(c);
         } else if opts.rayleigh_mass != 0.0 || opts.rayleigh_stiffness != 0.0 {
             let mut r = vec![0.0; n];
             sys.residual_and_tangent(q0, 0.0, &mut r);
-            damping = Some(SparseMatrix {
-                values: sys
-                    .tangent_values()
-                    .iter()
-                    .zip(&mass.values)
-                    .map(|(k, m)| opts.rayleigh_mass * m + opts.rayleigh_stiffness * k)
-                    .collect(),
-            });
+            let mut values = sys.tangent_values().to_vec();
+            rayleigh(&opts, &mass.values, &mut values);
+            damping = Some(SparseMatrix { values });
         }
         let gravity = if gravity.is_empty() {
             vec![0.0; n]
@@ -326,6 +330,7 @@ impl Integrator {
             counters: Counters::default(),
             steps: StepCounters::default(),
             scratch: vec![0.0; n],
+            mv: Vec::new(),
         })
     }
 
@@ -376,10 +381,7 @@ impl Integrator {
         let t = Instant::now();
         if let Some(c) = &mut self.damping {
             if sys.material_stiffness(q, &mut c.values) {
-                let (a, b) = (self.opts.rayleigh_mass, self.opts.rayleigh_stiffness);
-                for (c, m) in c.values.iter_mut().zip(&self.mass.values) {
-                    *c = a * m + b * *c;
-                }
+                rayleigh(&self.opts, &self.mass.values, &mut c.values);
             }
         }
         self.counters.damping_assemblies += 1;
@@ -405,12 +407,11 @@ impl Integrator {
         }
         let t = Instant::now();
         sys.material_force(q, v, out);
-        let mut mv = vec![0.0; v.len()];
+        let mut mv = std::mem::take(&mut self.mv);
+        mv.resize(v.len(), 0.0);
         self.mass.mul_vec(sys.pattern(), v, &mut mv);
-        let (a, b) = (self.opts.rayleigh_mass, self.opts.rayleigh_stiffness);
-        for (o, m) in out.iter_mut().zip(&mv) {
-            *o = a * m + b * *o;
-        }
+        rayleigh(&self.opts, &mv, out);
+        self.mv = mv;
         self.counters.residuals += 1;
         self.counters.residual += t.elapsed().as_secs_f64();
     }
@@ -448,8 +449,7 @@ impl Integrator {
         if st.v.len() != n {
             st.v = vec![0.0; n];
         }
-        let (q, v) = (st.q.clone(), st.v.clone());
-        self.damping_force(sys, &q, &v, &mut cv);
+        self.damping_force(sys, &st.q, &st.v, &mut cv);
         let mut rhs: Vec<f64> = (0..n).map(|i| self.gravity[i] - r[i] - cv[i]).collect();
         self.mass_solver
             .as_mut()
@@ -475,8 +475,7 @@ impl Integrator {
         self.counters.assembly += t0.elapsed().as_secs_f64();
         if self.material() {
             // The Jacobian of the damping force at this point.
-            let x = x.to_vec();
-            self.damping_at(sys, &x);
+            self.damping_at(sys, x);
         }
         let (cm, cc) = (self.coef.mass_shift(h), self.coef.damping_shift(h));
         let k = sys.tangent_values();
@@ -612,7 +611,6 @@ impl Integrator {
         let c = self.coef;
         let n = s.q.len();
         let lam1 = load(s.t + h);
-
         let debug = std::env::var_os("MEMBRANE_DEBUG").is_some();
         let newton_tol = self.opts.newton_fraction * self.opts.tolerance * self.size;
         // Predictor: constant velocity, q = q_n + h v_n. Measured on the 4×4 Miura-ori slope
