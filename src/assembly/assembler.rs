@@ -33,14 +33,50 @@ impl SparseMatrix {
     pub fn mul_vec(&self, pattern: &SparsePattern, x: &[f64], y: &mut [f64]) {
         y.iter_mut().for_each(|v| *v = 0.0);
         for j in 0..pattern.n {
+            let xj = x[j];
+            let mut yj = 0.0;
             for p in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
                 let i = pattern.row_idx[p];
                 let a = self.values[p];
-                y[i] += a * x[j];
+                y[i] += a * xj;
                 if i != j {
-                    y[j] += a * x[i];
+                    yj += a * x[i];
                 }
             }
+            y[j] += yj;
+        }
+    }
+
+    /// y = (a·self + b·other)·x in one pass over the pattern (both on it, lower triangles
+    /// stored; `other` `None` is zero).
+    pub fn mul_vec_combined(
+        &self,
+        a: f64,
+        other: Option<&SparseMatrix>,
+        b: f64,
+        pattern: &SparsePattern,
+        x: &[f64],
+        y: &mut [f64],
+    ) {
+        let Some(other) = other else {
+            self.mul_vec(pattern, x, y);
+            y.iter_mut().for_each(|v| *v *= a);
+            return;
+        };
+        y.iter_mut().for_each(|v| *v = 0.0);
+        for j in 0..pattern.n {
+            let (lo, hi) = (pattern.col_ptr[j], pattern.col_ptr[j + 1]);
+            let xj = x[j];
+            let mut yj = 0.0;
+            for p in lo..hi {
+                let i = pattern.row_idx[p];
+                let v = a * self.values[p] + b * other.values[p];
+                y[i] += v * xj;
+                if i != j {
+                    yj += v * x[i];
+                }
+            }
+            y[j] += yj;
         }
     }
 
@@ -55,5 +91,49 @@ impl SparseMatrix {
             }
         }
         d
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn products_match_the_dense_matrix() {
+        // Overlapping stencils on 5 unknowns (one fixed entry).
+        let st = vec![
+            vec![Some(0), Some(3), Some(1)],
+            vec![Some(2), None, Some(4), Some(1)],
+            vec![Some(4), Some(3)],
+        ];
+        let p = SparsePattern::new(5, &st);
+        let fill = |seed: f64| SparseMatrix {
+            values: (0..p.nnz())
+                .map(|k| (seed * (k as f64 + 1.0)).sin())
+                .collect(),
+        };
+        let (a, b) = (fill(0.7), fill(1.3));
+        let x = [0.3, -1.1, 2.0, 0.5, -0.7];
+        let dense = a.to_dense(&p) * 1.5 + b.to_dense(&p) * -0.25;
+        let want = &dense * nalgebra::DVector::from_column_slice(&x);
+        let mut y = vec![0.0; 5];
+        a.mul_vec_combined(1.5, Some(&b), -0.25, &p, &x, &mut y);
+        for i in 0..5 {
+            assert!(
+                (y[i] - want[i]).abs() < 1e-14,
+                "{i}: {} vs {}",
+                y[i],
+                want[i]
+            );
+        }
+        let want_a = a.to_dense(&p) * nalgebra::DVector::from_column_slice(&x);
+        a.mul_vec(&p, &x, &mut y);
+        for i in 0..5 {
+            assert!((y[i] - want_a[i]).abs() < 1e-14);
+        }
+        a.mul_vec_combined(2.0, None, 7.0, &p, &x, &mut y);
+        for i in 0..5 {
+            assert!((y[i] - 2.0 * want_a[i]).abs() < 1e-14);
+        }
     }
 }

@@ -722,6 +722,24 @@ impl ThinPlate {
 
     /// Strain energy `U(e)` (J).
     pub fn strain_energy(&self, e: &Vec36) -> f64 {
+        #[cfg(target_arch = "x86_64")]
+        if simd::avx2_fma() {
+            // SAFETY: the CPU has the features the function is compiled for (checked above).
+            return unsafe { self.strain_energy_avx2(e) };
+        }
+        self.strain_energy_body(e)
+    }
+
+    /// [`Self::strain_energy`] compiled for AVX2 and FMA (the same operations in the same
+    /// order: bit-identical).
+    #[cfg(target_arch = "x86_64")]
+    #[target_feature(enable = "avx2,fma")]
+    unsafe fn strain_energy_avx2(&self, e: &Vec36) -> f64 {
+        self.strain_energy_body(e)
+    }
+
+    #[inline(always)]
+    fn strain_energy_body(&self, e: &Vec36) -> f64 {
         self.gauss
             .iter()
             .map(|gp| {
@@ -1377,6 +1395,12 @@ mod tests {
                 let u2 = p.energy_and_force_into(&e, &mut g2);
                 assert_eq!(u1.to_bits(), u2.to_bits());
                 assert_eq!(g1, g2);
+                assert_eq!(
+                    p.strain_energy_body(&e).to_bits(),
+                    p.strain_energy(&e).to_bits()
+                );
+                // The energy pass alone sums as the energy-and-force pass does.
+                assert_eq!(p.strain_energy(&e).to_bits(), u2.to_bits());
             }
         }
         #[cfg(target_arch = "x86_64")]

@@ -129,6 +129,10 @@ pub struct FlexibleModel {
     pub sys: StaticModel,
     /// The kept iteration matrix (workspace; rebuilt from [`State::lin`] after a restore).
     kept: IterationMatrix,
+    /// The internal energy (strain + creases) of the last state a quasi-static step ended in,
+    /// with that state's unknowns (workspace: the next step starts there and need not
+    /// evaluate it again).
+    internal_energy: (Vec<f64>, f64),
     /// A factor of the tangent at the state for output derivatives, where the kept one is not
     /// (workspace, made on the first request).
     sensitivity: Option<IterationMatrix>,
@@ -665,6 +669,7 @@ impl FlexibleModel {
             symmetry_unstable: false,
             symmetry_events: Vec::new(),
             recorder: None,
+            internal_energy: (Vec::new(), 0.0),
             displacement: scene.actuators[0].control == ActuatorControl::Displacement,
             u_ref: 0.0,
             force: 0.0,
@@ -1289,7 +1294,7 @@ impl FlexibleModel {
         let end = combine(u1);
         let dir: Vec<f64> = end.iter().zip(&base).map(|(e, b)| e - b).collect();
         let mut x = self.state.q.clone();
-        let e_before = self.sys.strain_energy(&x) + self.sys.crease_energy(&x);
+        let e_before = self.internal_energy_of(&x);
         self.last_increments = 0;
         self.last_snaps.clear();
         let result = if dir.iter().all(|d| *d == 0.0) {
@@ -1334,6 +1339,7 @@ impl FlexibleModel {
             .map(|(e, (a, b))| e * (a - b))
             .sum();
         let e_after = self.sys.strain_energy(&x) + self.sys.crease_energy(&x);
+        self.internal_energy = (x.clone(), e_after);
         let s = &mut self.state;
         s.w_ext += w;
         s.e_dissipated += w - (e_after - e_before);
@@ -1474,7 +1480,7 @@ impl Model for FlexibleModel {
             .map(|c| (c[0], c[1..].to_vec()))
             .collect();
         let mut x = self.state.q.clone();
-        let e_before = self.sys.strain_energy(&x) + self.sys.crease_energy(&x);
+        let e_before = self.internal_energy_of(&x);
         let q_before = self.sys.coordinates(&x);
         let w = if self.displacement {
             let (its, w, _) =
@@ -1505,6 +1511,7 @@ impl Model for FlexibleModel {
             f1 * (self.work_conjugate(&q_after) - self.work_conjugate(&q_before))
         };
         let e_after = self.sys.strain_energy(&x) + self.sys.crease_energy(&x);
+        self.internal_energy = (x.clone(), e_after);
         let s = &mut self.state;
         s.w_ext += w;
         s.e_dissipated += w - (e_after - e_before);
@@ -1771,6 +1778,14 @@ impl FlexibleModel {
 }
 
 impl FlexibleModel {
+    /// Strain + crease energy at `x`, from the last step's end where `x` is that state.
+    fn internal_energy_of(&self, x: &[f64]) -> f64 {
+        if self.internal_energy.0 == x {
+            return self.internal_energy.1;
+        }
+        self.sys.strain_energy(x) + self.sys.crease_energy(x)
+    }
+
     /// The outputs of unknowns `x` in equilibrium with the actuator load `force` (energies of
     /// work and dissipation from the current state).
     pub fn outputs_at(&self, x: &[f64], force: f64) -> Outputs {

@@ -657,32 +657,37 @@ impl Integrator {
             (0..n).map(|i| lam1 * ql[i] + self.gravity[i]).collect()
         };
         let mut dq = vec![0.0; n];
-        let mut mdq = vec![0.0; n];
-        let mut cdq = vec![0.0; n];
-        // Φ of q given W(q); also writes dq = q − b.
-        let mut phi =
-            |this: &Self, pat: &SparsePattern, q: &[f64], w: f64, lin_term: &[f64]| -> f64 {
-                for i in 0..n {
-                    dq[i] = q[i] - base[i];
-                }
-                this.mass.mul_vec(pat, &dq, &mut mdq);
-                this.cv(pat, &dq, &mut cdq);
-                let mut p = w;
-                for i in 0..n {
-                    p +=
-                        dq[i] * (0.5 * (cm * mdq[i] + cc * cdq[i]) + lin_term[i]) - f_ext[i] * q[i];
-                }
-                p
-            };
+        // Φ of q given W(q); writes sdq = (c_M M + c_C C)(q − b), with which the inertia and
+        // damping forces are M q̈ + C v = M d + C e + sdq (q̈ = d + c_M (q − b) and
+        // v = e + c_C (q − b)): one product with the mass and damping matrices per trial.
+        let mut phi = |this: &Self,
+                       pat: &SparsePattern,
+                       q: &[f64],
+                       w: f64,
+                       lin_term: &[f64],
+                       sdq: &mut [f64]|
+         -> f64 {
+            for i in 0..n {
+                dq[i] = q[i] - base[i];
+            }
+            this.mass
+                .mul_vec_combined(cm, this.damping.as_ref(), cc, pat, &dq, sdq);
+            let mut p = w;
+            for i in 0..n {
+                p += dq[i] * (0.5 * sdq[i] + lin_term[i]) - f_ext[i] * q[i];
+            }
+            p
+        };
         let mut r_static = vec![0.0; n];
-        let mut mrow = vec![0.0; n];
+        let mut sdq = vec![0.0; n];
+        let mut sdq_trial = vec![0.0; n];
         let mut cvv = vec![0.0; n];
         let mut corr = vec![0.0; n];
         let t = Instant::now();
         let (mut w, _) = sys.energy_and_residual(&q, lam1, &mut r_static);
         self.counters.residuals += 1;
         self.counters.residual += t.elapsed().as_secs_f64();
-        let mut phi_q = phi(self, sys.pattern(), &q, w, &lin_term);
+        let mut phi_q = phi(self, sys.pattern(), &q, w, &lin_term, &mut sdq);
         if debug {
             let dq: Vec<f64> = (0..n).map(|i| q[i] - s.q[i]).collect();
             let acc_max = s.acc.iter().fold(0.0f64, |m, x| m.max(x.abs()));
@@ -715,17 +720,16 @@ impl Integrator {
                     for i in 0..n {
                         lin_term[i] = md[i] + ce[i];
                     }
-                    phi_q = phi(self, sys.pattern(), &q, w, &lin_term);
+                    phi_q = phi(self, sys.pattern(), &q, w, &lin_term, &mut sdq);
                 }
             }
             self.steps.iterations += 1;
-            kin(&q, &mut alg, &mut v, &mut acc);
-            self.mass.mul_vec(sys.pattern(), &acc, &mut mrow);
-            self.damping_force(sys, &q, &v, &mut cvv);
-            // Material damping is not the gradient of Φ's quadratic C term: Φ gets the linear
-            // correction (f_d − C v)·(q' − q) at this iterate, so that its slope along the
-            // direction is the residual's.
+            // Material damping is not the gradient of Φ's quadratic C term: the residual has
+            // f_d(q, v) where Φ has C v, and Φ gets the linear correction (f_d − C v)·(q' − q)
+            // at this iterate, so that its slope along the direction is the residual's.
             let corr_slope = if self.material() {
+                kin(&q, &mut alg, &mut v, &mut acc);
+                self.damping_force(sys, &q, &v, &mut cvv);
                 self.cv(sys.pattern(), &v, &mut corr);
                 for (c, f) in corr.iter_mut().zip(&cvv) {
                     *c = f - *c;
@@ -734,9 +738,12 @@ impl Integrator {
             } else {
                 false
             };
-            // grad = R(q) = ∇Φ(q); the direction solves S p = −R.
+            // grad = R(q) = ∇Φ(q) (+ the material correction); the direction solves S p = −R.
             for i in 0..n {
-                grad[i] = r_static[i] + mrow[i] + cvv[i] - self.gravity[i];
+                grad[i] = r_static[i] + lin_term[i] + sdq[i] - self.gravity[i];
+                if corr_slope {
+                    grad[i] += corr[i];
+                }
                 p[i] = -grad[i];
             }
             if !p.iter().all(|x| x.is_finite()) {
@@ -770,13 +777,14 @@ impl Integrator {
                 let (w_t, _) = sys.energy_and_residual(&trial, lam1, &mut r_trial);
                 self.counters.residuals += 1;
                 self.counters.residual += t.elapsed().as_secs_f64();
-                let mut phi_t = phi(self, sys.pattern(), &trial, w_t, &lin_term);
+                let mut phi_t = phi(self, sys.pattern(), &trial, w_t, &lin_term, &mut sdq_trial);
                 if corr_slope {
                     phi_t += alpha * dot(&corr, &p);
                 }
                 if phi_t.is_finite() && phi_t <= phi_q + 1e-4 * alpha * slope + slack {
                     std::mem::swap(&mut q, &mut trial);
                     std::mem::swap(&mut r_static, &mut r_trial);
+                    std::mem::swap(&mut sdq, &mut sdq_trial);
                     w = w_t;
                     // Φ itself at the new iterate (the next correction is zero there).
                     phi_q = if corr_slope {
