@@ -1186,6 +1186,7 @@ impl FlexibleModel {
             max_step: self.path.max_step * self.jump_limit(),
             refresh_ratio: self.path.refresh_ratio,
             stale_motion: self.path.stale_motion * self.layout.size,
+            ..MinimizeOptions::default()
         }
     }
 

@@ -21,7 +21,8 @@
 //! matrix S = K + c_M M + c_C C, c_M = (1 − α_m)/((1 − α_f) β h²), c_C = γ/(β h). The factor of S
 //! is kept across iterations and steps (modified Newton) and refreshed when the corrections
 //! contract by less than `refresh_ratio` per iteration or the step size has changed by more than
-//! 25% since it was built. The step size adapts to the local error estimate of the positions,
+//! 25% since it was built; within a step the kept factor is corrected by the BFGS pairs of the
+//! step's accepted iterations ([`QuasiNewton`]). The step size adapts to the local error estimate of the positions,
 //! e = |β − γ/2 + 1/12| h² (a_{n+1} − a_n) (the h³ term of the displacement update against
 //! Taylor's series, with a_{n+1} − a_n ≈ h q⃛), held to `tolerance` × the structure's size; a
 //! step that does not converge or is too inaccurate is cut and retried, and steps land exactly on
@@ -40,6 +41,7 @@ use std::time::Instant;
 
 use super::linear::{LinearError, SparseSolver};
 use super::minimize::EnergySystem;
+use super::quasi_newton::QuasiNewton;
 use super::timing::Counters;
 use crate::assembly::{SparseMatrix, SparsePattern};
 
@@ -116,6 +118,12 @@ pub struct IntegratorOptions {
     pub newton_fraction: f64,
     /// Newton iterations per step attempt (default 25).
     pub max_iterations: usize,
+    /// BFGS pairs that correct the kept factor within a step ([`QuasiNewton`]; 0: plain
+    /// modified Newton). Default 5: the falling plate 8×8 for 1 s in 4944 against 5543
+    /// iterations and 346 against 389 tangents (its corner 1.92 against 1.85 mm from the 0.5 ms
+    /// history), the Miura-ori 10 s slope in 977 against 1034 tangents at 8×8 and 675 against
+    /// 685 at 4×4 (`membrane bench --dynamics`); 2 and 10 pairs did the same.
+    pub quasi_newton: usize,
     /// A correction that is not smaller than this fraction of the previous one triggers a new
     /// iteration matrix (default 0.25, see `newton_fraction`).
     pub refresh_ratio: f64,
@@ -145,6 +153,7 @@ impl Default for IntegratorOptions {
             min_step: 1e-9,
             newton_fraction: 1e-2,
             max_iterations: 25,
+            quasi_newton: 5,
             refresh_ratio: 0.25,
             rayleigh_mass: 0.0,
             rayleigh_stiffness: 0.0,
@@ -266,6 +275,8 @@ pub struct Integrator {
     scratch: Vec<f64>,
     /// M v buffer of material damping's force.
     mv: Vec<f64>,
+    /// BFGS corrections of the kept factor within a step.
+    qn: QuasiNewton,
 }
 
 /// `k ← α_M m + β_K k` over the values of two matrices (or vectors) on one pattern: the
@@ -331,6 +342,7 @@ impl Integrator {
             steps: StepCounters::default(),
             scratch: vec![0.0; n],
             mv: Vec::new(),
+            qn: QuasiNewton::new(opts.quasi_newton),
         })
     }
 
@@ -470,6 +482,7 @@ impl Integrator {
         lambda: f64,
     ) -> Result<(), DynError> {
         let t0 = Instant::now();
+        self.qn.clear();
         sys.residual_and_tangent(x, lambda, &mut self.scratch);
         self.counters.tangents += 1;
         self.counters.assembly += t0.elapsed().as_secs_f64();
@@ -701,6 +714,11 @@ impl Integrator {
         let mut converged = false;
         let mut p = vec![0.0; n];
         let mut grad = vec![0.0; n];
+        // Quasi-Newton pairs of this step only (a restored state replays bit for bit).
+        self.qn.clear();
+        let mut last_step: Option<Vec<f64>> = None;
+        let mut grad_prev = vec![0.0; n];
+        let mut y_prev = vec![0.0; n];
         let mut trial = vec![0.0; n];
         let mut r_trial = vec![0.0; n];
         for it in 0..self.opts.max_iterations {
@@ -749,8 +767,16 @@ impl Integrator {
             if !p.iter().all(|x| x.is_finite()) {
                 break;
             }
+            // The pair of the last accepted step (its step and residual change).
+            if let Some(s_prev) = last_step.take() {
+                for i in 0..n {
+                    y_prev[i] = grad[i] - grad_prev[i];
+                }
+                self.qn.push(&s_prev, &y_prev);
+            }
             let t = Instant::now();
-            let ok = self.solver.solve_in_place(&mut p);
+            let solver = &mut self.solver;
+            let ok = self.qn.apply(&mut p, |v| solver.solve_in_place(v));
             self.counters.solves += 1;
             self.counters.solve += t.elapsed().as_secs_f64();
             if ok.is_err() {
@@ -785,6 +811,12 @@ impl Integrator {
                     std::mem::swap(&mut q, &mut trial);
                     std::mem::swap(&mut r_static, &mut r_trial);
                     std::mem::swap(&mut sdq, &mut sdq_trial);
+                    let mut st = last_step.take().unwrap_or_else(|| vec![0.0; n]);
+                    for i in 0..n {
+                        st[i] = alpha * p[i];
+                    }
+                    last_step = Some(st);
+                    grad_prev.copy_from_slice(&grad);
                     w = w_t;
                     // Φ itself at the new iterate (the next correction is zero there).
                     phi_q = if corr_slope {

@@ -10,7 +10,9 @@
 //!   LLᵀ-factorized with the smallest shift μ ≥ 0 for which the factorization succeeds
 //!   (Levenberg–Marquardt / trust region; μ = 0 is a Newton step). It is **kept**
 //!   ([`IterationMatrix`]) across iterations, increments and steps: each iteration costs one
-//!   residual and one triangular solve, p = −A⁻¹r (modified Newton), and the tangent is
+//!   residual and one triangular solve, p = −A⁻¹r (modified Newton; under force control the
+//!   kept factor is corrected by the BFGS pairs of the call's accepted steps,
+//!   [`super::quasi_newton`]), and the tangent is
 //!   re-assembled and refactorized only when the residual contracts by less than
 //!   [`MinimizeOptions::refresh_ratio`] per iteration, a line search fails, or at the solution
 //!   to certify stability;
@@ -36,6 +38,7 @@ use std::time::Instant;
 
 use super::linear::{LinearError, SparseSolver};
 use super::newton::{NonlinearSystem, ResidualNorms, SolveError};
+use super::quasi_newton::QuasiNewton;
 use super::timing::Counters;
 use crate::assembly::{SparseMatrix, SparsePattern};
 
@@ -105,6 +108,11 @@ pub struct MinimizeOptions {
     /// Node motion (m) from the point of the kept unshifted factor up to which a converged state
     /// is accepted as stable without a new tangent. Default 0: every solution certified.
     pub stale_motion: f64,
+    /// BFGS pairs that correct the kept factor within a call, under force control
+    /// ([`QuasiNewton`]; 0: plain modified Newton). Default 5: on the Miura-ori ramp
+    /// (`membrane bench --paths`, scene defaults) 405 against 424 tangents and 931 against 1048
+    /// iterations at 4×4, 341 against 362 and 803 against 869 at 8×8.
+    pub quasi_newton: usize,
 }
 
 impl Default for MinimizeOptions {
@@ -115,6 +123,7 @@ impl Default for MinimizeOptions {
             max_step: f64::INFINITY,
             refresh_ratio: 0.5,
             stale_motion: 0.0,
+            quasi_newton: 5,
         }
     }
 }
@@ -424,6 +433,13 @@ pub fn minimize<S: EnergySystem>(
         || kept.displacement != displacement
         || stale_motion(system, &kept.at, x, &mut xt) > opts.stale_motion;
     let mut mu_next = 0.0;
+    let mut qn = QuasiNewton::new(opts.quasi_newton);
+    let mut qn_base = kept.counters.factorizations;
+    // The last accepted step (when `have_step`) and the residual before it.
+    let mut s_prev = vec![0.0; n];
+    let mut have_step = false;
+    let mut r_prev = vec![0.0; n];
+    let mut y_prev = vec![0.0; n];
     for it in 0..opts.max_iterations {
         report.iterations = it + 1;
         report.residual = norms.residual;
@@ -486,9 +502,29 @@ pub fn minimize<S: EnergySystem>(
             refresh_next = false;
         }
         let fresh = kept.at.as_slice() == &x[..];
-        // Step p = −A⁻¹r, under displacement control with the bordering that keeps Qᵀx = U.
-        let dl = direction(kept, &r, &q, g, displacement, &mut p)
-            .ok_or(SolveError::Diverged { iteration: it })??;
+        // The pair of the last accepted step, where the factor is still the one it was taken
+        // with (force control, unshifted).
+        if kept.counters.factorizations != qn_base || displacement || kept.mu > 0.0 {
+            qn.clear();
+            qn_base = kept.counters.factorizations;
+        } else if have_step {
+            for i in 0..n {
+                y_prev[i] = r[i] - r_prev[i];
+            }
+            qn.push(&s_prev, &y_prev);
+        }
+        have_step = false;
+        // Step p = −A⁻¹r, under displacement control with the bordering that keeps Qᵀx = U
+        // (under force control with the BFGS corrections of the kept factor).
+        let dl = if displacement || qn.capacity() == 0 {
+            direction(kept, &r, &q, g, displacement, &mut p)
+                .ok_or(SolveError::Diverged { iteration: it })??
+        } else {
+            p.copy_from_slice(&r);
+            qn.apply(&mut p, |v| kept.solve(Some(v)))?;
+            p.iter_mut().for_each(|v| *v = -*v);
+            0.0
+        };
         stepped = true;
         // The load-factor change of the step: A = K + μM + kq·QQᵀ and QᵀΔx = −g give
         // (K + μM)Δx = −r + (dl + kq·g)Q.
@@ -530,6 +566,11 @@ pub fn minimize<S: EnergySystem>(
             };
             if ok {
                 let ratio = nt.residual / norms.residual.max(f64::MIN_POSITIVE);
+                for i in 0..n {
+                    s_prev[i] = xt[i] - x[i];
+                }
+                have_step = true;
+                r_prev.copy_from_slice(&r);
                 x.copy_from_slice(&xt);
                 lambda += alpha * dl;
                 w = wt;

@@ -6,6 +6,7 @@
 //! * [`path`]: adaptive load stepping `λ ∈ [0, 1]`.
 //! * [`minimize`]: stable equilibria as minima of the potential (force or displacement control).
 //! * [`dynamics`]: generalized-α time integration (adaptive steps, kept factor, energies).
+//! * [`quasi_newton`]: limited-memory BFGS corrections of a kept factor.
 //! * [`timing`]: per-iteration timing counters.
 
 pub mod dynamics;
@@ -13,6 +14,7 @@ pub mod linear;
 pub mod minimize;
 pub mod newton;
 pub mod path;
+pub mod quasi_newton;
 pub mod timing;
 
 pub use linear::{FactorKind, LinearError, SparseSolver};

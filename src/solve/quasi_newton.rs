@@ -39,6 +39,11 @@ impl QuasiNewton {
         self.pairs.clear();
     }
 
+    /// Pairs it keeps at most.
+    pub fn capacity(&self) -> usize {
+        self.capacity
+    }
+
     /// Pairs held.
     pub fn len(&self) -> usize {
         self.pairs.len()
@@ -57,7 +62,7 @@ impl QuasiNewton {
         }
         let ys = dot(y, s);
         let scale = dot(y, y).sqrt() * dot(s, s).sqrt();
-        if !(ys > 1e-12 * scale) || !ys.is_finite() {
+        if !ys.is_finite() || ys <= 1e-12 * scale {
             return;
         }
         let mut pair = if self.pairs.len() >= self.capacity {
@@ -135,7 +140,12 @@ mod tests {
             e[j] = 1.0;
             qn.apply(&mut e, base).unwrap();
             for i in 0..3 {
-                assert!((e[i] - inv[(i, j)]).abs() < 1e-10, "H[{i},{j}] {} vs {}", e[i], inv[(i, j)]);
+                assert!(
+                    (e[i] - inv[(i, j)]).abs() < 1e-10,
+                    "H[{i},{j}] {} vs {}",
+                    e[i],
+                    inv[(i, j)]
+                );
             }
         }
         // A pair without positive curvature is left out.
