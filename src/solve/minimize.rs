@@ -312,12 +312,16 @@ impl IterationMatrix {
             if ok {
                 break;
             }
+            // The search restarts near the last shift that was needed, but no higher than
+            // 1e8 μ0: a shift needed at a wild trial state (a failed increment's iterate) would
+            // otherwise start the search above its own limit at every later state.
             mu = if mu == 0.0 {
-                (0.25 * self.mu_last).max(mu0)
+                (0.25 * self.mu_last).min(1e8 * mu0).max(mu0)
             } else {
                 mu * 4.0
             };
             if !mu.is_finite() || mu > 1e20 * mu0.max(f64::MIN_POSITIVE) {
+                self.mu_last = 0.0;
                 return Err(SolveError::NotConverged {
                     iterations: 0,
                     residual: norms.residual,
@@ -987,6 +991,24 @@ mod tests {
             assert!((x[1] - y).abs() < 1e-8, "{} vs {y}", x[1]);
             assert!((lambda - lam).abs() < 1e-9, "{lambda} vs {lam}");
         }
+    }
+
+    /// A shift needed at a wild state (a failed increment's iterate) does not keep later
+    /// refreshes from finding their own: at the saddle y = 0 (K indefinite) the search finds a
+    /// small shift although the last one was 1e40.
+    #[test]
+    fn a_huge_last_shift_does_not_poison_the_next_search() {
+        let mut toy = Toy::new();
+        let metric = SparseMatrix {
+            values: vec![1.0, 0.0, 1.0],
+        };
+        let mut kept = IterationMatrix::new(&toy.pattern).unwrap();
+        kept.mu_last = 1e40;
+        let pd = kept
+            .refresh(&mut toy, &metric, &[0.0, 0.0], 0.0, false, 0.0)
+            .unwrap();
+        assert!(!pd, "K is indefinite at the saddle");
+        assert!(kept.mu > 0.0 && kept.mu < 1e3, "shift {}", kept.mu);
     }
 
     #[test]
