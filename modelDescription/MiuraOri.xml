@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MiuraOri" guid="{b2faf15d-3b49-3e2d-b67e-41003211e59f}" description="Miura-ori unit membrane deployed by dragging forces at its corners (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraOri" guid="{c4773aa1-d09a-b08c-07b4-b8c807fe3f52}" description="Miura-ori unit membrane deployed by dragging forces at its corners (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MiuraOri" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -133,7 +133,7 @@
       <Real unit="rad" displayUnit="deg" start="1.8151424220741028e0"/>
     </ScalarVariable>
     <ScalarVariable name="mesh" valueReference="26" description="flexible model: elements along each facet edge" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="6"/>
+      <Integer start="12"/>
     </ScalarVariable>
     <ScalarVariable name="mesh_crease_grading" valueReference="27" description="flexible model: power grading p &gt;= 1 of the facet meshes towards the creases (node fractions t^p from a crease; 1 = uniform)" causality="parameter" variability="fixed" initial="exact">
       <Real start="3.0"/>

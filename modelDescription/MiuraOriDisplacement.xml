@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="MiuraOriDisplacement" guid="{749f34ea-e588-100c-5f29-ec07f0c34bc6}" description="Miura-ori unit membrane deployed by a position-controlled drive: the work-conjugate displacement U of the corner dragging forces is prescribed, the force F1 is an output (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="MiuraOriDisplacement" guid="{8b147920-0296-1529-41fd-a26608ab001c}" description="Miura-ori unit membrane deployed by a position-controlled drive: the work-conjugate displacement U of the corner dragging forces is prescribed, the force F1 is an output (Wang et al. 2022)" generationTool="membrane 0.1.0" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="MiuraOriDisplacement" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -136,7 +136,7 @@
       <Real unit="rad" displayUnit="deg" start="1.8151424220741028e0"/>
     </ScalarVariable>
     <ScalarVariable name="mesh" valueReference="27" description="flexible model: elements along each facet edge" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="6"/>
+      <Integer start="12"/>
     </ScalarVariable>
     <ScalarVariable name="mesh_crease_grading" valueReference="28" description="flexible model: power grading p &gt;= 1 of the facet meshes towards the creases (node fractions t^p from a crease; 1 = uniform)" causality="parameter" variability="fixed" initial="exact">
       <Real start="3.0"/>

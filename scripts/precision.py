@@ -50,10 +50,12 @@ SETTINGS = {
             ("rigid", "rigid", ["--fidelity", "rigid"]),
             *[("uniform", f"{n}x{n}", ["--mesh", str(n), "--crease-grading", "1"]) for n in (4, 6, 8)],
             *[("graded p=2", f"{n}x{n} p2", ["--mesh", str(n), "--crease-grading", "2"]) for n in (4, 6, 8, 10)],
-            *[("graded p=3", f"{n}x{n} p3", ["--mesh", str(n), "--crease-grading", "3"]) for n in (6, 8)],
+            *[("graded p=3", f"{n}x{n} p3", ["--mesh", str(n), "--crease-grading", "3"]) for n in (6, 8, 10, 12)],
             ("graded p=2, tolerance", "6x6 p2 tol 1e-6", ["--mesh", "6", "--crease-grading", "2", "--tolerance", "1e-6"]),
         ],
-        "reference": ("reference", "12x12 p2", ["--mesh", "12", "--crease-grading", "2"]),
+        # Within 0.5 deg of the crease means' Richardson limits (12/16/20, p = 3; 20 x 20 with
+        # p = 3 fails this 20-step ramp at its second step). README "Crease angles along the creases".
+        "reference": ("reference", "16x16 p3", ["--mesh", "16", "--crease-grading", "3"]),
         "angles": lambda row: [float(row[f"theta{i}_deg"]) for i in (1, 2, 3, 4)],
         "angle_names": ["theta1", "theta2", "theta3", "theta4"],
     },

@@ -267,7 +267,7 @@ fn rho_tolerance_chooses_the_run_and_says_so() {
     let last = rows.lines().last().unwrap();
     let strain = last.split(',').nth(13).unwrap();
     assert_eq!(strain.parse::<f64>().unwrap(), 0.0, "{last}");
-    let (rows, said) = go(&["--rho-tolerance", "0.01"]);
+    let (rows, said) = go(&["--rho-tolerance", "0.02"]);
     assert!(said.contains("mesh 4 x 4, crease grading p = 2"), "{said}");
     let (asked, _) = go(&[
         "--fidelity",

@@ -204,7 +204,7 @@ fn c_host_under_valgrind_memcheck_is_clean() {
             "flexible 2x2",
             &[
                 ("fidelity = \"rigid\"", "fidelity = \"flexible\""),
-                ("[mesh]\nn = 6", "[mesh]\nn = 2"),
+                ("[mesh]\nn = 12", "[mesh]\nn = 2"),
             ],
             1.0,
             4,

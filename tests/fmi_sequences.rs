@@ -755,7 +755,7 @@ fn scene_dir(dir: &Path, flexible: bool, dynamic: bool) -> (Scene, std::path::Pa
     if flexible {
         text = text
             .replace("fidelity = \"rigid\"", "fidelity = \"flexible\"")
-            .replace("[mesh]\nn = 6", "[mesh]\nn = 1");
+            .replace("[mesh]\nn = 12", "[mesh]\nn = 1");
     }
     if dynamic {
         text = text.replace("mode = \"quasistatic\"", "mode = \"dynamic\"");

@@ -262,7 +262,7 @@ fn base_scenes() -> Vec<(&'static str, String)> {
     let zfold = read("zfold.toml");
     let flexible = |s: &str, mesh: &str| {
         s.replace("fidelity = \"rigid\"", "fidelity = \"flexible\"")
-            .replace("[mesh]\nn = 6", &format!("[mesh]\n{mesh}"))
+            .replace("[mesh]\nn = 12", &format!("[mesh]\n{mesh}"))
             .replace("[mesh]\nnx = 10\nny = 10", &format!("[mesh]\n{mesh}"))
     };
     vec![
@@ -274,7 +274,7 @@ fn base_scenes() -> Vec<(&'static str, String)> {
         ("miura flexible 1x1", flexible(&miura, "n = 1")),
         (
             "miura displacement 1x1",
-            read("miura_displacement.toml").replace("[mesh]\nn = 6", "[mesh]\nn = 1"),
+            read("miura_displacement.toml").replace("[mesh]\nn = 12", "[mesh]\nn = 1"),
         ),
         ("zfold", zfold.clone()),
         ("zfold flexible 2x1", flexible(&zfold, "nx = 2\nny = 1")),

@@ -16,7 +16,8 @@ pub struct Setting {
     pub mesh: (u32, u32),
     /// Crease grading p.
     pub grading: f64,
-    /// Wall time of the ramp on the development machine (s, median of 3, 2026-12-17).
+    /// Wall time of the ramp on the development machine (s, median of 3; 2026-12-18 for the
+    /// Miura-ori unit, 2026-12-17 for the Z-fold).
     pub seconds: f64,
     /// Largest |Δρ| against the reference from 10% of the load on.
     pub rho_error: f64,
@@ -40,18 +41,21 @@ const fn s(
 
 use Fidelity::{Flexible as F, Rigid as R};
 
-/// The Miura-ori unit (`fmu/scenes/miura.toml`; reference 12×12, p = 2, ρ = 0.97909).
+/// The Miura-ori unit (`fmu/scenes/miura.toml`; reference 16×16, p = 3, ρ = 0.97948;
+/// measured 2026-12-18).
 pub const MIURA: &[Setting] = &[
-    s(R, (0, 0), 1.0, 0.01, 0.2798),
-    s(F, (4, 4), 2.0, 4.39, 0.0089),
-    s(F, (4, 4), 1.0, 5.21, 0.2003),
-    s(F, (6, 6), 3.0, 8.18, 0.0026),
-    s(F, (6, 6), 2.0, 8.77, 0.0039),
-    s(F, (6, 6), 1.0, 14.15, 0.1242),
-    s(F, (8, 8), 3.0, 17.67, 0.0028),
-    s(F, (8, 8), 1.0, 19.84, 0.0720),
-    s(F, (8, 8), 2.0, 27.02, 0.0008),
-    s(F, (10, 10), 2.0, 48.94, 0.0019),
+    s(R, (0, 0), 1.0, 0.00, 0.2814),
+    s(F, (4, 4), 1.0, 1.72, 0.2019),
+    s(F, (4, 4), 2.0, 1.98, 0.0105),
+    s(F, (6, 6), 2.0, 2.88, 0.0055),
+    s(F, (6, 6), 3.0, 2.94, 0.0021),
+    s(F, (6, 6), 1.0, 4.98, 0.1258),
+    s(F, (8, 8), 3.0, 7.61, 0.0013),
+    s(F, (8, 8), 1.0, 10.93, 0.0736),
+    s(F, (8, 8), 2.0, 11.91, 0.0014),
+    s(F, (10, 10), 2.0, 16.17, 0.0009),
+    s(F, (10, 10), 3.0, 21.74, 0.0007),
+    s(F, (12, 12), 3.0, 24.83, 0.0005),
 ];
 
 /// The Z-fold (`fmu/scenes/zfold.toml`; reference 16×30, p = 2.5, ρ = 0.99933).
@@ -66,7 +70,7 @@ pub const ZFOLD: &[Setting] = &[
 ];
 
 /// How far the references themselves are converged in ρ: tolerances below are not resolved.
-const MIURA_FLOOR: f64 = 1e-3;
+const MIURA_FLOOR: f64 = 5e-4;
 const ZFOLD_FLOOR: f64 = 1e-4;
 
 const MIURA_SCENE: &str = include_str!("../../fmu/scenes/miura.toml");
@@ -231,11 +235,12 @@ mod tests {
     fn the_cheapest_setting_that_meets_the_tolerance_is_chosen() {
         for (tol, fidelity, mesh, p) in [
             (0.3, Fidelity::Rigid, None, None),
-            (0.01, Fidelity::Flexible, Some(4), Some(2.0)),
+            (0.02, Fidelity::Flexible, Some(4), Some(2.0)),
+            (0.01, Fidelity::Flexible, Some(6), Some(2.0)),
             (0.005, Fidelity::Flexible, Some(6), Some(3.0)),
             (0.003, Fidelity::Flexible, Some(6), Some(3.0)),
-            (0.002, Fidelity::Flexible, Some(8), Some(2.0)),
-            (0.001, Fidelity::Flexible, Some(8), Some(2.0)),
+            (0.002, Fidelity::Flexible, Some(8), Some(3.0)),
+            (0.001, Fidelity::Flexible, Some(10), Some(2.0)),
         ] {
             let Choice::Chosen {
                 scene,

@@ -19,7 +19,7 @@ def test_rho_tolerance_chooses_the_measured_setting_and_logs_it(miura, make_slav
     assert status == 0
     assert s.get_int("fidelity") == RIGID  # the parameters read back as set
     msgs = [m for _, c, m in s.log if "rho_tolerance" in m]
-    assert msgs and "mesh 6 x 6" in msgs[0] and "0.0026" in msgs[0], s.log
+    assert msgs and "mesh 6 x 6" in msgs[0] and "0.0021" in msgs[0], s.log
     # the model is the chosen one: bit for bit the instance set to flexible 6 x 6, p = 3
     same, _ = _init(miura, make_slave, {"fidelity": FLEXIBLE, "mesh": 6,
                                         "mesh_crease_grading": 3.0})
