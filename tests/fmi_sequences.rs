@@ -756,6 +756,10 @@ fn scene_dir(dir: &Path, flexible: bool, dynamic: bool) -> (Scene, std::path::Pa
         text = text
             .replace("fidelity = \"rigid\"", "fidelity = \"flexible\"")
             .replace("[mesh]\nn = 12", "[mesh]\nn = 1");
+        assert!(
+            text.contains("[mesh]\nn = 1\n"),
+            "the scene's [mesh] block moved"
+        );
     }
     if dynamic {
         text = text.replace("mode = \"quasistatic\"", "mode = \"dynamic\"");

@@ -260,10 +260,21 @@ fn base_scenes() -> Vec<(&'static str, String)> {
     let read = |f: &str| std::fs::read_to_string(root().join("fmu/scenes").join(f)).unwrap();
     let miura = read("miura.toml");
     let zfold = read("zfold.toml");
+    // The edits must take (a changed default mesh would otherwise leave a slow scene here).
+    let edited = |out: String, want: &str| {
+        assert!(
+            out.contains(want),
+            "the scene's [mesh] block moved: {want:?} not made"
+        );
+        out
+    };
     let flexible = |s: &str, mesh: &str| {
-        s.replace("fidelity = \"rigid\"", "fidelity = \"flexible\"")
-            .replace("[mesh]\nn = 12", &format!("[mesh]\n{mesh}"))
-            .replace("[mesh]\nnx = 10\nny = 10", &format!("[mesh]\n{mesh}"))
+        edited(
+            s.replace("fidelity = \"rigid\"", "fidelity = \"flexible\"")
+                .replace("[mesh]\nn = 12", &format!("[mesh]\n{mesh}"))
+                .replace("[mesh]\nnx = 10\nny = 10", &format!("[mesh]\n{mesh}")),
+            &format!("[mesh]\n{mesh}\n"),
+        )
     };
     vec![
         ("miura", miura.clone()),
@@ -274,7 +285,10 @@ fn base_scenes() -> Vec<(&'static str, String)> {
         ("miura flexible 1x1", flexible(&miura, "n = 1")),
         (
             "miura displacement 1x1",
-            read("miura_displacement.toml").replace("[mesh]\nn = 12", "[mesh]\nn = 1"),
+            edited(
+                read("miura_displacement.toml").replace("[mesh]\nn = 12", "[mesh]\nn = 1"),
+                "[mesh]\nn = 1\n",
+            ),
         ),
         ("zfold", zfold.clone()),
         ("zfold flexible 2x1", flexible(&zfold, "nx = 2\nny = 1")),
