@@ -31,20 +31,7 @@ impl SparseMatrix {
 
     /// `y = A x` using the symmetric lower storage.
     pub fn mul_vec(&self, pattern: &SparsePattern, x: &[f64], y: &mut [f64]) {
-        y.iter_mut().for_each(|v| *v = 0.0);
-        for j in 0..pattern.n {
-            let xj = x[j];
-            let mut yj = 0.0;
-            for p in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
-                let i = pattern.row_idx[p];
-                let a = self.values[p];
-                y[i] += a * xj;
-                if i != j {
-                    yj += a * x[i];
-                }
-            }
-            y[j] += yj;
-        }
+        symmetric_product(pattern, x, y, |p| self.values[p]);
     }
 
     /// y = (a·self + b·other)·x in one pass over the pattern (both on it, lower triangles
@@ -63,21 +50,7 @@ impl SparseMatrix {
             y.iter_mut().for_each(|v| *v *= a);
             return;
         };
-        y.iter_mut().for_each(|v| *v = 0.0);
-        for j in 0..pattern.n {
-            let (lo, hi) = (pattern.col_ptr[j], pattern.col_ptr[j + 1]);
-            let xj = x[j];
-            let mut yj = 0.0;
-            for p in lo..hi {
-                let i = pattern.row_idx[p];
-                let v = a * self.values[p] + b * other.values[p];
-                y[i] += v * xj;
-                if i != j {
-                    yj += v * x[i];
-                }
-            }
-            y[j] += yj;
-        }
+        symmetric_product(pattern, x, y, |p| a * self.values[p] + b * other.values[p]);
     }
 
     /// Dense symmetric copy (for small eigenproblems and tests).
@@ -91,6 +64,31 @@ impl SparseMatrix {
             }
         }
         d
+    }
+}
+
+/// `y = A x` for the symmetric matrix whose lower-CSC value at position `p` of `pattern` is
+/// `value(p)`: each column's transposed half accumulated before it is added.
+#[inline(always)]
+fn symmetric_product(
+    pattern: &SparsePattern,
+    x: &[f64],
+    y: &mut [f64],
+    value: impl Fn(usize) -> f64,
+) {
+    y.iter_mut().for_each(|v| *v = 0.0);
+    for j in 0..pattern.n {
+        let xj = x[j];
+        let mut yj = 0.0;
+        for p in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
+            let i = pattern.row_idx[p];
+            let v = value(p);
+            y[i] += v * xj;
+            if i != j {
+                yj += v * x[i];
+            }
+        }
+        y[j] += yj;
     }
 }
 

@@ -653,33 +653,8 @@ impl ThinPlate {
                     gk[i][p] = du[i][p] * f[i] + df[i][p] * u[i];
                 }
             }
-            let db = &self.d_bend;
-            let mut dg = [[Vector3::zeros(); 2]; 3];
-            for j in 0..3 {
-                for p in 0..2 {
-                    dg[j][p] =
-                        gk[0][p] * db[(j, 0)] + gk[1][p] * db[(j, 1)] + gk[2][p] * db[(j, 2)];
-                }
-            }
             // Σ_ij D_ij ∂k_i ∂k_jᵀ.
-            for p in 0..2 {
-                for q in 0..2 {
-                    hm[p][q] += gk[0][p] * dg[0][q].transpose()
-                        + gk[1][p] * dg[1][q].transpose()
-                        + gk[2][p] * dg[2][q].transpose();
-                }
-                for j in 0..3 {
-                    let blk = dg[j][p] * (n * f[j]).transpose();
-                    hm[p][2 + j] += blk;
-                    hm[2 + j][p] += blk.transpose();
-                }
-            }
-            let nn = n * n.transpose();
-            for i in 0..3 {
-                for j in 0..3 {
-                    hm[2 + i][2 + j] += nn * (db[(i, j)] * f[i] * f[j]);
-                }
-            }
+            Self::bending_blocks(&self.d_bend, &gk, &n, &f, hm);
             // Σ_i s_i ∂²u_i (the paper's terms with σ → s).
             Self::normal_hessian(hm, &n, &v, &wc, cn, &rx, &ry, &Vector3::from(s));
             // Σ_i σ_i (∂f_i ∂u_iᵀ + ∂u_i ∂f_iᵀ).
@@ -1060,6 +1035,21 @@ impl ThinPlate {
             gk[i][0] = nxt * g[2 + i];
             gk[i][1] = nyt * g[2 + i];
         }
+        Self::bending_blocks(db, &gk, n, &[1.0; 3], hm);
+    }
+
+    /// `Σ_ij D_ij ∂k_i ∂k_jᵀ` added to `hm`, for curvatures with `∂k_i/∂r_p = gk[i][p]`
+    /// (p = x, y) and `∂k_i/∂r_{2+i} = f_i n̂`: with `dg[j][p] = Σ_i D_ij gk[i][p]` the blocks
+    /// are `Σ_i gk[i][p] dg[i][q]ᵀ` (p, q < 2), `dg[j][p] (f_j n̂)ᵀ` (q = 2 + j) and
+    /// `D_ij f_i f_j n̂n̂ᵀ` (both measures of [`Curvature`]; `f = 1` for the paper's).
+    #[inline(always)]
+    fn bending_blocks(
+        db: &Matrix3<f64>,
+        gk: &[[Vector3<f64>; 2]; 3],
+        n: &Vector3<f64>,
+        f: &[f64; 3],
+        hm: &mut Hess15,
+    ) {
         let mut dg = [[Vector3::zeros(); 2]; 3];
         for j in 0..3 {
             for p in 0..2 {
@@ -1073,7 +1063,7 @@ impl ThinPlate {
                     + gk[2][p] * dg[2][q].transpose();
             }
             for j in 0..3 {
-                let blk = dg[j][p] * n.transpose();
+                let blk = dg[j][p] * (n * f[j]).transpose();
                 hm[p][2 + j] += blk;
                 hm[2 + j][p] += blk.transpose();
             }
@@ -1081,7 +1071,7 @@ impl ThinPlate {
         let nn = n * n.transpose();
         for i in 0..3 {
             for j in 0..3 {
-                hm[2 + i][2 + j] += nn * db[(i, j)];
+                hm[2 + i][2 + j] += nn * (db[(i, j)] * f[i] * f[j]);
             }
         }
     }

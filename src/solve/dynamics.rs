@@ -482,7 +482,7 @@ impl Integrator {
         lambda: f64,
     ) -> Result<(), DynError> {
         let t0 = Instant::now();
-        self.qn.clear();
+        self.qn.new_base();
         sys.residual_and_tangent(x, lambda, &mut self.scratch);
         self.counters.tangents += 1;
         self.counters.assembly += t0.elapsed().as_secs_f64();
@@ -716,9 +716,6 @@ impl Integrator {
         let mut grad = vec![0.0; n];
         // Quasi-Newton pairs of this step only (a restored state replays bit for bit).
         self.qn.clear();
-        let mut last_step: Option<Vec<f64>> = None;
-        let mut grad_prev = vec![0.0; n];
-        let mut y_prev = vec![0.0; n];
         let mut trial = vec![0.0; n];
         let mut r_trial = vec![0.0; n];
         for it in 0..self.opts.max_iterations {
@@ -768,12 +765,7 @@ impl Integrator {
                 break;
             }
             // The pair of the last accepted step (its step and residual change).
-            if let Some(s_prev) = last_step.take() {
-                for i in 0..n {
-                    y_prev[i] = grad[i] - grad_prev[i];
-                }
-                self.qn.push(&s_prev, &y_prev);
-            }
+            self.qn.update(&grad);
             let t = Instant::now();
             let solver = &mut self.solver;
             let ok = self.qn.apply(&mut p, |v| solver.solve_in_place(v));
@@ -811,12 +803,7 @@ impl Integrator {
                     std::mem::swap(&mut q, &mut trial);
                     std::mem::swap(&mut r_static, &mut r_trial);
                     std::mem::swap(&mut sdq, &mut sdq_trial);
-                    let mut st = last_step.take().unwrap_or_else(|| vec![0.0; n]);
-                    for i in 0..n {
-                        st[i] = alpha * p[i];
-                    }
-                    last_step = Some(st);
-                    grad_prev.copy_from_slice(&grad);
+                    self.qn.record(|i| alpha * p[i], &grad);
                     w = w_t;
                     // Φ itself at the new iterate (the next correction is zero there).
                     phi_q = if corr_slope {

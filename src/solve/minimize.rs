@@ -439,11 +439,6 @@ pub fn minimize<S: EnergySystem>(
     let mut mu_next = 0.0;
     let mut qn = QuasiNewton::new(opts.quasi_newton);
     let mut qn_base = kept.counters.factorizations;
-    // The last accepted step (when `have_step`) and the residual before it.
-    let mut s_prev = vec![0.0; n];
-    let mut have_step = false;
-    let mut r_prev = vec![0.0; n];
-    let mut y_prev = vec![0.0; n];
     for it in 0..opts.max_iterations {
         report.iterations = it + 1;
         report.residual = norms.residual;
@@ -511,24 +506,13 @@ pub fn minimize<S: EnergySystem>(
         if kept.counters.factorizations != qn_base || displacement || kept.mu > 0.0 {
             qn.clear();
             qn_base = kept.counters.factorizations;
-        } else if have_step {
-            for i in 0..n {
-                y_prev[i] = r[i] - r_prev[i];
-            }
-            qn.push(&s_prev, &y_prev);
+        } else {
+            qn.update(&r);
         }
-        have_step = false;
         // Step p = −A⁻¹r, under displacement control with the bordering that keeps Qᵀx = U
         // (under force control with the BFGS corrections of the kept factor).
-        let dl = if displacement || qn.capacity() == 0 {
-            direction(kept, &r, &q, g, displacement, &mut p)
-                .ok_or(SolveError::Diverged { iteration: it })??
-        } else {
-            p.copy_from_slice(&r);
-            qn.apply(&mut p, |v| kept.solve(Some(v)))?;
-            p.iter_mut().for_each(|v| *v = -*v);
-            0.0
-        };
+        let dl = direction(kept, &mut qn, &r, &q, g, displacement, &mut p)
+            .ok_or(SolveError::Diverged { iteration: it })??;
         stepped = true;
         // The load-factor change of the step: A = K + μM + kq·QQᵀ and QᵀΔx = −g give
         // (K + μM)Δx = −r + (dl + kq·g)Q.
@@ -570,11 +554,7 @@ pub fn minimize<S: EnergySystem>(
             };
             if ok {
                 let ratio = nt.residual / norms.residual.max(f64::MIN_POSITIVE);
-                for i in 0..n {
-                    s_prev[i] = xt[i] - x[i];
-                }
-                have_step = true;
-                r_prev.copy_from_slice(&r);
+                qn.record(|i| xt[i] - x[i], &r);
                 x.copy_from_slice(&xt);
                 lambda += alpha * dl;
                 w = wt;
@@ -611,10 +591,12 @@ pub fn minimize<S: EnergySystem>(
 }
 
 /// The direction p = −A⁻¹r with the kept factor, under displacement control with the bordering
-/// that keeps Qᵀ(x + p) = U (`g` = Qᵀx − U); returns the multiplier part dl of the step.
-/// `None` when the bordering is singular.
+/// that keeps Qᵀ(x + p) = U (`g` = Qᵀx − U), under force control with the BFGS corrections of
+/// `qn` (which holds no pairs under displacement control); returns the multiplier part dl of
+/// the step. `None` when the bordering is singular.
 fn direction(
     kept: &mut IterationMatrix,
+    qn: &mut QuasiNewton,
     r: &[f64],
     q: &[f64],
     g: f64,
@@ -624,7 +606,7 @@ fn direction(
     for (pi, ri) in p.iter_mut().zip(r) {
         *pi = -ri;
     }
-    if let Err(e) = kept.solve(Some(p)) {
+    if let Err(e) = qn.apply(p, |v| kept.solve(Some(v))) {
         return Some(Err(e));
     }
     if !displacement {

@@ -18,6 +18,12 @@ pub struct QuasiNewton {
     /// Pairs kept (the oldest is dropped beyond).
     capacity: usize,
     alphas: Vec<f64>,
+    /// The last accepted step and the residual before it, waiting for the residual after it
+    /// ([`Self::record`], [`Self::update`]).
+    step: Vec<f64>,
+    residual_before: Vec<f64>,
+    pending: bool,
+    y: Vec<f64>,
 }
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -31,17 +37,57 @@ impl QuasiNewton {
             pairs: Vec::new(),
             capacity,
             alphas: Vec::new(),
+            step: Vec::new(),
+            residual_before: Vec::new(),
+            pending: false,
+            y: Vec::new(),
         }
     }
 
-    /// Drops the pairs (a new base matrix).
+    /// Drops the pairs and a recorded step (a new start).
     pub fn clear(&mut self) {
+        self.pairs.clear();
+        self.pending = false;
+    }
+
+    /// Drops the pairs, not a recorded step: a new base matrix, whose first pair may still be
+    /// the step taken just before it.
+    pub fn new_base(&mut self) {
         self.pairs.clear();
     }
 
-    /// Pairs it keeps at most.
-    pub fn capacity(&self) -> usize {
-        self.capacity
+    /// Records an accepted step, component `i` being `s(i)`, taken from where the residual was
+    /// `residual_before`; [`Self::update`] makes the pair once the residual after it is known.
+    pub fn record(&mut self, s: impl Fn(usize) -> f64, residual_before: &[f64]) {
+        if self.capacity == 0 {
+            return;
+        }
+        let n = residual_before.len();
+        self.step.clear();
+        self.step.extend((0..n).map(s));
+        self.residual_before.clear();
+        self.residual_before.extend_from_slice(residual_before);
+        self.pending = true;
+    }
+
+    /// Takes in the pair of the recorded step, `residual` being the residual at its end (no
+    /// step recorded: nothing).
+    pub fn update(&mut self, residual: &[f64]) {
+        if !self.pending {
+            return;
+        }
+        self.pending = false;
+        let mut y = std::mem::take(&mut self.y);
+        y.clear();
+        y.extend(
+            residual
+                .iter()
+                .zip(&self.residual_before)
+                .map(|(a, b)| a - b),
+        );
+        let s = std::mem::take(&mut self.step);
+        self.push(&s, &y);
+        (self.step, self.y) = (s, y);
     }
 
     /// Pairs held.
@@ -148,6 +194,25 @@ mod tests {
                 );
             }
         }
+        // A recorded step paired with the residual after it is the same pair as pushed; a step
+        // recorded before `clear` makes none, one recorded before `new_base` still does.
+        let s = [0.3, -0.1, 0.2];
+        let (r0, r1) = ([1.0, 2.0, -1.0], [1.5, 1.0, -0.4]);
+        let y: Vec<f64> = r1.iter().zip(&r0).map(|(a, b)| a - b).collect();
+        let mut pushed = QuasiNewton::new(4);
+        pushed.push(&s, &y);
+        let mut recorded = QuasiNewton::new(4);
+        recorded.record(|i| s[i], &r0);
+        recorded.new_base();
+        recorded.update(&r1);
+        let (mut a, mut b) = ([0.7, 0.1, -0.3], [0.7, 0.1, -0.3]);
+        pushed.apply(&mut a, base).unwrap();
+        recorded.apply(&mut b, base).unwrap();
+        assert_eq!(a, b);
+        recorded.record(|i| s[i], &r0);
+        recorded.clear();
+        recorded.update(&r1);
+        assert!(recorded.is_empty());
         // A pair without positive curvature is left out.
         qn.push(&[1.0, 0.0, 0.0], &[-1.0, 0.0, 0.0]);
         assert_eq!(qn.len(), 3);
