@@ -128,7 +128,7 @@ pub fn surface(model: &StaticModel, x: &[f64], subdivisions: usize) -> SurfaceFi
         line.points.push(model.node_position(x, node));
         line.theta.push(theta);
         line.moment
-            .push(law.map_or(f64::NAN, |l| l.moment_theta(theta).0));
+            .push(law.map_or(f64::NAN, |l| l.moment_theta_with_contact(theta).0));
     }
     out
 }
@@ -221,7 +221,7 @@ mod tests {
             );
             for (t, mo) in l.theta.iter().zip(&l.moment) {
                 let law = sys.crease_law().unwrap();
-                assert_eq!(*mo, law.moment_theta(*t).0);
+                assert_eq!(*mo, law.moment_theta_with_contact(*t).0);
             }
         }
     }

@@ -621,7 +621,7 @@ impl Spring {
     ) {
         let x = self.gather(q);
         let theta = fold_angle_value(&x, self.couple.tangent, self.orientation);
-        let (m, dm) = law.moment_theta(theta);
+        let (m, dm) = law.moment_theta_with_contact(theta);
         let l = self.couple.length;
         spring_force_tangent(
             &x,
@@ -1253,7 +1253,7 @@ impl StaticModel {
             .enumerate()
             .map(|(k, (_, th, l))| {
                 self.couple_law(k)
-                    .map_or(0.0, |law| l * law.energy_theta(*th))
+                    .map_or(0.0, |law| l * law.energy_theta_with_contact(*th))
             })
             .sum()
     }
@@ -1511,11 +1511,11 @@ impl StaticModel {
                     &x,
                     s.couple.tangent,
                     s.orientation,
-                    |th| l * law.moment_theta(th).0,
+                    |th| l * law.moment_theta_with_contact(th).0,
                     &mut qc,
                 );
                 if what == Evaluation::EnergyForce {
-                    energy += s.weight * l * law.energy_theta(theta);
+                    energy += s.weight * l * law.energy_theta_with_contact(theta);
                 }
             }
             for (&slot, f) in s.slots.iter().zip(qc.iter()) {
@@ -1634,14 +1634,15 @@ impl crate::solve::minimize::EnergySystem for StaticModel {
         &self.load
     }
     /// A crease whose fold angle jumps by more than π in one step has passed θ = 0 ≡ 2π: its
-    /// facets have folded through each other (there is no self-contact), and the crease
-    /// potential jumps there.
+    /// facets have folded through each other, over the contact barrier of its law (an energy
+    /// that is infinite at closing, but which a finite step can jump), and the crease potential
+    /// jumps there. The solvers test each trial with it.
     fn admissible(&self, from: &[f64], to: &[f64]) -> Result<(), String> {
         let (a, b) = (self.crease_angles(from), self.crease_angles(to));
         for (i, ((crease, ta, _), (_, tb, _))) in a.iter().zip(&b).enumerate() {
             if (tb - ta).abs() > std::f64::consts::PI {
                 return Err(format!(
-                    "crease {} folds through itself at couple {i} (fold angle {:.1} deg to {:.1} deg across 0 = 360 deg): the model has no self-contact",
+                    "crease {} folds through itself at couple {i} (fold angle {:.1} deg to {:.1} deg across 0 = 360 deg, over its facets' contact)",
                     crease + 1,
                     ta.to_degrees(),
                     tb.to_degrees()
@@ -1740,6 +1741,53 @@ mod tests {
         assert!((a - b).abs() > std::f64::consts::PI, "{a} {b}");
         let err = m.admissible(&x(3.0), &x(-3.0)).unwrap_err();
         assert!(err.contains("crease 4 folds through itself"), "{err}");
+    }
+
+    /// A crease pressed into its facets' contact zone (θ = 0.5°, the zone is 1°): the barrier
+    /// is in energy, residual and tangent alike (central differences; the plate made soft so
+    /// that the crease's terms set the scale), it pushes the crease open, and it is larger
+    /// there than the law's own moment, so an error in it would show.
+    #[test]
+    fn a_crease_in_contact_has_an_exact_force_and_tangent() {
+        use crate::solve::minimize::EnergySystem;
+        let mut p = two_facets(std::f64::consts::PI - 0.5_f64.to_radians(), true);
+        p.material.young = 1e-3;
+        let mut m = StaticModel::try_new(&p).unwrap();
+        let n = m.dofs.num_free;
+        let x0: Vec<f64> = m
+            .initial_state()
+            .iter()
+            .enumerate()
+            .map(|(i, v)| v + 1e-5 * ((i * 7 % 11) as f64 / 11.0 - 0.5))
+            .collect();
+        let law = CreaseLaw::default_law();
+        let theta = m.crease_angles(&x0)[0].1;
+        assert!(theta > 0.0 && theta < law.contact().zone, "{theta}");
+        let (mc, _) = law.contact().moment(theta);
+        let (ml, _) = law.eval(0.5 * theta);
+        assert!(mc < 0.0 && mc.abs() > 3.0 * ml.abs(), "{mc} {ml}");
+        let mut r = vec![0.0; n];
+        m.residual_and_tangent(&x0, 0.0, &mut r);
+        let k = m.tangent.to_dense(&m.pattern);
+        assert_gradient(&mut m, &x0, &r, 1e-8, |m, x| m.internal_energy(x));
+        let kscale = k.iter().fold(0.0f64, |a, v| a.max(v.abs()));
+        let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
+        let h = 1e-8;
+        for i in 0..n {
+            let (mut xp, mut xm) = (x0.clone(), x0.clone());
+            xp[i] += h;
+            xm[i] -= h;
+            m.residual(&xp, 0.0, &mut rp);
+            m.residual(&xm, 0.0, &mut rm);
+            for j in 0..n {
+                let fdk = (rp[j] - rm[j]) / (2.0 * h);
+                assert!(
+                    (fdk - k[(j, i)]).abs() <= 1e-5 * kscale,
+                    "tangent ({j}, {i}): difference {fdk:e}, analytic {:e}",
+                    k[(j, i)]
+                );
+            }
+        }
     }
 
     /// With a dead load held beside λ·Q (`set_loads`) and the couple on a second law, the

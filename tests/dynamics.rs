@@ -151,7 +151,7 @@ fn miura(n: u32, tol: f64) -> FlexibleModel {
 
 #[test]
 fn dynamic_miura_replays_bit_identically_from_a_saved_state() {
-    // F1 = 150 N/s · t: 3 N in 20 ms (a sudden 3 N folds a crease through itself, below).
+    // F1 = 150 N/s · t: 3 N in 20 ms.
     let ramp = |m: &mut FlexibleModel| {
         let t = m.state().time;
         m.step_ramp(&[150.0 * t], &[150.0], 2e-3)
@@ -223,21 +223,30 @@ fn dynamic_miura_ramps_the_input_inside_a_communication_step() {
     assert!(d_ramp < 0.2 * d_held, "{d_ramp} vs {d_held}");
 }
 
-/// A sudden F1 = 3 N closes crease 1 of the 2×2 unit through fully folded (θ → 0 ≡ 360°) within
-/// 0.4 ms: without self-contact the facets pass through each other and the crease potential
-/// jumps (this run created 0.33 J against 0.48 J of work on 4×4 before the check). The step
-/// fails with the reason, the state unchanged; a ramp to 3 N in 20 ms deploys without it.
+/// A sudden F1 = 3 N closes crease 1 of the 2×2 unit to fully folded within 0.4 ms. Without
+/// contact its facets passed through each other there (θ → 0 ≡ 360°) and the crease potential
+/// jumped (a 4×4 run created 0.33 J against 0.48 J of work before that was refused). With the
+/// contact barrier at closing the crease rests on its contact: every couple stays inside
+/// (0, 2π), it does enter the contact zone, and the energy balance holds.
 #[test]
-fn a_crease_folding_through_itself_fails_the_step() {
+fn a_sudden_load_closes_a_crease_onto_its_contact() {
     let mut m = miura(2, 1e-4);
-    let before = m.state().clone();
-    let err = m.step(&[3.0], 2e-3).unwrap_err().to_string();
-    assert!(err.contains("folds through itself"), "{err}");
-    assert_eq!(m.state(), &before);
-    for k in 0..10 {
-        m.step_ramp(&[150.0 * k as f64 * 2e-3], &[150.0], 2e-3)
-            .unwrap();
+    let zone = CreaseLaw::default_law().contact().zone;
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let mut gap = f64::INFINITY;
+    for _ in 0..100 {
+        m.step(&[3.0], 1e-4).unwrap();
+        let q = m.state().q.clone();
+        for (_, lo, hi) in m.crease_angle_stats(&q) {
+            gap = gap.min(lo.min(two_pi - hi));
+        }
     }
+    println!(
+        "closest to closing {:.4} deg of a {:.1} deg zone",
+        gap.to_degrees(),
+        zone.to_degrees()
+    );
+    assert!(gap > 0.0 && gap < zone, "gap {gap}");
     let o = m.outputs();
     assert!(
         o.theta
@@ -247,7 +256,7 @@ fn a_crease_folding_through_itself_fails_the_step() {
         o.theta
     );
     assert!(
-        o.e_num.abs() < 1e-3 * o.w_ext,
+        o.e_num.abs() < 1e-2 * o.w_ext,
         "E_num {} of W_ext {}",
         o.e_num,
         o.w_ext

@@ -523,7 +523,7 @@ impl Host<'_> {
                     .entry(format!("doStep {s}"))
                     .or_default() += 1;
                 // Beyond the validated input range exactly a discard; inside, a step or a discard
-                // with a reason (a crease folding through itself, a limit point).
+                // with a reason (a solve that fails, a limit point).
                 let allowed = if !good {
                     vec![ERROR]
                 } else if out_of_range {
@@ -980,8 +980,8 @@ fn nonsense_inputs_are_discarded_or_refused_and_reset_recovers() {
         let log: Log = Mutex::new(Vec::new());
         let cb = callbacks(&log);
         let mut f = Fmu::new(&scene, &res, &log, &cb);
-        // A sudden load folds a flexible crease through itself within a millisecond (refused:
-        // there is no self-contact), so the dynamic runs start gently.
+        // A sudden load presses a flexible crease onto its facets' contact within a
+        // millisecond; the dynamic runs start gently.
         let u0 = if dynamic { 0.01 * full } else { 0.2 * full };
         assert_eq!(f.step(u0, 0.01), OK, "{:?}", f.last_log());
         let saved: fmi2FMUstate = {

@@ -10,6 +10,8 @@
 use std::fmt;
 use std::path::Path;
 
+use super::contact::Contact;
+
 /// Errors of loading or checking a crease law.
 #[derive(Debug, Clone, PartialEq)]
 pub enum LawError {
@@ -152,6 +154,8 @@ pub struct CreaseLaw {
     cumulative: Vec<f64>,
     /// Zero-moment angle φ0 (rad).
     zero_phi: f64,
+    /// The facets' contact at closing, added to the law in terms of θ ([`Contact`]).
+    contact: Contact,
 }
 
 impl CreaseLaw {
@@ -264,8 +268,14 @@ impl CreaseLaw {
             slope,
             cumulative,
             zero_phi: 0.0,
+            contact: Contact {
+                zone: 0.0,
+                scale: 0.0,
+            },
         };
         law.zero_phi = law.find_zero().ok_or(LawError::NoZeroMoment)?;
+        let scale = law.m.iter().fold(0.0f64, |a, m| a.max(m.abs()));
+        law.contact = Contact::for_law(2.0 * law.zero_phi, scale);
         Ok(law)
     }
 
@@ -381,6 +391,25 @@ impl CreaseLaw {
     pub fn energy_theta(&self, theta: f64) -> f64 {
         2.0 * (self.primitive(0.5 * theta) - self.primitive(self.zero_phi))
     }
+
+    /// [`Self::moment_theta`] plus the facets' contact moment where the crease is within
+    /// [`Self::contact`]'s zone of closing: the moment of the flexible model's crease springs
+    /// (the rigid mechanisms have a kinematic stop at folded flat instead).
+    pub fn moment_theta_with_contact(&self, theta: f64) -> (f64, f64) {
+        let (m, dm) = self.moment_theta(theta);
+        let (mc, dmc) = self.contact.moment(theta);
+        (m + mc, dm + dmc)
+    }
+
+    /// [`Self::energy_theta`] plus the contact barrier's energy (zero outside its zone).
+    pub fn energy_theta_with_contact(&self, theta: f64) -> f64 {
+        self.energy_theta(theta) + self.contact.energy(theta)
+    }
+
+    /// The barrier that keeps this law's creases from folding through themselves.
+    pub fn contact(&self) -> &Contact {
+        &self.contact
+    }
 }
 
 #[cfg(test)]
@@ -420,6 +449,11 @@ mod tests {
             let fe = (law.energy_theta(th + h) - law.energy_theta(th - h)) / (2.0 * h);
             let m = law.moment_theta(th).0;
             assert!((fe - m).abs() < 1e-6, "energy derivative {fe} vs M {m}");
+            // With the contact: the same outside its zone (which has its own test).
+            if th > 0.0 && th < 2.0 * std::f64::consts::PI && !law.contact().active(th) {
+                assert_eq!(law.moment_theta_with_contact(th), law.moment_theta(th));
+                assert_eq!(law.energy_theta_with_contact(th), law.energy_theta(th));
+            }
         }
         assert!(law.energy_theta(law.zero_moment_theta()).abs() < 1e-15);
     }

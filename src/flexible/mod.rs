@@ -1007,6 +1007,10 @@ impl FlexibleModel {
                     }
                 }
             }
+            // Nor is one that steps over a crease's contact barrier.
+            if self.sys.admissible(x, &trial).is_err() {
+                trial.copy_from_slice(x);
+            }
             self.last_increments += 1;
             pred.copy_from_slice(&trial);
             let (control, start) = if displacement {
@@ -1029,7 +1033,8 @@ impl FlexibleModel {
                 Ok(rep) => {
                     iterations += rep.iterations;
                     // An equilibrium behind a crease folded through itself is not one of this
-                    // model (no self-contact; the crease potential jumps at the wrap).
+                    // model (the line searches never step over a crease's contact barrier, so
+                    // this is a guard).
                     if let Err(reason) = self.sys.admissible(x, &trial) {
                         return Err(StepError::NotConverged {
                             detail: format!("at input {st:.6}: {reason}"),
@@ -1138,7 +1143,7 @@ impl FlexibleModel {
                         };
                         let detail = match self.closed_crease(&trial) {
                             Some(c) => format!(
-                                "{detail}; crease {c} closes completely (fold angle 0) in the last iterate: its facets would pass through each other, and the model has no self-contact"
+                                "{detail}; crease {c} is pressed shut on its facets' contact in the last iterate"
                             ),
                             None => detail,
                         };
@@ -1154,16 +1159,19 @@ impl FlexibleModel {
         Ok((iterations, work, f))
     }
 
-    /// The first crease (1-based) with a couple closed to within 0.05° of fully folded (θ = 0, or
-    /// past it, θ near 2π) at unknowns `x`: a state the crease potential cannot pass without the
-    /// facets' contact.
+    /// The first crease (1-based) with a couple pressed shut, inside its law's contact zone
+    /// ([`crate::crease::Contact`]), at unknowns `x`: where a failed step ends, a hint at why.
     fn closed_crease(&self, x: &[f64]) -> Option<usize> {
-        let tol = 0.05_f64.to_radians();
         self.sys
             .crease_angles(x)
             .iter()
-            .find(|(_, th, _)| *th < tol || *th > std::f64::consts::TAU - tol)
-            .map(|(c, _, _)| c + 1)
+            .enumerate()
+            .find(|(k, (_, th, _))| {
+                self.sys
+                    .couple_law(*k)
+                    .is_some_and(|law| law.contact().active(*th))
+            })
+            .map(|(_, (c, _, _))| c + 1)
     }
 
     /// The actuator load that holds state `x` in equilibrium: λ = Qᵀr_int/QᵀQ.

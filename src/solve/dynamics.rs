@@ -634,6 +634,11 @@ impl Integrator {
             .map(|i| s.q[i] + h * s.v[i] + h * h * (0.5 - c.beta) * s.alg[i])
             .collect();
         let mut q: Vec<f64> = (0..n).map(|i| s.q[i] + h * s.v[i]).collect();
+        // A predictor that steps over a barrier the energy cannot see (a crease folding
+        // through its facets' contact) is not taken: Newton starts from q_n.
+        if sys.admissible(&s.q, &q).is_err() {
+            q.copy_from_slice(&s.q);
+        }
         let mut alg = vec![0.0; n];
         let mut v = vec![0.0; n];
         let mut acc = vec![0.0; n];
@@ -790,6 +795,10 @@ impl Integrator {
             for _ in 0..12 {
                 for i in 0..n {
                     trial[i] = q[i] + alpha * p[i];
+                }
+                if sys.admissible(&q, &trial).is_err() {
+                    alpha *= 0.5;
+                    continue;
                 }
                 let t = Instant::now();
                 let (w_t, _) = sys.energy_and_residual(&trial, lam1, &mut r_trial);

@@ -61,9 +61,10 @@ pub trait EnergySystem: NonlinearSystem {
     fn load_vector(&self) -> &[f64];
     /// Largest node motion (m) of a change `dx` of the unknowns.
     fn motion(&self, dx: &[f64]) -> f64;
-    /// Whether the model represents the change from `from` to `to` (a converged time step):
-    /// `Err(reason)` where it does not, e.g. a crease folding through itself, which a model
-    /// without self-contact can only express as an unphysical jump of its potential.
+    /// Whether the model represents the change from `from` to `to` (a trial step, a converged
+    /// time step): `Err(reason)` where it does not, e.g. a crease folding through itself, past
+    /// a contact barrier whose energy a finite step can jump over. Line searches shorten such
+    /// a trial as if its energy had risen.
     fn admissible(&self, _from: &[f64], _to: &[f64]) -> Result<(), String> {
         Ok(())
     }
@@ -541,6 +542,12 @@ pub fn minimize<S: EnergySystem>(
         for trial in 0..30 {
             for i in 0..n {
                 xt[i] = x[i] + alpha * p[i];
+            }
+            // A trial that steps over a barrier the energy cannot see (a crease folding
+            // through its facets' contact) is shortened like one whose energy rose.
+            if system.admissible(x, &xt).is_err() {
+                alpha *= 0.5;
+                continue;
             }
             let (wt, nt) = eval(system, kept, &xt, lambda + alpha * dl, &mut rt);
             let actual = wt - w - lambda * alpha * qp;

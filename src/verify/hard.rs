@@ -174,6 +174,15 @@ fn stable(m: &mut FlexibleModel) -> Result<f64, String> {
     Ok(pd)
 }
 
+/// The smallest gap angle min(θ, 2π − θ) of any crease couple (rad): how near a crease is to
+/// closing completely (its facets in contact within the crease law's contact zone).
+fn closest_gap(m: &FlexibleModel) -> f64 {
+    m.crease_angle_stats(&m.state().q)
+        .iter()
+        .map(|&(_, lo, hi)| lo.min(2.0 * std::f64::consts::PI - hi))
+        .fold(f64::INFINITY, f64::min)
+}
+
 fn deg(t: &[f64]) -> String {
     t.iter()
         .map(|v| format!("{:.2}", v.to_degrees()))
@@ -229,6 +238,10 @@ fn zfold_flexible_past_0999(w: &mut Work) -> Result<String, String> {
 
 /// The default law with its zero-moment angle moved to θ0 = 0.01° (φ0 = 0.005°): the rest
 /// state is folded nearly flat.
+fn law_contact_zone() -> f64 {
+    nearly_flat_law().contact().zone
+}
+
 pub fn nearly_flat_law() -> CreaseLaw {
     let a = AnalyticLaw {
         phi0: 0.005_f64.to_radians(),
@@ -262,12 +275,23 @@ fn folded_flat_rest_flexible(w: &mut Work) -> Result<String, String> {
     w.iterations += m.form_finding.iterations;
     let rest = m.outputs();
     finite_outputs(&m)?;
-    let rho = ramp(w, &mut m, F_FULL, 20)?;
+    let mut gap = closest_gap(&m);
+    let mut rho = vec![rest.rho];
+    for k in 1..=20 {
+        w.flex(&mut m, F_FULL * k as f64 / 20.0)?;
+        finite_outputs(&m)?;
+        gap = gap.min(closest_gap(&m));
+        rho.push(m.outputs().rho);
+    }
+    check(gap > 0.0, || format!("a crease closed: gap {gap:e} rad"))?;
+    check(rho[20] > 0.98, || format!("full load rho = {}", rho[20]))?;
     let pd = stable(&mut m)?;
     Ok(format!(
-        "rest theta = {} deg; full load rho = {:.4}, min eigenvalue / max {pd:.1e}",
+        "rest theta = {} deg; full load rho = {:.4}, min eigenvalue / max {pd:.1e}; closest to closing {:.4} deg (contact zone {:.4} deg)",
         deg(&rest.theta),
-        rho[rho.len() - 1]
+        rho[20],
+        gap.to_degrees(),
+        law_contact_zone().to_degrees()
     ))
 }
 
@@ -580,8 +604,39 @@ fn sector(w: &mut Work, deg: f64) -> Result<String, String> {
     if rigid_end.is_empty() {
         rigid_end = format!("rigid full load rho = {:.4}", r.outputs().rho);
     }
-    let flex = monotone_flexible(w, with_sector(deg, Fidelity::Flexible)?)?;
-    Ok(format!("{rigid_end}; flexible {flex}"))
+    // The flexible unit passes the limit point by a snap (at a fixed input the structure
+    // jumps to the neighbouring stable branch), and ρ may fall at a snap between branches:
+    // between steps without a snap it rises, and the full-load state is stable.
+    let mut m = flexible(&with_sector(deg, Fidelity::Flexible)?, law())?;
+    let mut rho = vec![m.outputs().rho];
+    let mut snapped = Vec::new();
+    let mut gap = closest_gap(&m);
+    for k in 1..=20 {
+        let before = m.snaps;
+        w.flex(&mut m, F_FULL * k as f64 / 20.0)?;
+        finite_outputs(&m)?;
+        gap = gap.min(closest_gap(&m));
+        let r = m.outputs().rho;
+        if m.snaps > before {
+            snapped.push(k);
+        } else {
+            check(r > rho[k - 1], || {
+                format!("rho fell at step {k} without a snap: {} -> {r}", rho[k - 1])
+            })?;
+        }
+        rho.push(r);
+    }
+    let pd = stable(&mut m)?;
+    let o = m.outputs();
+    check(o.rho > rho[0], || {
+        format!("rho {} at rest, {} at full load", rho[0], o.rho)
+    })?;
+    Ok(format!(
+        "{rigid_end}; flexible full load: rho = {:.4}, theta = {} deg, min eigenvalue / max {pd:.1e}; snaps at steps {snapped:?}, rising between; closest to closing {:.3} deg",
+        o.rho,
+        self::deg(&o.theta),
+        gap.to_degrees()
+    ))
 }
 
 fn sector_95(w: &mut Work) -> Result<String, String> {

@@ -49,20 +49,54 @@ def test_flexible_dynamic_miura_runs_and_replays_bit_identically(miura, make_sla
         assert tuple(r.get(miura.outputs)) == row
 
 
-def test_a_crease_folding_through_itself_is_discarded(miura, make_slave):
-    """A sudden F1 = 3 N from rest closes crease 1 of the 2x2 unit through fully folded within
-    0.4 ms (its facets pass through each other: the model has no self-contact, and the crease
-    potential jumps at 0 = 360 deg). The step is refused with fmi2Discard and the reason logged;
-    the state and fmi2LastSuccessfulTime are those before the step."""
+def test_a_step_that_cannot_be_completed_is_discarded(miura, make_slave):
+    """A sudden F1 = 10 kN (800 times the full load, on a 0.1 mm film) is beyond the validated
+    input range (100 times the full load). The step is refused with fmi2Discard and the reason
+    logged; the state and fmi2LastSuccessfulTime are those before the step. (The Rust FMI tests
+    check the same, and the recovery by a restored state, for steps whose solve fails inside the
+    range.)"""
     s = make_slave(miura).init(PARAMS)
     ramp_step(s, miura, 2e-3)
     before = s.outputs()
     with pytest.raises(FMICallException) as e:
-        s.step(2e-3, F1=3.0)
+        s.step(2e-3, F1=1e4)
     assert e.value.status == 2  # fmi2Discard
     assert s.outputs() == before
-    assert any("folds through itself" in m for (_, _, m) in s.log), s.log
+    assert any("outside the validated range" in m for (_, _, m) in s.log), s.log
     assert s.fmu.getRealStatus(fmi2LastSuccessfulTime) == pytest.approx(2e-3, abs=1e-15)
+
+
+def test_a_sudden_load_deploys_whatever_the_communication_step(miura, make_slave):
+    """The issue's case: the 4x4 unit (the scene's grading), F1 = 3 N held from t = 0 for 2 s.
+    Crease 1 closes onto its facets' contact within a millisecond (before the contact barrier
+    its facets passed through each other there and the step was refused); the unit deploys and
+    settles, under the scene's damping, at the quasi-static equilibrium of 3 N. Communication
+    steps of 1 ms and 0.5 s give the same rho at the common points within 0.01 x the integrator
+    tolerance, closer at the tighter one (measured 1.6e-8 at 1e-4, 9.7e-10 at 1e-5)."""
+    params = {"fidelity": FLEXIBLE, "mode": DYNAMIC, "mesh": 4}
+
+    def run(comm, tol):
+        s = make_slave(miura, f"s{comm}{tol}").init({**params, "integrator_tolerance": tol})
+        rho = {}
+        for k in range(round(2.0 / comm)):
+            s.step(comm, F1=3.0)
+            t = round((k + 1) * comm, 9)
+            if abs(t / 0.5 - round(t / 0.5)) < 1e-9:
+                rho[t] = s.get("rho")
+        return rho
+
+    q = make_slave(miura, "qs").init({"fidelity": FLEXIBLE, "mode": QUASISTATIC, "mesh": 4})
+    q.step(1.0, F1=3.0)
+    rho_qs = q.get("rho")
+    diffs = {}
+    for tol in (1e-4, 1e-5):
+        fine, coarse = run(1e-3, tol), run(0.5, tol)
+        assert sorted(fine) == sorted(coarse) == [0.5, 1.0, 1.5, 2.0]
+        diffs[tol] = max(abs(fine[t] - coarse[t]) for t in fine)
+        print(f"tol {tol:g}: rho {coarse}, max |0.5 s - 1 ms| = {diffs[tol]:.2e}, qs {rho_qs}")
+        assert diffs[tol] <= 0.01 * tol
+        assert fine[2.0] == pytest.approx(rho_qs, abs=1e-6)
+    assert diffs[1e-5] < diffs[1e-4]
 
 
 def test_input_derivatives_ramp_the_input_over_a_step(miura, make_slave):

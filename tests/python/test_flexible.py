@@ -95,9 +95,11 @@ def test_miura_flexible_fmu_matches_direct_solver_through_the_early_instabilitie
 
 def test_miura_flexible_discard_leaves_the_state_unchanged(miura, make_slave):
     """A quasi-static step that cannot be completed is refused with fmi2Discard and logged: here
-    F1 < 0 pushes the corners inwards, which folds the unit flat (rho -> 0) and beyond, where the
-    model (no self-contact) has no stable equilibrium. The outputs after the refused step are
-    those before it, and the host can restore the last state and continue."""
+    F1 = -1 kN (80 times the full load, pushing the corners inwards) crushes the 2x2 unit, whose
+    path ends near -137 N with creases pressed shut. The outputs after the refused step are
+    those before it, and the host can restore the last state and continue. A gentle push,
+    F1 = -0.1 N, folds the unit flat onto its creases' contact, which is an equilibrium: it is
+    not refused, and every crease angle stays inside (0, pi)."""
     from fmpy.fmi1 import FMICallException
 
     s = make_slave(miura).init({"fidelity": FLEXIBLE, "mesh": 2, "mesh_crease_grading": 1.0})
@@ -105,7 +107,7 @@ def test_miura_flexible_discard_leaves_the_state_unchanged(miura, make_slave):
     before = s.outputs()
     saved = s.fmu.getFMUstate()
     with pytest.raises(FMICallException) as e:
-        s.step(0.01, F1=-0.1)
+        s.step(0.01, F1=-1e3)
     assert e.value.status == 2  # fmi2Discard
     assert s.outputs() == before
     assert any("no stable equilibrium" in m for (_, _, m) in s.log), s.log
@@ -114,6 +116,10 @@ def test_miura_flexible_discard_leaves_the_state_unchanged(miura, make_slave):
     s.t = 0.01
     s.step(0.01, F1=0.1)
     assert s.get("rho") > before["rho"]
+    s.step(0.01, F1=-0.1)
+    o = s.outputs()
+    assert o["rho"] < before["rho"]
+    assert all(0.0 < o[f"theta[{k}]"] < math.pi for k in range(1, 5)), o
 
 
 def test_displacement_driven_miura_fmu(miura_u, make_slave):
