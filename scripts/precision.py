@@ -12,7 +12,10 @@ error is measured against the reference setting (run once):
 Writes DIR/<scene>.csv, DIR/<scene>.png (log-log error against time, one curve per family, the
 Pareto front marked) and prints a markdown table.
 
-usage: scripts/precision.py zfold|miura [--repeats 3] [--out target/precision] [--reference SETTING]
+`miura-dynamic` runs the paper's 10 s slope in dynamics (`--mode dynamic`): the rho error is the
+largest over 1-10 s at every 0.5 s output point.
+
+usage: scripts/precision.py zfold|miura|miura-dynamic [--repeats 3] [--out target/precision]
 """
 import argparse
 import csv
@@ -59,11 +62,35 @@ SETTINGS = {
         "angles": lambda row: [float(row[f"theta{i}_deg"]) for i in (1, 2, 3, 4)],
         "angle_names": ["theta1", "theta2", "theta3", "theta4"],
     },
+    # The paper's dynamic deployment (§4.2.3): F1 = 0 -> 12.69 N in 10 s, generalized-alpha with
+    # adaptive steps; the families are the mesh (p = 3) and the integrator tolerance.
+    "miura-dynamic": {
+        "scene": "fmu/scenes/miura.toml",
+        "mode": ["--mode", "dynamic"],
+        "settings": [
+            ("rigid", "rigid", ["--fidelity", "rigid"]),
+            *[("graded p=3, tol 1e-4", f"{n}x{n} p3", ["--mesh", str(n), "--crease-grading", "3"])
+              for n in (4, 6, 8)],
+            *[("4x4 p3, integrator tolerance", f"4x4 p3 tol {t}",
+               ["--mesh", "4", "--crease-grading", "3", "--integrator-tolerance", t]) for t in ("1e-3", "1e-5")],
+            ("8x8 p3, integrator tolerance", "8x8 p3 tol 1e-3",
+             ["--mesh", "8", "--crease-grading", "3", "--integrator-tolerance", "1e-3"]),
+        ],
+        # 12 x 12 with p = 3: its crease means are within 0.8 deg of their quasi-static mesh
+        # limits (README "Crease angles along the creases"); the integrator 10 x tighter.
+        "reference": ("reference", "12x12 p3 tol 1e-5",
+                      ["--mesh", "12", "--crease-grading", "3", "--integrator-tolerance", "1e-5"]),
+        "angles": lambda row: [float(row[f"theta{i}_deg"]) for i in (1, 2, 3, 4)],
+        "angle_names": ["theta1", "theta2", "theta3", "theta4"],
+        # rho(t) over 1-10 s at every output point (0.5 s), not only at the load factors.
+        "rho_factors": [k / 20 for k in range(2, 21)],
+    },
 }
 
 
-def run_once(scene, opts):
-    cmd = [BIN, "run", os.path.join(ROOT, scene), "--step", "0.5", "--time", "10"]
+def run_once(cfg, opts):
+    cmd = [BIN, "run", os.path.join(ROOT, cfg["scene"]), "--step", "0.5", "--time", "10"]
+    cmd += cfg.get("mode", [])
     if "--fidelity" not in opts:
         cmd += ["--fidelity", "flexible"]
     cmd += opts
@@ -86,7 +113,7 @@ def measure(cfg, setting, repeats):
     family, label, opts = setting
     walls, rows = [], None
     for _ in range(repeats):
-        w, rows = run_once(cfg["scene"], opts)
+        w, rows = run_once(cfg, opts)
         walls.append(w)
         print(f"  {label}: {w:.2f} s", file=sys.stderr)
     return {"family": family, "label": label, "wall": statistics.median(walls), "rows": rows,
@@ -113,7 +140,7 @@ def main():
     for r in results:
         end = at_factor(r["rows"], 1.0)
         e_rho = max(abs(float(at_factor(r["rows"], f)["rho"]) - float(at_factor(ref["rows"], f)["rho"]))
-                    for f in FACTORS)
+                    for f in cfg.get("rho_factors", FACTORS))
         e_de = abs(float(end["d_e_m"]) - float(ref_end["d_e_m"]))
         angles = cfg["angles"](end)
         e_ang = max(abs(x - y) for x, y in zip(angles, ref_angles))
@@ -140,7 +167,8 @@ def main():
     print(f"\n{a.scene}: reference {ref['label']} ({ref['wall']:.1f} s): rho = {float(ref_end['rho']):.5f}, "
           f"d_e = {1e3 * float(ref_end['d_e_m']):.4f} mm, " +
           ", ".join(f"{n} = {x:.3f} deg" for n, x in zip(names, ref_angles)))
-    print(f"\n| family | setting | wall [s] (median of {a.repeats}) | max abs drho (0.1-1) | abs dd_e [mm] | "
+    rho_span = "1-10 s" if "rho_factors" in cfg else "0.1-1"
+    print(f"\n| family | setting | wall [s] (median of {a.repeats}) | max abs drho ({rho_span}) | abs dd_e [mm] | "
           f"max abs d{'/'.join(names)} [deg] | Pareto (angle / rho) |")
     print("|---|---|---|---|---|---|---|")
     for t in sorted(table, key=lambda t: t["wall"]):
@@ -155,7 +183,7 @@ def main():
         return
     fig, axes = plt.subplots(1, 2, figsize=(11, 4.2))
     for ax, key, lab in ((axes[0], "e_angle", f"max |d{'/'.join(names)}| at full load [deg]"),
-                         (axes[1], "e_rho", "max |drho| over load factors 0.1-1")):
+                         (axes[1], "e_rho", f"max |drho| over {rho_span}")):
         fams = []
         for t in table:
             if t["family"] not in fams:

@@ -1633,16 +1633,24 @@ impl crate::solve::minimize::EnergySystem for StaticModel {
     fn load_vector(&self) -> &[f64] {
         &self.load
     }
-    /// A crease whose fold angle jumps by more than π in one step has passed θ = 0 ≡ 2π: its
-    /// facets have folded through each other, over the contact barrier of its law (an energy
-    /// that is infinite at closing, but which a finite step can jump), and the crease potential
-    /// jumps there. The solvers test each trial with it.
+    /// One trial (or time step) of a solver may turn no crease couple by more than π/2. A fold
+    /// angle that jumps by more than π has passed θ = 0 ≡ 2π: its facets have folded through
+    /// each other, over the contact barrier of its law (infinite at closing, but a finite step
+    /// can jump it), where the crease potential jumps. With no trial turning a couple by more
+    /// than π/2, a jump across the cut (at least 3π/2) is never mistaken for a turn, and the
+    /// fold angle along a solver's iterates is continuous.
     fn admissible(&self, from: &[f64], to: &[f64]) -> Result<(), String> {
         let (a, b) = (self.crease_angles(from), self.crease_angles(to));
         for (i, ((crease, ta, _), (_, tb, _))) in a.iter().zip(&b).enumerate() {
-            if (tb - ta).abs() > std::f64::consts::PI {
+            let jump = (tb - ta).abs();
+            if jump > std::f64::consts::FRAC_PI_2 {
+                let why = if jump > std::f64::consts::PI {
+                    "across 0 = 360 deg: it folds through itself, over its facets' contact"
+                } else {
+                    "more than 90 deg in one step"
+                };
                 return Err(format!(
-                    "crease {} folds through itself at couple {i} (fold angle {:.1} deg to {:.1} deg across 0 = 360 deg, over its facets' contact)",
+                    "crease {} turns at couple {i} from {:.1} deg to {:.1} deg, {why}",
                     crease + 1,
                     ta.to_degrees(),
                     tb.to_degrees()
@@ -1723,7 +1731,7 @@ mod tests {
 
     /// The second facet swung from 0.5 to 0.6 rad is a step the model represents; swung from
     /// 3.0 to −3.0 rad (past fully folded, through the first facet) it is not: the fold angle
-    /// wraps at 0 = 2π.
+    /// wraps at 0 = 2π; nor is a swing of 1.8 rad in one step.
     #[test]
     fn a_crease_folding_through_itself_is_not_admissible() {
         use crate::solve::minimize::EnergySystem;
@@ -1740,7 +1748,14 @@ mod tests {
         let (a, b) = (theta(3.0), theta(-3.0));
         assert!((a - b).abs() > std::f64::consts::PI, "{a} {b}");
         let err = m.admissible(&x(3.0), &x(-3.0)).unwrap_err();
-        assert!(err.contains("crease 4 folds through itself"), "{err}");
+        assert!(
+            err.contains("crease 4 turns") && err.contains("folds through itself"),
+            "{err}"
+        );
+        // A turn of more than 90 deg in one trial is not taken either (halved by the solvers).
+        let err = m.admissible(&x(0.2), &x(2.0)).unwrap_err();
+        assert!(err.contains("more than 90 deg"), "{err}");
+        assert!(m.admissible(&x(0.2), &x(1.6)).is_ok());
     }
 
     /// A crease pressed into its facets' contact zone (θ = 0.5°, the zone is 1°): the barrier

@@ -1032,14 +1032,6 @@ impl FlexibleModel {
             match res {
                 Ok(rep) => {
                     iterations += rep.iterations;
-                    // An equilibrium behind a crease folded through itself is not one of this
-                    // model (the line searches never step over a crease's contact barrier, so
-                    // this is a guard).
-                    if let Err(reason) = self.sys.admissible(x, &trial) {
-                        return Err(StepError::NotConverged {
-                            detail: format!("at input {st:.6}: {reason}"),
-                        });
-                    }
                     let ft = if displacement { rep.lambda } else { st };
                     let mv = self.max_node_move(x, &trial);
                     if debug {

@@ -729,6 +729,10 @@ fn escape<S: EnergySystem>(
             for i in 0..n {
                 xt[i] = x[i] + sign * s * v[i];
             }
+            // Not over a barrier the energy cannot see (a crease's contact).
+            if system.admissible(x, &xt).is_err() {
+                continue;
+            }
             let dw = system.internal_energy(&xt) - w - lambda * sign * s * qv;
             kept.counters.residuals += 1;
             if dw < best.0 {
