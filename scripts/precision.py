@@ -73,8 +73,6 @@ SETTINGS = {
               for n in (4, 6, 8)],
             *[("4x4 p3, integrator tolerance", f"4x4 p3 tol {t}",
                ["--mesh", "4", "--crease-grading", "3", "--integrator-tolerance", t]) for t in ("1e-3", "1e-5")],
-            ("8x8 p3, integrator tolerance", "8x8 p3 tol 1e-3",
-             ["--mesh", "8", "--crease-grading", "3", "--integrator-tolerance", "1e-3"]),
         ],
         # 12 x 12 with p = 3: its crease means are within 0.8 deg of their quasi-static mesh
         # limits (README "Crease angles along the creases"); the integrator 10 x tighter.

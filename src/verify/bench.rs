@@ -325,20 +325,29 @@ fn median_row(mut runs: Vec<DynBenchRow>) -> DynBenchRow {
 }
 
 /// The falling plate 8×8 for `t_end` s with the benchmark scene's adaptive steps (Exudyn's
-/// bending measure, integrator tolerance 5e-5); accuracy: the largest distance of the corner
-/// from the 0.5 ms reference over 0.25–0.5 s.
-pub fn falling_plate_bench(t_end: f64, repeats: usize) -> DynBenchRow {
+/// bending measure, integrator tolerance 5e-5), or with fixed 1 ms steps (`fixed`, the Newton
+/// stop of the same tolerance); accuracy: the largest distance of the corner from the 0.5 ms
+/// reference over 0.25–0.5 s.
+pub fn falling_plate_bench(t_end: f64, repeats: usize, fixed: bool) -> DynBenchRow {
     use super::falling_plate as fp;
+    let opts = if fixed {
+        crate::solve::dynamics::IntegratorOptions {
+            fixed_step: 1e-3,
+            ..fp::adaptive_options()
+        }
+    } else {
+        fp::adaptive_options()
+    };
+    let name = if fixed {
+        "falling plate 8x8, fixed 1 ms"
+    } else {
+        "falling plate 8x8"
+    };
     let runs = (0..repeats.max(1))
         .map(|_| {
-            let r = fp::run(
-                8,
-                crate::element::Curvature::StretchNormalized,
-                fp::adaptive_options(),
-                t_end,
-            );
+            let r = fp::run(8, crate::element::Curvature::StretchNormalized, opts, t_end);
             DynBenchRow {
-                name: "falling plate 8x8".into(),
+                name: name.into(),
                 unknowns: r.unknowns,
                 simulated: t_end,
                 steps: r.steps,
@@ -424,7 +433,8 @@ pub fn print_dynamics_bench(meshes: &[u32], repeats: usize) -> Result<(), String
             r.accuracy.1
         );
     };
-    print(&falling_plate_bench(1.0, repeats));
+    print(&falling_plate_bench(1.0, repeats, false));
+    print(&falling_plate_bench(1.0, repeats, true));
     for &n in meshes {
         print(&miura_slope_bench(n, repeats)?);
     }
