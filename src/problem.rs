@@ -1769,12 +1769,7 @@ mod tests {
         p.material.young = 1e-3;
         let mut m = StaticModel::try_new(&p).unwrap();
         let n = m.dofs.num_free;
-        let x0: Vec<f64> = m
-            .initial_state()
-            .iter()
-            .enumerate()
-            .map(|(i, v)| v + 1e-5 * ((i * 7 % 11) as f64 / 11.0 - 0.5))
-            .collect();
+        let x0 = perturbed(&m.initial_state(), 1e-5);
         let law = CreaseLaw::default_law();
         let theta = m.crease_angles(&x0)[0].1;
         assert!(theta > 0.0 && theta < law.contact().zone, "{theta}");
@@ -1785,24 +1780,7 @@ mod tests {
         m.residual_and_tangent(&x0, 0.0, &mut r);
         let k = m.tangent.to_dense(&m.pattern);
         assert_gradient(&mut m, &x0, &r, 1e-8, |m, x| m.internal_energy(x));
-        let kscale = k.iter().fold(0.0f64, |a, v| a.max(v.abs()));
-        let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
-        let h = 1e-8;
-        for i in 0..n {
-            let (mut xp, mut xm) = (x0.clone(), x0.clone());
-            xp[i] += h;
-            xm[i] -= h;
-            m.residual(&xp, 0.0, &mut rp);
-            m.residual(&xm, 0.0, &mut rm);
-            for j in 0..n {
-                let fdk = (rp[j] - rm[j]) / (2.0 * h);
-                assert!(
-                    (fdk - k[(j, i)]).abs() <= 1e-5 * kscale,
-                    "tangent ({j}, {i}): difference {fdk:e}, analytic {:e}",
-                    k[(j, i)]
-                );
-            }
-        }
+        assert_tangent(&mut m, &x0, 0.0, &k, 1e-8, 1e-5);
     }
 
     /// With a dead load held beside λ·Q (`set_loads`) and the couple on a second law, the
@@ -1820,12 +1798,7 @@ mod tests {
         let base: Vec<f64> = (0..n).map(|i| 0.2 * ((i % 3) as f64 - 1.0)).collect();
         m.set_loads(load.clone(), base);
         // A deformed state: the initial state perturbed.
-        let x0: Vec<f64> = m
-            .initial_state()
-            .iter()
-            .enumerate()
-            .map(|(i, v)| v + 1e-3 * ((i * 7 % 11) as f64 / 11.0 - 0.5))
-            .collect();
+        let x0 = perturbed(&m.initial_state(), 1e-3);
         let lambda = 0.7;
         let mut r = vec![0.0; n];
         let (e0, _) = m.energy_and_residual(&x0, lambda, &mut r);
@@ -1892,11 +1865,7 @@ mod tests {
             "{theta_tip}"
         );
         let n = m.dofs.num_free;
-        let x0: Vec<f64> = x
-            .iter()
-            .enumerate()
-            .map(|(i, v)| v + 1e-3 * ((i * 7 % 11) as f64 / 11.0 - 0.5))
-            .collect();
+        let x0 = perturbed(&x, 1e-3);
         let lambda = 0.8;
         let pot =
             |m: &mut StaticModel, x: &[f64]| m.internal_energy(x) - lambda * m.follower_work(x);
@@ -1904,11 +1873,38 @@ mod tests {
         m.residual_and_tangent(&x0, lambda, &mut r);
         let k = m.tangent.to_dense(&m.pattern);
         assert_gradient(&mut m, &x0, &r, 1e-6, pot);
+        assert_tangent(&mut m, &x0, lambda, &k, 1e-6, 1e-6);
+        // The follower part alone: the dead edge moment's tangent has no load term, the
+        // follower's does (the check above is not passed by the elastic tangent alone).
+        let mut r0 = vec![0.0; n];
+        m.residual_and_tangent(&x0, 0.0, &mut r0);
+        let k0 = m.tangent.to_dense(&m.pattern);
+        assert!((&k - &k0).norm() > 1e-3 * m_end, "no load stiffness");
+    }
+
+    /// `x` with a fixed pattern of perturbations of amplitude `amp` (a state off the reference).
+    fn perturbed(x: &[f64], amp: f64) -> Vec<f64> {
+        x.iter()
+            .enumerate()
+            .map(|(i, v)| v + amp * ((i * 7 % 11) as f64 / 11.0 - 0.5))
+            .collect()
+    }
+
+    /// Asserts that `k` is the derivative of the residual r(·, λ) at `x0`: central differences
+    /// of step `h`, column by column, within `rel` of k's largest entry.
+    fn assert_tangent(
+        m: &mut StaticModel,
+        x0: &[f64],
+        lambda: f64,
+        k: &nalgebra::DMatrix<f64>,
+        h: f64,
+        rel: f64,
+    ) {
+        let n = x0.len();
         let kscale = k.iter().fold(0.0f64, |a, v| a.max(v.abs()));
         let (mut rp, mut rm) = (vec![0.0; n], vec![0.0; n]);
         for i in 0..n {
-            let h = 1e-6;
-            let (mut xp, mut xm) = (x0.clone(), x0.clone());
+            let (mut xp, mut xm) = (x0.to_vec(), x0.to_vec());
             xp[i] += h;
             xm[i] -= h;
             m.residual(&xp, lambda, &mut rp);
@@ -1916,18 +1912,12 @@ mod tests {
             for j in 0..n {
                 let fdk = (rp[j] - rm[j]) / (2.0 * h);
                 assert!(
-                    (fdk - k[(j, i)]).abs() <= 1e-6 * kscale,
+                    (fdk - k[(j, i)]).abs() <= rel * kscale,
                     "tangent ({j}, {i}): difference {fdk:e}, analytic {:e}",
                     k[(j, i)]
                 );
             }
         }
-        // The follower part alone: the dead edge moment's tangent has no load term, the
-        // follower's does (the check above is not passed by the elastic tangent alone).
-        let mut r0 = vec![0.0; n];
-        m.residual_and_tangent(&x0, 0.0, &mut r0);
-        let k0 = m.tangent.to_dense(&m.pattern);
-        assert!((&k - &k0).norm() > 1e-3 * m_end, "no load stiffness");
     }
 
     /// Asserts that `r` is the gradient of `pot` at `x0`: central differences of step `h`, entry

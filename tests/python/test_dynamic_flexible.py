@@ -25,6 +25,22 @@ def ramp_step(s, miura, h):
     s.step(h)
 
 
+def compare_communication_steps(run, bound):
+    """run(comm, tol) -> {t: rho} at the 0.5 s points of 2 s. Communication steps of 1 ms and
+    0.5 s give rho within bound x tol at tolerances 1e-4 and 1e-5, closer at the tighter one;
+    returns the 1 ms runs by tolerance."""
+    diffs, fines = {}, {}
+    for tol in (1e-4, 1e-5):
+        fine, coarse = run(1e-3, tol), run(0.5, tol)
+        assert sorted(fine) == sorted(coarse) == [0.5, 1.0, 1.5, 2.0]
+        diffs[tol] = max(abs(fine[t] - coarse[t]) for t in fine)
+        print(f"tol {tol:g}: rho {coarse}, max |0.5 s - 1 ms| = {diffs[tol]:.2e}")
+        assert diffs[tol] <= bound * tol
+        fines[tol] = fine
+    assert diffs[1e-5] < diffs[1e-4]
+    return fines
+
+
 def test_flexible_dynamic_miura_runs_and_replays_bit_identically(miura, make_slave):
     s = make_slave(miura).init(PARAMS)
     for _ in range(5):
@@ -88,15 +104,8 @@ def test_a_sudden_load_deploys_whatever_the_communication_step(miura, make_slave
     q = make_slave(miura, "qs").init({"fidelity": FLEXIBLE, "mode": QUASISTATIC, "mesh": 4})
     q.step(1.0, F1=3.0)
     rho_qs = q.get("rho")
-    diffs = {}
-    for tol in (1e-4, 1e-5):
-        fine, coarse = run(1e-3, tol), run(0.5, tol)
-        assert sorted(fine) == sorted(coarse) == [0.5, 1.0, 1.5, 2.0]
-        diffs[tol] = max(abs(fine[t] - coarse[t]) for t in fine)
-        print(f"tol {tol:g}: rho {coarse}, max |0.5 s - 1 ms| = {diffs[tol]:.2e}, qs {rho_qs}")
-        assert diffs[tol] <= 0.01 * tol
+    for fine in compare_communication_steps(run, 0.01).values():
         assert fine[2.0] == pytest.approx(rho_qs, abs=1e-6)
-    assert diffs[1e-5] < diffs[1e-4]
 
 
 def test_input_derivatives_ramp_the_input_over_a_step(miura, make_slave):
@@ -174,14 +183,7 @@ def test_communication_steps_do_not_set_the_dynamics(miura, make_slave):
                 rho[t] = s.get("rho")
         return rho
 
-    diffs = {}
-    for tol in (1e-4, 1e-5):
-        fine, coarse = run(1e-3, tol), run(0.5, tol)
-        assert sorted(fine) == sorted(coarse) == [0.5, 1.0, 1.5, 2.0]
-        diffs[tol] = max(abs(fine[t] - coarse[t]) for t in fine)
-        print(f"tol {tol:g}: rho {coarse}, max |0.5 s - 1 ms| = {diffs[tol]:.2e}")
-        assert diffs[tol] <= 0.5 * tol
-    assert diffs[1e-5] < diffs[1e-4]
+    fine = compare_communication_steps(run, 0.5)[1e-5]
     assert fine[2.0] > fine[0.5] > 0.2  # it deploys
 
 
