@@ -1643,7 +1643,8 @@ impl crate::solve::minimize::EnergySystem for StaticModel {
         let (a, b) = (self.crease_angles(from), self.crease_angles(to));
         for (i, ((crease, ta, _), (_, tb, _))) in a.iter().zip(&b).enumerate() {
             let jump = (tb - ta).abs();
-            if jump > std::f64::consts::FRAC_PI_2 {
+            // (A NaN angle is no turn the solvers may take either.)
+            if jump.is_nan() || jump > std::f64::consts::FRAC_PI_2 {
                 let why = if jump > std::f64::consts::PI {
                     "across 0 = 360 deg: it folds through itself, over its facets' contact"
                 } else {

@@ -519,14 +519,27 @@ pub fn minimize<S: EnergySystem>(
         // (K + μM)Δx = −r + (dl + kq·g)Q.
         let dl = if displacement { dl + kept.kq * g } else { 0.0 };
         if restoring {
-            // Restoring the constraint (the predictor of a new U) is taken whole.
+            // Restoring the constraint (the predictor of a new U) is taken whole, unless it
+            // steps over a barrier the energy cannot see (a crease's contact): then halved, and
+            // the next iteration restores the rest of the constraint.
             if !p.iter().all(|v| v.is_finite()) {
                 return Err(SolveError::Diverged { iteration: it });
             }
-            for i in 0..n {
-                x[i] += p[i];
+            let mut a = 1.0;
+            loop {
+                for i in 0..n {
+                    xt[i] = x[i] + a * p[i];
+                }
+                if system.admissible(x, &xt).is_ok() {
+                    break;
+                }
+                a *= 0.5;
+                if a < 1e-9 {
+                    return Err(SolveError::Diverged { iteration: it });
+                }
             }
-            lambda += dl;
+            x.copy_from_slice(&xt);
+            lambda += a * dl;
             (w, norms) = eval(system, kept, x, lambda, &mut r);
             refresh_next = !fresh;
             mu_next = 0.0;

@@ -103,7 +103,7 @@ fn measure(m: &FlexibleModel, q: f64) -> ZfoldStep {
     let (mut lm, mut l, mut pmin, mut pmax, mut lphi) =
         (0.0, 0.0, f64::INFINITY, f64::NEG_INFINITY, 0.0);
     for (_, th, len) in m.sys.crease_angles(x) {
-        lm += len * law.moment_theta(th).0;
+        lm += len * law.moment_theta_with_contact(th).0;
         l += len;
         lphi += len * th / 2.0;
         pmin = pmin.min(th / 2.0);
