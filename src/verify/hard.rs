@@ -128,17 +128,46 @@ fn check(ok: bool, what: impl FnOnce() -> String) -> Result<(), String> {
     }
 }
 
-/// Ramps a flexible model from its load to `f_end` in `steps` equal steps; ρ at the start and
-/// after each step.
-fn ramp(w: &mut Work, m: &mut FlexibleModel, f_end: f64, steps: usize) -> Result<Vec<f64>, String> {
+/// What a ramp of a flexible model went through.
+struct Ramp {
+    /// ρ at the start and after each step.
+    rho: Vec<f64>,
+    /// The steps (1-based) in which the path snapped.
+    snapped: Vec<usize>,
+    /// The smallest gap angle of any crease couple at the start and after each step
+    /// ([`closest_gap`], rad).
+    gap: f64,
+}
+
+/// Ramps a flexible model from its load to `f_end` in `steps` equal steps.
+fn ramp_traced(
+    w: &mut Work,
+    m: &mut FlexibleModel,
+    f_end: f64,
+    steps: usize,
+) -> Result<Ramp, String> {
     let f0 = m.outputs().actuator_force[0];
-    let mut rho = vec![m.outputs().rho];
+    let mut r = Ramp {
+        rho: vec![m.outputs().rho],
+        snapped: Vec::new(),
+        gap: closest_gap(m),
+    };
     for k in 1..=steps {
+        let snaps = m.snaps;
         w.flex(m, f0 + (f_end - f0) * k as f64 / steps as f64)?;
         finite_outputs(m)?;
-        rho.push(m.outputs().rho);
+        r.rho.push(m.outputs().rho);
+        if m.snaps > snaps {
+            r.snapped.push(k);
+        }
+        r.gap = r.gap.min(closest_gap(m));
     }
-    Ok(rho)
+    Ok(r)
+}
+
+/// [`ramp_traced`]'s ρ at the start and after each step.
+fn ramp(w: &mut Work, m: &mut FlexibleModel, f_end: f64, steps: usize) -> Result<Vec<f64>, String> {
+    Ok(ramp_traced(w, m, f_end, steps)?.rho)
 }
 
 /// Ramps a rigid model from rest to `f_end` in `steps` equal steps; ρ at rest and after each
@@ -238,10 +267,6 @@ fn zfold_flexible_past_0999(w: &mut Work) -> Result<String, String> {
 
 /// The default law with its zero-moment angle moved to θ0 = 0.01° (φ0 = 0.005°): the rest
 /// state is folded nearly flat.
-fn law_contact_zone() -> f64 {
-    nearly_flat_law().contact().zone
-}
-
 pub fn nearly_flat_law() -> CreaseLaw {
     let a = AnalyticLaw {
         phi0: 0.005_f64.to_radians(),
@@ -275,14 +300,7 @@ fn folded_flat_rest_flexible(w: &mut Work) -> Result<String, String> {
     w.iterations += m.form_finding.iterations;
     let rest = m.outputs();
     finite_outputs(&m)?;
-    let mut gap = closest_gap(&m);
-    let mut rho = vec![rest.rho];
-    for k in 1..=20 {
-        w.flex(&mut m, F_FULL * k as f64 / 20.0)?;
-        finite_outputs(&m)?;
-        gap = gap.min(closest_gap(&m));
-        rho.push(m.outputs().rho);
-    }
+    let Ramp { rho, gap, .. } = ramp_traced(w, &mut m, F_FULL, 20)?;
     check(gap > 0.0, || format!("a crease closed: gap {gap:e} rad"))?;
     check(rho[20] > 0.98, || format!("full load rho = {}", rho[20]))?;
     let pd = stable(&mut m)?;
@@ -291,7 +309,7 @@ fn folded_flat_rest_flexible(w: &mut Work) -> Result<String, String> {
         deg(&rest.theta),
         rho[20],
         gap.to_degrees(),
-        law_contact_zone().to_degrees()
+        nearly_flat_law().contact().zone.to_degrees()
     ))
 }
 
@@ -608,23 +626,15 @@ fn sector(w: &mut Work, deg: f64) -> Result<String, String> {
     // jumps to the neighbouring stable branch), and ρ may fall at a snap between branches:
     // between steps without a snap it rises, and the full-load state is stable.
     let mut m = flexible(&with_sector(deg, Fidelity::Flexible)?, law())?;
-    let mut rho = vec![m.outputs().rho];
-    let mut snapped = Vec::new();
-    let mut gap = closest_gap(&m);
-    for k in 1..=20 {
-        let before = m.snaps;
-        w.flex(&mut m, F_FULL * k as f64 / 20.0)?;
-        finite_outputs(&m)?;
-        gap = gap.min(closest_gap(&m));
-        let r = m.outputs().rho;
-        if m.snaps > before {
-            snapped.push(k);
-        } else {
-            check(r > rho[k - 1], || {
-                format!("rho fell at step {k} without a snap: {} -> {r}", rho[k - 1])
-            })?;
-        }
-        rho.push(r);
+    let Ramp { rho, snapped, gap } = ramp_traced(w, &mut m, F_FULL, 20)?;
+    for k in (1..rho.len()).filter(|k| !snapped.contains(k)) {
+        check(rho[k] > rho[k - 1], || {
+            format!(
+                "rho fell at step {k} without a snap: {} -> {}",
+                rho[k - 1],
+                rho[k]
+            )
+        })?;
     }
     let pd = stable(&mut m)?;
     let o = m.outputs();
