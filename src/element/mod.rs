@@ -30,6 +30,7 @@
 //! * [`quadrature`]: Gauss–Legendre rules on `[0,1]`.
 //! * [`plate`]: strain energy, elastic force, exact tangent, mass, loads, stresses.
 
+mod lanes;
 pub mod plate;
 pub mod quadrature;
 pub mod shape;

@@ -34,6 +34,7 @@
 
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 
+use super::lanes::{self, GaussLanes};
 use super::quadrature::gauss_legendre_01;
 use super::shape::{Shape12, ShapeFunctions, NODE_XI_ETA};
 
@@ -198,6 +199,8 @@ pub struct ThinPlate {
     d_mem: Matrix3<f64>,
     d_bend: Matrix3<f64>,
     gauss: Vec<GaussPoint>,
+    /// The same points by four, for the energy and force ([`lanes`]).
+    lanes: Vec<GaussLanes>,
     /// The derivative rows of all stiffness Gauss points, 5·n_gauss × 12 column-major: row
     /// `5g + p` is row `p` of Gauss point `g` (the right factor of the tangent's product).
     s_rows: Vec<f64>,
@@ -360,6 +363,7 @@ impl ThinPlate {
             }
         }
         ThinPlate {
+            lanes: Self::group(&gauss),
             s_rows,
             a,
             b,
@@ -388,7 +392,16 @@ impl ThinPlate {
         for gp in &mut self.gauss {
             gp.k0 = Self::covariant_raw(curvature, &self.e0, &gp.d, &z, &z).1;
         }
+        self.lanes = Self::group(&self.gauss);
         self
+    }
+
+    fn group(gauss: &[GaussPoint]) -> Vec<GaussLanes> {
+        let points: Vec<lanes::PointData> = gauss
+            .iter()
+            .map(|gp| (gp.weight, &gp.d, gp.t0, gp.k0))
+            .collect();
+        lanes::group(&points)
     }
     /// The bending strain measure.
     pub fn curvature(&self) -> Curvature {
@@ -715,13 +728,15 @@ impl ThinPlate {
 
     #[inline(always)]
     fn strain_energy_body(&self, e: &Vec36) -> f64 {
-        self.gauss
-            .iter()
-            .map(|gp| {
-                let g = Self::gather_g(e, &gp.d);
-                gp.weight * self.density(&g, &gp.t0, &gp.k0, None).0
-            })
-            .sum()
+        let mut unused = Vec36::zeros();
+        lanes::energy_and_force::<false>(
+            &self.lanes,
+            self.curvature,
+            &self.d_mem,
+            &self.d_bend,
+            e,
+            &mut unused,
+        )
     }
 
     /// Elastic force `Q_s = ∂U/∂e` (generalised forces, N for position DOFs),
@@ -752,6 +767,20 @@ impl ThinPlate {
 
     #[inline(always)]
     fn energy_and_force_body(&self, e: &Vec36, out: &mut Vec36) -> f64 {
+        lanes::energy_and_force::<true>(
+            &self.lanes,
+            self.curvature,
+            &self.d_mem,
+            &self.d_bend,
+            e,
+            out,
+        )
+    }
+
+    /// Energy and force one Gauss point at a time with the scalar density (the tangent's):
+    /// the reference of the lane kernel's test.
+    #[cfg(test)]
+    fn energy_and_force_scalar(&self, e: &Vec36, out: &mut Vec36) -> f64 {
         out.fill(0.0);
         let mut energy = 0.0;
         for gp in &self.gauss {
@@ -1332,6 +1361,49 @@ mod tests {
                     );
                     assert!(rel < 1e-6, "alpha={al} h={} rel={rel:e}", mat.thickness);
                 }
+            }
+        }
+    }
+
+    /// The energy and force over four Gauss points at a time ([`lanes`]) are those of the
+    /// scalar density one point at a time, to rounding, for both bending measures and for
+    /// quadrature orders whose last group is padded (1, 2, 3, 5 points per direction: 1, 4, 9,
+    /// 25 points), and a degenerate state is NaN in both.
+    #[test]
+    fn lanes_of_four_gauss_points_equal_the_scalar_density() {
+        let mut rng = XorShift(0xA11CE);
+        for (mat, curv) in materials()
+            .into_iter()
+            .flat_map(|m| CURVATURES.map(|c| (m, c)))
+        {
+            for order in [1, 2, 3, 5] {
+                let al = ANGLES[order % 4].to_radians();
+                let rot = rng.rotation();
+                let ea = rot * Vector3::new(1.1, 0.0, 0.0);
+                let eb = rot * Vector3::new(0.7 * al.cos(), 0.7 * al.sin(), 0.0);
+                let (a, b, alpha, e0) = flat_reference(Vector3::new(0.2, 0.1, -0.4), ea, eb);
+                let quad = Quadrature {
+                    stiffness: order,
+                    mass: 4,
+                };
+                let p = ThinPlate::new(a, b, alpha, &e0, mat, quad).with_curvature(curv);
+                for _ in 0..3 {
+                    let e = perturbed(&mut rng, p.reference(), 1.0);
+                    let (mut f1, mut f2) = (Vec36::zeros(), Vec36::zeros());
+                    let u1 = p.energy_and_force_scalar(&e, &mut f1);
+                    let u2 = p.energy_and_force_into(&e, &mut f2);
+                    let du = (u1 - u2).abs() / u1.abs();
+                    let df = (f1 - f2).norm() / f1.norm();
+                    assert!(
+                        du < 1e-13 && df < 1e-13,
+                        "{curv:?} order {order}: {du:e} {df:e}"
+                    );
+                }
+                // The element collapsed to a point: no normal.
+                let e = Vec36::zeros();
+                let mut f = Vec36::zeros();
+                assert!(p.energy_and_force_into(&e, &mut f).is_nan());
+                assert!(p.energy_and_force_scalar(&e, &mut f).is_nan());
             }
         }
     }
