@@ -103,7 +103,7 @@ fn falling_plate_scene_is_the_verified_benchmark() {
     let want = falling_plate::problem(8, Curvature::StretchNormalized);
     assert_eq!(format!("{p:?}"), format!("{want:?}"));
     assert_eq!(sc.dynamics.gravity, [0.0, 0.0, -9.81]);
-    assert_eq!(sc.dynamics.options(), falling_plate::adaptive_options());
+    assert_eq!(sc.dynamics.options(), falling_plate::scene_options());
     assert_eq!(sc.size(), falling_plate::SIDE);
 }
 

@@ -67,6 +67,70 @@ impl SparseMatrix {
     }
 }
 
+/// A symmetric matrix's nonzeros in full row storage (both halves, `u32` columns): the
+/// products of a matrix with structural zeros inside the shared pattern. The consistent mass of
+/// the plate is `m ⊗ I₃`: within each element it couples only equal components, so two thirds
+/// of its pattern entries are zero, and a time step multiplies by it once per line-search
+/// trial.
+#[derive(Clone, Debug, Default)]
+pub struct CompactMatrix {
+    row_ptr: Vec<u32>,
+    col: Vec<u32>,
+    values: Vec<f64>,
+}
+
+impl CompactMatrix {
+    /// The nonzeros of `a` (lower CSC on `pattern`), both halves.
+    pub fn from_symmetric(pattern: &SparsePattern, a: &SparseMatrix) -> CompactMatrix {
+        let n = pattern.n;
+        let mut rows: Vec<Vec<(u32, f64)>> = vec![Vec::new(); n];
+        for j in 0..n {
+            for p in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
+                let (i, v) = (pattern.row_idx[p], a.values[p]);
+                if v != 0.0 {
+                    rows[i].push((j as u32, v));
+                    if i != j {
+                        rows[j].push((i as u32, v));
+                    }
+                }
+            }
+        }
+        let mut m = CompactMatrix::default();
+        m.row_ptr.push(0);
+        for mut r in rows {
+            r.sort_by_key(|e| e.0);
+            for (c, v) in r {
+                m.col.push(c);
+                m.values.push(v);
+            }
+            m.row_ptr.push(m.col.len() as u32);
+        }
+        m
+    }
+
+    /// Stored nonzeros.
+    pub fn nnz(&self) -> usize {
+        self.values.len()
+    }
+
+    /// `y = a · A x`.
+    pub fn mul_vec_scaled(&self, a: f64, x: &[f64], y: &mut [f64]) {
+        for (i, yi) in y.iter_mut().enumerate() {
+            let (lo, hi) = (self.row_ptr[i] as usize, self.row_ptr[i + 1] as usize);
+            let mut acc = 0.0;
+            for (c, v) in self.col[lo..hi].iter().zip(&self.values[lo..hi]) {
+                acc += v * x[*c as usize];
+            }
+            *yi = a * acc;
+        }
+    }
+
+    /// `y = A x`.
+    pub fn mul_vec(&self, x: &[f64], y: &mut [f64]) {
+        self.mul_vec_scaled(1.0, x, y);
+    }
+}
+
 /// `y = A x` for the symmetric matrix whose lower-CSC value at position `p` of `pattern` is
 /// `value(p)`: each column's transposed half accumulated before it is added.
 #[inline(always)]
@@ -132,6 +196,17 @@ mod tests {
         a.mul_vec_combined(2.0, None, 7.0, &p, &x, &mut y);
         for i in 0..5 {
             assert!((y[i] - 2.0 * want_a[i]).abs() < 1e-14);
+        }
+        // The compact copy without the zeros: the same products, and only the nonzeros kept.
+        let mut z = a.clone();
+        z.values[1] = 0.0;
+        let c = CompactMatrix::from_symmetric(&p, &z);
+        let dz = z.to_dense(&p);
+        assert_eq!(c.nnz(), dz.iter().filter(|v| **v != 0.0).count());
+        let want_z = &dz * nalgebra::DVector::from_column_slice(&x);
+        c.mul_vec_scaled(-3.0, &x, &mut y);
+        for i in 0..5 {
+            assert!((y[i] + 3.0 * want_z[i]).abs() < 1e-14);
         }
     }
 }

@@ -9,5 +9,5 @@
 pub mod assembler;
 pub mod pattern;
 
-pub use assembler::SparseMatrix;
+pub use assembler::{CompactMatrix, SparseMatrix};
 pub use pattern::{SparsePattern, StencilId};

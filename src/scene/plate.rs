@@ -36,6 +36,7 @@
 //! [dynamics]
 //! gravity = [0.0, 0.0, -9.81]        # m/s², default none
 //! integrator_tolerance = 1e-4        # local position error per step × the largest facet edge
+//!                                    # (fixed steps: the Newton stop, 1e-2 of it × the edge)
 //! spectral_radius = 0.9              # generalized-α ρ∞
 //! fixed_step = 0.0                   # s; 0 = adaptive
 //! rayleigh_alpha = 0.0               # 1/s
@@ -154,7 +155,8 @@ impl Default for StaticSolver {
 pub struct PlateDynamics {
     /// Gravitational acceleration (m/s²). Default none.
     pub gravity: [f64; 3],
-    /// Local position error per step × the largest facet edge. Default 1e-4.
+    /// Local position error per step × the largest facet edge; with a fixed step, only the
+    /// Newton iterations' stop (1e-2 of it × the edge). Default 1e-4.
     pub integrator_tolerance: f64,
     /// Generalized-α spectral radius ρ∞ in [0, 1]. Default 0.9.
     pub spectral_radius: f64,

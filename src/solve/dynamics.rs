@@ -43,7 +43,7 @@ use super::linear::{LinearError, SparseSolver};
 use super::minimize::EnergySystem;
 use super::quasi_newton::QuasiNewton;
 use super::timing::Counters;
-use crate::assembly::{SparseMatrix, SparsePattern};
+use crate::assembly::{CompactMatrix, SparseMatrix, SparsePattern};
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
     a.iter().zip(b).map(|(x, y)| x * y).sum()
@@ -260,6 +260,8 @@ pub struct Integrator {
     solver: SparseSolver,
     mass_solver: Option<SparseSolver>,
     mass: SparseMatrix,
+    /// Its nonzeros, for the products (a third of the pattern's entries).
+    mass_rows: CompactMatrix,
     /// C (None when there is no damping).
     damping: Option<SparseMatrix>,
     /// Constant load (reduced), e.g. gravity.
@@ -333,6 +335,7 @@ impl Integrator {
             values: vec![0.0; mass.values.len()],
             solver,
             mass_solver: None,
+            mass_rows: CompactMatrix::from_symmetric(sys.pattern(), &mass),
             mass,
             damping,
             gravity,
@@ -357,9 +360,9 @@ impl Integrator {
     }
 
     /// Kinetic energy ½ vᵀMv.
-    pub fn kinetic_energy<S: EnergySystem>(&self, sys: &S, v: &[f64]) -> f64 {
+    pub fn kinetic_energy<S: EnergySystem>(&self, _sys: &S, v: &[f64]) -> f64 {
         let mut mv = vec![0.0; v.len()];
-        self.mass.mul_vec(sys.pattern(), v, &mut mv);
+        self.mass_rows.mul_vec(v, &mut mv);
         0.5 * dot(v, &mv)
     }
 
@@ -421,7 +424,7 @@ impl Integrator {
         sys.material_force(q, v, out);
         let mut mv = std::mem::take(&mut self.mv);
         mv.resize(v.len(), 0.0);
-        self.mass.mul_vec(sys.pattern(), v, &mut mv);
+        self.mass_rows.mul_vec(v, &mut mv);
         rayleigh(&self.opts, &mv, out);
         self.mv = mv;
         self.counters.residuals += 1;
@@ -629,7 +632,10 @@ impl Integrator {
         // Predictor: constant velocity, q = q_n + h v_n. Measured on the 4×4 Miura-ori slope
         // (10 s): 875 tangents and 13.7 s against 1547 and 22.9 s with constant acceleration
         // (q̈_{n+1} = q̈_n), whose accelerations carry the facets' vibration; the falling plate
-        // is indifferent (2088 against 1811 iterations, the same time).
+        // is indifferent (2088 against 1811 iterations, the same time). (2026-12-23: a weight
+        // of the acceleration term fitted to the last step took 13% fewer iterations on the
+        // falling plate and 3–10% more tangents on the Miura-ori slopes, and up to 75% more with
+        // a rule that used it only where it fitted well: not kept.)
         let base: Vec<f64> = (0..n)
             .map(|i| s.q[i] + h * s.v[i] + h * h * (0.5 - c.beta) * s.alg[i])
             .collect();
@@ -666,7 +672,7 @@ impl Integrator {
             .map(|i| s.v[i] + h * (1.0 - c.gamma) * s.alg[i])
             .collect();
         let mut md = vec![0.0; n];
-        self.mass.mul_vec(sys.pattern(), &d, &mut md);
+        self.mass_rows.mul_vec(&d, &mut md);
         let mut ce = vec![0.0; n];
         self.cv(sys.pattern(), &e, &mut ce);
         let mut lin_term: Vec<f64> = (0..n).map(|i| md[i] + ce[i]).collect();
@@ -688,8 +694,10 @@ impl Integrator {
             for i in 0..n {
                 dq[i] = q[i] - base[i];
             }
-            this.mass
-                .mul_vec_combined(cm, this.damping.as_ref(), cc, pat, &dq, sdq);
+            match &this.damping {
+                None => this.mass_rows.mul_vec_scaled(cm, &dq, sdq),
+                Some(c) => this.mass.mul_vec_combined(cm, Some(c), cc, pat, &dq, sdq),
+            }
             let mut p = w;
             for i in 0..n {
                 p += dq[i] * (0.5 * sdq[i] + lin_term[i]) - f_ext[i] * q[i];

@@ -324,24 +324,21 @@ fn median_row(mut runs: Vec<DynBenchRow>) -> DynBenchRow {
     runs.swap_remove(runs.len() / 2)
 }
 
-/// The falling plate 8×8 for `t_end` s with the benchmark scene's adaptive steps (Exudyn's
-/// bending measure, integrator tolerance 5e-5), or with fixed 1 ms steps (`fixed`, the Newton
-/// stop of the same tolerance); accuracy: the largest distance of the corner from the 0.5 ms
-/// reference over 0.25–0.5 s.
-pub fn falling_plate_bench(t_end: f64, repeats: usize, fixed: bool) -> DynBenchRow {
+/// The falling plate 8×8 for `t_end` s with the benchmark scene's settings (Exudyn's bending
+/// measure, fixed 1 ms steps, [`super::falling_plate::scene_options`]), or with adaptive steps
+/// at integrator tolerance 5e-5 (`adaptive`); accuracy: the largest distance of the corner
+/// from the 0.5 ms reference over 0.25–0.5 s.
+pub fn falling_plate_bench(t_end: f64, repeats: usize, adaptive: bool) -> DynBenchRow {
     use super::falling_plate as fp;
-    let opts = if fixed {
-        crate::solve::dynamics::IntegratorOptions {
-            fixed_step: 1e-3,
-            ..fp::adaptive_options()
-        }
-    } else {
+    let opts = if adaptive {
         fp::adaptive_options()
-    };
-    let name = if fixed {
-        "falling plate 8x8, fixed 1 ms"
     } else {
-        "falling plate 8x8"
+        fp::scene_options()
+    };
+    let name = if adaptive {
+        "falling plate 8x8, adaptive 5e-5"
+    } else {
+        "falling plate 8x8 (scene: 1 ms)"
     };
     let runs = (0..repeats.max(1))
         .map(|_| {

@@ -145,7 +145,21 @@ pub fn run(n: usize, curvature: Curvature, opts: IntegratorOptions, t_end: f64) 
     }
 }
 
-/// The adaptive steps of the comparison (and of the benchmark scene): integrator tolerance 5e-5.
+/// The benchmark scene's settings (`fmu/scenes/benchmarks/falling_plate.toml`): the peer's
+/// fixed 1 ms steps, the Newton iterations stopped at 1e-2 × 1e-3 × the side (3 μm). Measured
+/// 2026-12-23 over 1 s: 2758 Newton iterations, the corner 2.77 mm from the 0.5 ms history and
+/// 0.22 mm from Exudyn's 1 ms run (bounds 3 and 1 mm). A 3× looser stop: 2554 iterations but
+/// 113 tangents against 72, 0.43 mm; 10× looser: 2.90 mm, at the bound. Adaptive steps at
+/// 5e-5 take 1850 steps for 1.9 mm (`membrane bench --dynamics`).
+pub fn scene_options() -> IntegratorOptions {
+    IntegratorOptions {
+        fixed_step: 1e-3,
+        tolerance: 1e-3,
+        ..IntegratorOptions::default()
+    }
+}
+
+/// The adaptive steps of the comparison: integrator tolerance 5e-5.
 pub fn adaptive_options() -> IntegratorOptions {
     IntegratorOptions {
         tolerance: 5e-5,
@@ -154,9 +168,9 @@ pub fn adaptive_options() -> IntegratorOptions {
 }
 
 /// Rows: with Exudyn's bending measure ([`Curvature::StretchNormalized`]), fixed 1 ms steps
-/// against the 1 ms reference (1 mm, the bound for the same integrator variant) and
-/// adaptive steps ([`adaptive_options`]) against the 0.5 ms reference (3 mm), over the test window
-/// 0.25–0.5 s, with the energy balance of the 1 ms run (a small numerical dissipation,
+/// against the 1 ms reference (1 mm, the bound for the same integrator variant),
+/// adaptive steps ([`adaptive_options`]) against the 0.5 ms reference (3 mm), and the scene's
+/// settings ([`scene_options`]) against both, over the test window 0.25–0.5 s, with the energy balance of the 1 ms run (a small numerical dissipation,
 /// E_num ≥ −0.1% of W_ext); and the paper's measure (Eq. 18) at 1 ms against the same
 /// reference: the same within 1 mm over 0.25–0.30 s, then the plate whips over at about
 /// 0.38 s with membrane strains of ~20%, where the two measures differ (bound 2 cm, see the
@@ -174,6 +188,7 @@ pub fn cases() -> Vec<CaseResult> {
     // (1.9 mm from the 0.5 ms history; the default 1e-4 gives 3.1 mm, 2e-5 0.7 mm).
     let adaptive = run(8, exu, adaptive_options(), 0.5);
     let paper = run(8, Curvature::SecondFundamentalForm, fixed_opts, 0.5);
+    let scene = run(8, exu, scene_options(), 0.5);
     let r1 = reference(false);
     let r05 = reference(true);
     let mesh = "8x8".to_string();
@@ -196,6 +211,20 @@ pub fn cases() -> Vec<CaseResult> {
             3e-3,
             &amesh,
             adaptive.seconds,
+        ),
+        row(
+            "falling_plate scene 1ms, vs 0.5ms 0.25-0.5s [m]",
+            scene.max_deviation(&r05, 0.25, 0.5),
+            3e-3,
+            &mesh,
+            scene.seconds,
+        ),
+        row(
+            "falling_plate scene 1ms, vs 1ms 0.25-0.5s [m]",
+            scene.max_deviation(&r1, 0.25, 0.5),
+            1e-3,
+            &mesh,
+            0.0,
         ),
         CaseResult::with_error(
             "falling_plate E_num/W_ext (1ms)",
