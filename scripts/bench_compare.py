@@ -7,7 +7,8 @@ Times, median of --repeats runs each, release builds, one process at a time:
     20 load steps) for each of --meshes;
   * the Z-fold 20x10 ramp to 1.46 N/mm in 20 steps (`membrane run ... --mesh 20x10`);
   * FMU stepping at a controller's rate (scripts/bench_stepping.py: 1 ms steps, dF1 = 1 mN, from
-    0.5 N) through fmpy on both builds' MiuraOri.fmu.
+    0.5 N) through fmpy on both builds' MiuraOri.fmu (this tree's on uniform meshes, as the old
+    commit's, and on the scene's graded meshes).
 Prints one table with old, new and the ratio. Run it with nothing else on the machine.
 
 Usage: .venv/bin/python scripts/bench_compare.py [--old 92c496b] [--meshes 4,8] [--repeats 3]
@@ -51,6 +52,17 @@ def main():
         sh(["cargo", "build", "--release", "--quiet"], cwd=d)
         sh(["./target/release/membrane", "fmu", "fmu/scenes/miura.toml"], cwd=d,
            stdout=subprocess.DEVNULL)
+    # The old commit's meshes are uniform: this tree's FMU is timed on a copy of the scene with
+    # uniform meshes too (like for like), and on the scene itself (graded, p = 3).
+    uniform = ROOT / "target" / "bench" / "uniform"
+    uniform.mkdir(parents=True, exist_ok=True)
+    text = (ROOT / "fmu/scenes/miura.toml").read_text()
+    assert "crease_grading = 3.0" in text
+    (uniform / "miura.toml").write_text(text.replace("crease_grading = 3.0", "crease_grading = 1.0"))
+    import shutil
+    shutil.copy(ROOT / "fmu/scenes/crease_law.csv", uniform / "crease_law.csv")
+    sh(["./target/release/membrane", "fmu", str(uniform / "miura.toml"), "--out", str(uniform)],
+       stdout=subprocess.DEVNULL)
     rows = []
     for n in a.meshes.split(","):
         cmd = ["./target/release/membrane", "study", "fmu/scenes/miura.toml", "--meshes", n,
@@ -66,7 +78,8 @@ def main():
     print(rows[-1], flush=True)
     out = subprocess.run(
         [sys.executable, "scripts/bench_stepping.py", str(old / "target/fmu/MiuraOri.fmu"),
-         str(ROOT / "target/fmu/MiuraOri.fmu"), "--meshes", a.stepping_meshes,
+         str(uniform / "MiuraOri.fmu"), str(ROOT / "target/fmu/MiuraOri.fmu"),
+         "--meshes", a.stepping_meshes,
          "--steps", str(a.steps)], cwd=ROOT, check=True, capture_output=True, text=True).stdout
     print(out, flush=True)
     med = {}
@@ -74,8 +87,10 @@ def main():
         cells = [c.strip() for c in line.strip("|").split("|")]
         if len(cells) == 6 and cells[1].endswith(tuple("0123456789")) and "x" in cells[1]:
             med.setdefault(cells[1], []).append(float(cells[2]))
-    for mesh, (o, nw) in med.items():
+    for mesh, (o, nw, graded) in med.items():
         rows.append((f"FMU step at 1 ms / 1 mN, {mesh}, median [ms]", o, nw))
+        rows.append((f"FMU step at 1 ms / 1 mN, {mesh}, scene grading p = 3, median [ms]", o,
+                     graded))
     print(f"\nold = {a.old} (worktree target/bench/old), new = this tree; median of {a.repeats}")
     print("| case | old | new | speed-up |")
     print("|---|---|---|---|")

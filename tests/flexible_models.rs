@@ -314,3 +314,55 @@ fn cheap_outputs_are_the_outputs_without_the_element_sums() {
     assert_eq!(same, full);
     assert!(cheap.state_outputs_finite());
 }
+
+/// A controller's steps (1 ms, F1 rising by 1 mN a step from 0.5 N) start from the cubic
+/// through the last path points (`PathParameters::uniform_order`) and converge with the kept
+/// factor: about one tangent in three steps (the first steps before the points are evenly
+/// spaced, and the certifications of stability every `stale_motion`), where the tangent
+/// predictor takes one a step. Both land on the same equilibria.
+#[test]
+fn a_controllers_steps_extrapolate_the_path_and_keep_the_factor() {
+    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
+    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
+    sc.mesh.n = 4;
+    let run = |uniform_order: usize| {
+        let mut m = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
+        m.path.uniform_order = uniform_order;
+        for k in 1..=10 {
+            m.step(&[0.05 * k as f64], 0.05).unwrap();
+        }
+        let before = m.counters();
+        let mut rho = Vec::new();
+        for k in 1..=30 {
+            m.step(&[0.5 + 1e-3 * k as f64], 1e-3).unwrap();
+            rho.push(m.outputs().rho);
+        }
+        let c = m.counters();
+        (
+            c.tangents - before.tangents,
+            c.residuals - before.residuals,
+            rho,
+            m.state().q.clone(),
+        )
+    };
+    let (t3, r3, rho3, q3) = run(3);
+    let (t0, r0, rho0, q0) = run(0);
+    println!("30 steps: {t3} tangents, {r3} residuals extrapolated; {t0}, {r0} with the tangent predictor");
+    assert!(
+        t3 <= 12 && 2 * t3 < t0,
+        "{t3} tangents in 30 steps against {t0}"
+    );
+    assert!(t0 >= 25, "the tangent predictor took {t0} tangents");
+    let drho = rho3
+        .iter()
+        .zip(&rho0)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let dq = q3
+        .iter()
+        .zip(&q0)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!("max |drho| {drho:e}, max |dq| {dq:e} m");
+    assert!(drho < 1e-8 && dq < 1e-7, "{drho:e} {dq:e}");
+}

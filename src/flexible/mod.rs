@@ -92,6 +92,23 @@ pub struct PathParameters {
     /// (`scripts/compare_paths.py`) stay within 7.6e-5 (4×4) and 5.4e-4 (8×8) in ρ and
     /// 0.026° in the crease angles of those of the old solver (92c496b).
     pub predictor_order: usize,
+    /// Degree of the polynomial through the last converged points that predicts an increment
+    /// as long as the last one (within 25%) and small (see `extrapolation_motion`): the
+    /// communication steps of a controller or of a fixed-step master (default 3; 0: as other
+    /// increments). Evenly spaced points are where extrapolation is at its best. A 1 mN step
+    /// of the 4×4 unit at 0.5 N starts from a residual 270 times smaller than from the
+    /// tangent predictor, whose straight line stretches the membranes of the folding facets to
+    /// second order, and it converges with the kept factor, without a tangent: 0.8–0.9 ms a
+    /// step against 4.0–4.3 ms (`scripts/bench_stepping.py`, 2026-12-23). An extrapolation the
+    /// solution does not follow (off by more than half the step's motion: near a bifurcation
+    /// it can start the minimizer in another branch's basin) is discarded and the increment
+    /// taken again from the last state with the tangent predictor.
+    pub uniform_order: usize,
+    /// The uniform increments' extrapolation applies where the last increment moved the nodes
+    /// by at most this, × size (default 0.002, the `stale_motion`: 0.1 mm on the Miura-ori
+    /// unit). The ramp's increments (5% of the size) are not such steps: with 0.02 its 8×8
+    /// path took 389 tangents instead of 341 (`membrane bench --paths`).
+    pub extrapolation_motion: f64,
 }
 
 impl Default for PathParameters {
@@ -107,6 +124,8 @@ impl Default for PathParameters {
             stale_motion: 0.002,
             tangent_predictor: true,
             predictor_order: 0,
+            uniform_order: 3,
+            extrapolation_motion: 0.002,
         }
     }
 }
@@ -984,6 +1003,7 @@ impl FlexibleModel {
             // through the last path points, else the tangent of the kept factor; under
             // displacement control the minimizer's first step restores Qᵀx = U.
             trial.copy_from_slice(x);
+            let mut extrapolated = false;
             if !displacement {
                 // Extrapolation no farther than twice the closest spacing of the points it
                 // uses (their solver error is amplified by the inverse spacing).
@@ -991,11 +1011,22 @@ impl FlexibleModel {
                     .windows(2)
                     .map(|w| (w[1].0 - w[0].0).abs())
                     .fold(f64::INFINITY, f64::min);
-                if history.len() >= 2
+                let n_h = history.len();
+                let uniform = n_h >= 2
+                    && self.path.uniform_order > 0
+                    && ((st - s).abs() - spacing).abs() <= 0.25 * spacing
+                    && self.max_node_move(&history[n_h - 2].1, &history[n_h - 1].1)
+                        <= self.path.extrapolation_motion * self.layout.size;
+                extrapolated = uniform;
+                if uniform {
+                    let k = n_h.min(self.path.uniform_order + 1);
+                    extrapolate(&history[n_h - k..], st, &mut trial);
+                } else if n_h >= 2
                     && self.path.predictor_order > 0
                     && (st - s).abs() <= 2.0 * spacing
                 {
-                    extrapolate(&history, st, &mut trial);
+                    let k = n_h.min(self.path.predictor_order + 1);
+                    extrapolate(&history[n_h - k..], st, &mut trial);
                 } else if self.path.tangent_predictor {
                     // Small steps leave the tangent predictor to the minimizer's first
                     // iteration (the same step, line-searched).
@@ -1048,6 +1079,20 @@ impl FlexibleModel {
                     } else {
                         self.max_node_move(&pred, &trial)
                     };
+                    // An extrapolation that the solution did not follow (its error is a small
+                    // fraction of the motion on a smooth path): near a bifurcation the
+                    // polynomial can start the minimizer in the basin of another branch, and
+                    // the path would zigzag between the two (seen on 8×8 at 0.68 N in steps
+                    // of 1 mN). The increment again from the last state with the tangent
+                    // predictor, the history anew from that state.
+                    if extrapolated && corr > (0.5 * mv).max(1e-4 * self.layout.size) {
+                        let n_h = history.len();
+                        history.drain(..n_h - 1);
+                        if debug {
+                            eprintln!("follow {s:.6} -> {st:.6}: the extrapolation was off by {corr:.3e} m of a {mv:.3e} m move; again from the last state");
+                        }
+                        continue;
+                    }
                     let jump = self.jump_limit();
                     let too_far = mv > max_move || corr > jump;
                     if too_far && (st - s).abs() > steps.snap {
@@ -1062,16 +1107,18 @@ impl FlexibleModel {
                         });
                         history.clear();
                     }
-                    // A point much closer to the last than that one to its predecessor
-                    // replaces it, so that the spacing stays even.
+                    // A point much closer to the last than that one to its predecessor starts
+                    // the history anew from the last, so that the spacing stays even (a
+                    // polynomial through the wider points before it would extrapolate over
+                    // their spacing, and steps after a coarser stretch never become uniform).
                     let n_h = history.len();
                     if n_h >= 2
                         && (st - history[n_h - 1].0).abs()
                             < 0.25 * (history[n_h - 1].0 - history[n_h - 2].0).abs()
                     {
-                        history.pop();
+                        history.drain(..n_h - 1);
                     }
-                    if history.len() > self.path.predictor_order {
+                    if history.len() > self.path.predictor_order.max(self.path.uniform_order) {
                         history.remove(0);
                     }
                     history.push((st, trial.clone()));
