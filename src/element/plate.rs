@@ -1326,13 +1326,18 @@ mod tests {
         Curvature::StretchNormalized,
     ];
 
+    /// Every material with every bending measure.
+    fn material_curvatures() -> Vec<(PlateMaterial, Curvature)> {
+        materials()
+            .into_iter()
+            .flat_map(|m| CURVATURES.map(|c| (m, c)))
+            .collect()
+    }
+
     #[test]
     fn force_is_gradient_of_energy() {
         let mut rng = XorShift(0xDEADBEEF);
-        for (mat, curv) in materials()
-            .into_iter()
-            .flat_map(|m| CURVATURES.map(|c| (m, c)))
-        {
+        for (mat, curv) in material_curvatures() {
             for &al in &ANGLES {
                 let rot = rng.rotation();
                 let p = make_plate(1.2, 0.8, al, &rot, Vector3::new(0.3, -0.2, 0.5), mat)
@@ -1372,10 +1377,7 @@ mod tests {
     #[test]
     fn lanes_of_four_gauss_points_equal_the_scalar_density() {
         let mut rng = XorShift(0xA11CE);
-        for (mat, curv) in materials()
-            .into_iter()
-            .flat_map(|m| CURVATURES.map(|c| (m, c)))
-        {
+        for (mat, curv) in material_curvatures() {
             for order in [1, 2, 3, 5] {
                 let al = ANGLES[order % 4].to_radians();
                 let rot = rng.rotation();
@@ -1412,10 +1414,7 @@ mod tests {
     fn product_form_of_the_tangent_equals_the_block_form() {
         let mut rng = XorShift(0xC0FFEE);
         let mut scratch = PlateScratch::default();
-        for (mat, curv) in materials()
-            .into_iter()
-            .flat_map(|m| CURVATURES.map(|c| (m, c)))
-        {
+        for (mat, curv) in material_curvatures() {
             for &al in &ANGLES {
                 let rot = rng.rotation();
                 let p = make_plate(1.2, 0.8, al, &rot, Vector3::new(0.3, -0.2, 0.5), mat)
@@ -1540,10 +1539,7 @@ mod tests {
     #[test]
     fn tangent_is_jacobian_of_force() {
         let mut rng = XorShift(0x1234_5678_9ABC);
-        for (mat, curv) in materials()
-            .into_iter()
-            .flat_map(|m| CURVATURES.map(|c| (m, c)))
-        {
+        for (mat, curv) in material_curvatures() {
             for &al in &ANGLES {
                 let rot = rng.rotation();
                 let p = make_plate(0.9, 1.4, al, &rot, Vector3::new(-1.0, 2.0, 0.1), mat)
