@@ -319,7 +319,7 @@ fn cheap_outputs_are_the_outputs_without_the_element_sums() {
 /// through the last path points (`PathParameters::uniform_order`) and converge with the kept
 /// factor: about one tangent in three steps (the first steps before the points are evenly
 /// spaced, and the certifications of stability every `stale_motion`), where the tangent
-/// predictor takes one a step. Both land on the same equilibria.
+/// predictor takes one a step. Both land on the same equilibria, also when the input turns back.
 #[test]
 fn a_controllers_steps_extrapolate_the_path_and_keep_the_factor() {
     let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
@@ -338,6 +338,12 @@ fn a_controllers_steps_extrapolate_the_path_and_keep_the_factor() {
             rho.push(m.outputs().rho);
         }
         let c = m.counters();
+        // And back by ten steps: a path that turns repeats its loads, which the extrapolation
+        // must not take as points (distinct loads are needed).
+        for k in (20..30).rev() {
+            m.step(&[0.5 + 1e-3 * k as f64], 1e-3).unwrap();
+            rho.push(m.outputs().rho);
+        }
         (
             c.tangents - before.tangents,
             c.residuals - before.residuals,

@@ -93,7 +93,8 @@ pub struct PathParameters {
     /// 0.026° in the crease angles of those of the old solver (92c496b).
     pub predictor_order: usize,
     /// Degree of the polynomial through the last converged points that predicts an increment
-    /// as long as the last one (within 25%) and small (see `extrapolation_motion`): the
+    /// as long as their closest spacing (within 25%), in the direction they run, and small
+    /// (see `extrapolation_motion`): the
     /// communication steps of a controller or of a fixed-step master (default 3; 0: as other
     /// increments). Evenly spaced points are where extrapolation is at its best. A 1 mN step
     /// of the 4×4 unit at 0.5 N starts from a residual 270 times smaller than from the
@@ -1012,7 +1013,13 @@ impl FlexibleModel {
                     .map(|w| (w[1].0 - w[0].0).abs())
                     .fold(f64::INFINITY, f64::min);
                 let n_h = history.len();
+                // Lagrange extrapolation needs distinct points; it is only taken through points
+                // that run towards the new one (a path that turned back repeats its loads).
+                let onward = history
+                    .windows(2)
+                    .all(|w| (w[1].0 - w[0].0) * (st - s) > 0.0);
                 let uniform = n_h >= 2
+                    && onward
                     && self.path.uniform_order > 0
                     && ((st - s).abs() - spacing).abs() <= 0.25 * spacing
                     && self.max_node_move(&history[n_h - 2].1, &history[n_h - 1].1)
@@ -1022,6 +1029,7 @@ impl FlexibleModel {
                     let k = n_h.min(self.path.uniform_order + 1);
                     extrapolate(&history[n_h - k..], st, &mut trial);
                 } else if n_h >= 2
+                    && onward
                     && self.path.predictor_order > 0
                     && (st - s).abs() <= 2.0 * spacing
                 {
@@ -1041,6 +1049,7 @@ impl FlexibleModel {
             // Nor is one that steps over a crease's contact barrier.
             if self.sys.admissible(x, &trial).is_err() {
                 trial.copy_from_slice(x);
+                extrapolated = false;
             }
             self.last_increments += 1;
             pred.copy_from_slice(&trial);
@@ -1111,11 +1120,14 @@ impl FlexibleModel {
                     // the history anew from the last, so that the spacing stays even (a
                     // polynomial through the wider points before it would extrapolate over
                     // their spacing, and steps after a coarser stretch never become uniform).
+                    // So does a point that turns back along the path (the points before it
+                    // would repeat its loads).
                     let n_h = history.len();
-                    if n_h >= 2
-                        && (st - history[n_h - 1].0).abs()
-                            < 0.25 * (history[n_h - 1].0 - history[n_h - 2].0).abs()
-                    {
+                    if n_h >= 2 && {
+                        let (last, before) = (history[n_h - 1].0, history[n_h - 2].0);
+                        (st - last).abs() < 0.25 * (last - before).abs()
+                            || (st - last) * (last - before) <= 0.0
+                    } {
                         history.drain(..n_h - 1);
                     }
                     if history.len() > self.path.predictor_order.max(self.path.uniform_order) {

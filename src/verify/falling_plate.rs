@@ -184,8 +184,8 @@ pub fn cases() -> Vec<CaseResult> {
     };
     let exu = Curvature::StretchNormalized;
     let fixed = run(8, exu, fixed_opts, 0.5);
-    // Adaptive steps at the tolerance of `fmu/scenes/benchmarks/falling_plate.toml`: 5e-5
-    // (1.9 mm from the 0.5 ms history; the default 1e-4 gives 3.1 mm, 2e-5 0.7 mm).
+    // Adaptive steps at 5e-5 (1.9 mm from the 0.5 ms history; the default 1e-4 gives 3.1 mm,
+    // 2e-5 0.7 mm); the scene takes the peer's fixed 1 ms steps (`scene_options`).
     let adaptive = run(8, exu, adaptive_options(), 0.5);
     let paper = run(8, Curvature::SecondFundamentalForm, fixed_opts, 0.5);
     let scene = run(8, exu, scene_options(), 0.5);
