@@ -86,14 +86,14 @@ fn free_vibration(rho_inf: f64, dt: f64, t_end: f64) -> (f64, f64) {
         ..IntegratorOptions::default()
     };
     let mut integ = Integrator::new(&mut sys, mass, Vec::new(), 1.0, &q0, opts).unwrap();
-    let e0 = integ.kinetic_energy(&sys, &v0);
+    let e0 = integ.kinetic_energy(&v0);
     let mut st = DynState {
         q: q0,
         v: v0,
         ..DynState::default()
     };
     integ.advance(&mut sys, &mut st, t_end, &|_| 0.0).unwrap();
-    let e1 = integ.kinetic_energy(&sys, &st.v) + sys.internal_energy(&st.q);
+    let e1 = integ.kinetic_energy(&st.v) + sys.internal_energy(&st.q);
     (e0, e0 - e1)
 }
 

@@ -359,16 +359,13 @@ fn a_controllers_steps_extrapolate_the_path_and_keep_the_factor() {
         "{t3} tangents in 30 steps against {t0}"
     );
     assert!(t0 >= 25, "the tangent predictor took {t0} tangents");
-    let drho = rho3
-        .iter()
-        .zip(&rho0)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
-    let dq = q3
-        .iter()
-        .zip(&q0)
-        .map(|(a, b)| (a - b).abs())
-        .fold(0.0, f64::max);
+    let max_diff = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    };
+    let (drho, dq) = (max_diff(&rho3, &rho0), max_diff(&q3, &q0));
     println!("max |drho| {drho:e}, max |dq| {dq:e} m");
     assert!(drho < 1e-8 && dq < 1e-7, "{drho:e} {dq:e}");
 }

@@ -102,9 +102,9 @@ fn a_spinning_plate_is_not_damped_by_its_rotation() {
             v,
             ..DynState::default()
         };
-        let e0 = integ.kinetic_energy(&sys, &st.v);
+        let e0 = integ.kinetic_energy(&st.v);
         integ.advance(&mut sys, &mut st, 0.25, &|_| 0.0).unwrap();
-        let e1 = integ.kinetic_energy(&sys, &st.v);
+        let e1 = integ.kinetic_energy(&st.v);
         println!(
             "{}: kinetic energy {e0:.6e} -> {e1:.6e} J, E_damping {:.3e} J",
             if material {

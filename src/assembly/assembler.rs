@@ -35,21 +35,16 @@ impl SparseMatrix {
     }
 
     /// y = (a·self + b·other)·x in one pass over the pattern (both on it, lower triangles
-    /// stored; `other` `None` is zero).
+    /// stored).
     pub fn mul_vec_combined(
         &self,
         a: f64,
-        other: Option<&SparseMatrix>,
+        other: &SparseMatrix,
         b: f64,
         pattern: &SparsePattern,
         x: &[f64],
         y: &mut [f64],
     ) {
-        let Some(other) = other else {
-            self.mul_vec(pattern, x, y);
-            y.iter_mut().for_each(|v| *v *= a);
-            return;
-        };
         symmetric_product(pattern, x, y, |p| a * self.values[p] + b * other.values[p]);
     }
 
@@ -179,7 +174,7 @@ mod tests {
         let dense = a.to_dense(&p) * 1.5 + b.to_dense(&p) * -0.25;
         let want = &dense * nalgebra::DVector::from_column_slice(&x);
         let mut y = vec![0.0; 5];
-        a.mul_vec_combined(1.5, Some(&b), -0.25, &p, &x, &mut y);
+        a.mul_vec_combined(1.5, &b, -0.25, &p, &x, &mut y);
         for i in 0..5 {
             assert!(
                 (y[i] - want[i]).abs() < 1e-14,
@@ -193,9 +188,9 @@ mod tests {
         for i in 0..5 {
             assert!((y[i] - want_a[i]).abs() < 1e-14);
         }
-        a.mul_vec_combined(2.0, None, 7.0, &p, &x, &mut y);
+        CompactMatrix::from_symmetric(&p, &a).mul_vec(&x, &mut y);
         for i in 0..5 {
-            assert!((y[i] - 2.0 * want_a[i]).abs() < 1e-14);
+            assert!((y[i] - want_a[i]).abs() < 1e-14);
         }
         // The compact copy without the zeros: the same products, and only the nonzeros kept.
         let mut z = a.clone();

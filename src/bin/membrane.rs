@@ -1445,17 +1445,13 @@ fn run_plate_dynamic(
             }
             row.push(format!("{:.9e}", s.state.w_ext));
             row.push(format!("{:.9e}", s.model.strain_energy(&s.state.q)));
-            row.push(format!(
-                "{:.9e}",
-                s.integrator.kinetic_energy(s.model, &s.state.v)
-            ));
+            row.push(format!("{:.9e}", s.integrator.kinetic_energy(&s.state.v)));
             println!("{}", row.join(","));
         },
     )
     .map_err(Failure::Solver)?;
     let (c, k) = (integ.counters, integ.steps);
-    let e_num =
-        st.w_ext - model.strain_energy(&st.q) - integ.kinetic_energy(&model, &st.v) - st.e_damping;
+    let e_num = st.w_ext - model.strain_energy(&st.q) - integ.kinetic_energy(&st.v) - st.e_damping;
     eprintln!(
         "{} steps ({} rejected), {} Newton iterations, {} tangents, {} factorizations; \
          W_ext {:.6e} J, E_damping {:.3e} J, E_num {:.3e} J; {:.2} s wall",

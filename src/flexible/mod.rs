@@ -1025,15 +1025,16 @@ impl FlexibleModel {
                     && self.max_node_move(&history[n_h - 2].1, &history[n_h - 1].1)
                         <= self.path.extrapolation_motion * self.layout.size;
                 extrapolated = uniform;
-                if uniform {
-                    let k = n_h.min(self.path.uniform_order + 1);
-                    extrapolate(&history[n_h - k..], st, &mut trial);
-                } else if n_h >= 2
-                    && onward
-                    && self.path.predictor_order > 0
-                    && (st - s).abs() <= 2.0 * spacing
-                {
-                    let k = n_h.min(self.path.predictor_order + 1);
+                // The degree of the polynomial predictor, 0 for none.
+                let order = if uniform {
+                    self.path.uniform_order
+                } else if n_h >= 2 && onward && (st - s).abs() <= 2.0 * spacing {
+                    self.path.predictor_order
+                } else {
+                    0
+                };
+                if order > 0 {
+                    let k = n_h.min(order + 1);
                     extrapolate(&history[n_h - k..], st, &mut trial);
                 } else if self.path.tangent_predictor {
                     // Small steps leave the tangent predictor to the minimizer's first
@@ -1808,7 +1809,7 @@ impl FlexibleModel {
                 },
             })?;
         let e_int = self.sys.strain_energy(&ds.q) + self.sys.crease_energy(&ds.q);
-        let e_kin = d.integ.kinetic_energy(&self.sys, &ds.v);
+        let e_kin = d.integ.kinetic_energy(&ds.v);
         let (lin, fh) = d.integ.factor_point();
         let s = &mut self.state;
         s.lin = lin.to_vec();
@@ -1882,7 +1883,7 @@ impl FlexibleModel {
             e_kinetic: self
                 .dynamics
                 .as_ref()
-                .map(|d| d.integ.kinetic_energy(&self.sys, &self.state.v))
+                .map(|d| d.integ.kinetic_energy(&self.state.v))
                 .unwrap_or(0.0),
             e_dissipated: self.state.e_dissipated,
             e_damping: self.state.hist.get(3).copied().unwrap_or(0.0),

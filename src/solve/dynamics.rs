@@ -360,7 +360,7 @@ impl Integrator {
     }
 
     /// Kinetic energy ½ vᵀMv.
-    pub fn kinetic_energy<S: EnergySystem>(&self, _sys: &S, v: &[f64]) -> f64 {
+    pub fn kinetic_energy(&self, v: &[f64]) -> f64 {
         let mut mv = vec![0.0; v.len()];
         self.mass_rows.mul_vec(v, &mut mv);
         0.5 * dot(v, &mv)
@@ -696,7 +696,7 @@ impl Integrator {
             }
             match &this.damping {
                 None => this.mass_rows.mul_vec_scaled(cm, &dq, sdq),
-                Some(c) => this.mass.mul_vec_combined(cm, Some(c), cc, pat, &dq, sdq),
+                Some(c) => this.mass.mul_vec_combined(cm, c, cc, pat, &dq, sdq),
             }
             let mut p = w;
             for i in 0..n {

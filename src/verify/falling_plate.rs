@@ -138,7 +138,7 @@ pub fn run(n: usize, curvature: Curvature, opts: IntegratorOptions, t_end: f64) 
         unknowns: st.q.len(),
         w_ext: st.w_ext,
         e_strain: sys.strain_energy(&st.q),
-        e_kinetic: integ.kinetic_energy(&sys, &st.v),
+        e_kinetic: integ.kinetic_energy(&st.v),
         steps: integ.steps,
         counters: integ.counters,
         seconds: clock.elapsed().as_secs_f64(),
