@@ -26,7 +26,7 @@ use crate::simulation::{BuildError, Model, Outputs, State, StepError, VonMisesSa
 use crate::solve::dynamics::{DynError, DynState, Integrator, IntegratorOptions, StepCounters};
 use crate::solve::linear::SparseSolver;
 use crate::solve::minimize::{minimize, Control, EnergySystem, IterationMatrix, MinimizeOptions};
-use crate::solve::newton::{newton_solve, NewtonOptions, NonlinearSystem};
+use crate::solve::newton::{newton_solve, NewtonOptions, NonlinearSystem, SolveError};
 use crate::solve::Counters;
 
 fn dot(a: &[f64], b: &[f64]) -> f64 {
@@ -110,6 +110,23 @@ pub struct PathParameters {
     /// unit). The ramp's increments (5% of the size) are not such steps: with 0.02 its 8×8
     /// path took 389 tangents instead of 341 (`membrane bench --paths`).
     pub extrapolation_motion: f64,
+    /// ... and where the increment is at most this × the input scale (default 0.01): the
+    /// steps of a controller or of a fixed-step master, not a coarse ramp's. The Z-fold's
+    /// 20-step ramp, whose last steps move the nodes by less than `extrapolation_motion`,
+    /// took 271 tangents and 695 factorizations with the cubic against 186 and 257 with the
+    /// tangent predictor (`membrane bench --paths`): near flat, the cubic's start needs
+    /// shifted tangents.
+    pub extrapolation_increment: f64,
+    /// An increment longer than the snap resolution is abandoned as a jump (and cut) as soon
+    /// as an iterate lies farther than this × the jump limit from its predictor (default 2):
+    /// its solution would be discarded anyway, and the minimizer's way across a snap takes
+    /// tens of shifted tangents. Infinite: every increment solved to the end.
+    pub jump_abandon: f64,
+    /// Minimizer iterations after which an increment longer than the snap resolution is
+    /// abandoned and cut (default 40; a smooth increment of the Miura-ori ramp takes at most 25
+    /// up to 16×16 elements per facet, the way across a snap tens to hundreds, mostly shifted
+    /// tangents). At the snap resolution the minimizer's own limit applies.
+    pub cut_iterations: usize,
 }
 
 impl Default for PathParameters {
@@ -127,6 +144,9 @@ impl Default for PathParameters {
             predictor_order: 0,
             uniform_order: 3,
             extrapolation_motion: 0.002,
+            extrapolation_increment: 0.01,
+            jump_abandon: 1.0,
+            cut_iterations: 40,
         }
     }
 }
@@ -1022,6 +1042,7 @@ impl FlexibleModel {
                     && onward
                     && self.path.uniform_order > 0
                     && ((st - s).abs() - spacing).abs() <= 0.25 * spacing
+                    && (st - s).abs() <= self.path.extrapolation_increment * steps.max
                     && self.max_node_move(&history[n_h - 2].1, &history[n_h - 1].1)
                         <= self.path.extrapolation_motion * self.layout.size;
                 extrapolated = uniform;
@@ -1059,7 +1080,11 @@ impl FlexibleModel {
             } else {
                 (Control::Force(st), st)
             };
-            let opts = self.minimize_options();
+            let mut opts = self.minimize_options();
+            if !displacement && (st - s).abs() > steps.snap {
+                opts.max_travel = self.path.jump_abandon * self.jump_limit();
+                opts.max_iterations = opts.max_iterations.min(self.path.cut_iterations);
+            }
             let res = minimize(
                 &mut self.sys,
                 &mut self.kept,
@@ -1071,6 +1096,16 @@ impl FlexibleModel {
             );
             let debug = std::env::var_os("MEMBRANE_DEBUG").is_some();
             match res {
+                Err(SolveError::Travelled { iteration, motion }) => {
+                    // A jump seen before its end: cut as below.
+                    if debug {
+                        eprintln!(
+                            "follow {s:.6} -> {st:.6}: abandoned at iteration {iteration}, {motion:.3e} m from the predictor, {:?}",
+                            self.kept.counters
+                        );
+                    }
+                    ds = 0.5 * (st - s).abs();
+                }
                 Ok(rep) => {
                     iterations += rep.iterations;
                     let ft = if displacement { rep.lambda } else { st };

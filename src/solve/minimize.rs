@@ -114,6 +114,11 @@ pub struct MinimizeOptions {
     /// (`membrane bench --paths`, scene defaults) 405 against 424 tangents and 931 against 1048
     /// iterations at 4×4, 341 against 362 and 803 against 869 at 8×8.
     pub quasi_newton: usize,
+    /// Node motion (m) from the start beyond which an accepted iterate ends the minimization
+    /// with [`SolveError::Travelled`]. Default ∞. A path follower that would discard a
+    /// solution so far from its predictor (a jump it cuts) saves the rest of the iterations:
+    /// crossing a snap takes tens of shifted tangents.
+    pub max_travel: f64,
 }
 
 impl Default for MinimizeOptions {
@@ -125,6 +130,7 @@ impl Default for MinimizeOptions {
             refresh_ratio: 0.5,
             stale_motion: 0.0,
             quasi_newton: 5,
+            max_travel: f64::INFINITY,
         }
     }
 }
@@ -297,6 +303,24 @@ impl IterationMatrix {
         } else {
             0.0
         };
+        self.factor(system, metric, x, displacement, mu_start, norms.residual)
+    }
+
+    /// Factorizes A = K + μM (+ kq·QQᵀ) of the K that [`Self::refresh`] assembled at `x`
+    /// (kept unshifted in `k`) with the smallest shift in μ ∈ {0} ∪ {μ_start·4ᵏ}: after a
+    /// failed line search from a fresh matrix, a larger shift needs no new assembly.
+    fn factor<S: EnergySystem>(
+        &mut self,
+        system: &S,
+        metric: &SparseMatrix,
+        x: &[f64],
+        displacement: bool,
+        mu_start: f64,
+        residual: f64,
+    ) -> Result<bool, SolveError> {
+        self.at.clear();
+        let pattern = system.pattern();
+        let q = system.load_vector();
         let mu0 = shift_floor(self.diag_max, metric, pattern);
         let mut mu = if mu_start > 0.0 {
             mu_start.max(mu0)
@@ -325,7 +349,7 @@ impl IterationMatrix {
                 self.mu_last = 0.0;
                 return Err(SolveError::NotConverged {
                     iterations: 0,
-                    residual: norms.residual,
+                    residual,
                 });
             }
         }
@@ -438,8 +462,28 @@ pub fn minimize<S: EnergySystem>(
         || kept.displacement != displacement
         || stale_motion(system, &kept.at, x, &mut xt) > opts.stale_motion;
     let mut mu_next = 0.0;
+    let mut reshift = false;
     let mut qn = QuasiNewton::new(opts.quasi_newton);
     let mut qn_base = kept.counters.factorizations;
+    let start = if opts.max_travel.is_finite() {
+        x.to_vec()
+    } else {
+        Vec::new()
+    };
+    let travelled = |system: &S, x: &[f64], tmp: &mut [f64], it: usize| {
+        if start.is_empty() {
+            return Ok(());
+        }
+        let motion = stale_motion(system, &start, x, tmp);
+        if motion > opts.max_travel {
+            Err(SolveError::Travelled {
+                iteration: it,
+                motion,
+            })
+        } else {
+            Ok(())
+        }
+    };
     for it in 0..opts.max_iterations {
         report.iterations = it + 1;
         report.residual = norms.residual;
@@ -488,6 +532,7 @@ pub fn minimize<S: EnergySystem>(
                 }
                 Escape::Moved => {
                     report.escapes += 1;
+                    travelled(system, x, &mut xt, it)?;
                     (w, norms) = eval(system, kept, x, lambda, &mut r);
                     stepped = true;
                     refresh_next = false;
@@ -496,10 +541,17 @@ pub fn minimize<S: EnergySystem>(
             }
         }
         if refresh_next {
-            if !kept.refresh(system, metric, x, lambda, displacement, mu_next)? {
+            // A larger shift of the fresh tangent at this very point needs no new assembly.
+            let ok = if reshift {
+                kept.factor(system, metric, x, displacement, mu_next, norms.residual)?
+            } else {
+                kept.refresh(system, metric, x, lambda, displacement, mu_next)?
+            };
+            if !ok {
                 report.shifted += 1;
             }
             refresh_next = false;
+            reshift = false;
         }
         let fresh = kept.at.as_slice() == &x[..];
         // The pair of the last accepted step, where the factor is still the one it was taken
@@ -593,10 +645,13 @@ pub fn minimize<S: EnergySystem>(
             }
             alpha *= 0.5;
         }
-        if !accepted {
+        if accepted {
+            travelled(system, x, &mut xt, it)?;
+        } else {
             // A kept matrix from elsewhere: a new tangent here. A fresh one: a larger shift
             // (a shorter, more gradient-like step).
             refresh_next = true;
+            reshift = fresh;
             mu_next = if fresh {
                 (kept.mu * 4.0).max(shift_floor(kept.diag_max, metric, system.pattern()))
             } else {
@@ -942,6 +997,55 @@ mod tests {
             (x[1].abs() - y).abs() < 1e-10 && (x[0] - x[1]).abs() < 1e-10,
             "{x:?}"
         );
+    }
+
+    /// A snap that moves farther than `max_travel` ends early with `Travelled` (after fewer
+    /// iterations than the whole way takes), and the same minimization without the limit
+    /// reaches the other well.
+    #[test]
+    fn a_minimization_that_travels_too_far_ends_early() {
+        let toy_snap = |max_travel: f64| {
+            let mut toy = Toy::new();
+            let mut kept = IterationMatrix::new(&toy.pattern).unwrap();
+            let metric = SparseMatrix {
+                values: vec![1.0, 0.0, 1.0],
+            };
+            let ystar = -(C / (3.0 * B)).sqrt();
+            let l = 1.01 * (B * ystar.powi(3) - C * ystar);
+            let y0 = -(C / B).sqrt();
+            let mut x = vec![y0, y0];
+            let o = MinimizeOptions {
+                max_travel,
+                ..opts()
+            };
+            let res = minimize(
+                &mut toy,
+                &mut kept,
+                &metric,
+                &mut x,
+                Control::Force(l),
+                l,
+                &o,
+            );
+            (res, x, y0)
+        };
+        let (full, x, y0) = toy_snap(f64::INFINITY);
+        let full = full.unwrap();
+        assert!(x[1] > 0.4, "{x:?}");
+        let travel = (x[0] - y0).abs().max((x[1] - y0).abs());
+        let limit = 0.3 * travel;
+        let (res, xe, _) = toy_snap(limit);
+        match res {
+            Err(SolveError::Travelled { iteration, motion }) => {
+                assert!(
+                    motion > limit && iteration < full.iterations,
+                    "{motion} {iteration}"
+                );
+                let m = (xe[0] - y0).abs().max((xe[1] - y0).abs());
+                assert_eq!(m, motion);
+            }
+            other => panic!("expected Travelled, got {other:?}"),
+        }
     }
 
     #[test]

@@ -99,6 +99,15 @@ pub enum SolveError {
     },
     /// The linear solver failed.
     Linear(LinearError),
+    /// An iterate moved farther from the start than the caller allows
+    /// ([`super::minimize::MinimizeOptions::max_travel`]): the solution it would reach is one
+    /// the caller discards anyway (a jump it cuts), so the rest of the work is saved.
+    Travelled {
+        /// Iteration at which it happened.
+        iteration: usize,
+        /// Largest node motion from the start (m).
+        motion: f64,
+    },
 }
 
 impl std::fmt::Display for SolveError {
