@@ -723,6 +723,20 @@ impl Integrator {
                 sys.motion(&dq)
             );
         }
+        // The stopping test of a full correction of node motion m at iteration `it` (`prev` the
+        // last one's): the remaining error of a contracting iteration is about θ/(1 − θ) of the
+        // last correction; without a rate yet (first iteration) the correction itself must be
+        // well below the bound.
+        let small_enough = |it: usize, m: f64, prev: f64, refreshed_at: Option<usize>| {
+            let theta = m / prev;
+            if it == 0 || refreshed_at == Some(it) && prev.is_infinite() {
+                m <= 0.1 * newton_tol
+            } else if theta < 1.0 {
+                theta / (1.0 - theta) * m <= newton_tol
+            } else {
+                m <= 1e-3 * newton_tol
+            }
+        };
         let mut prev = f64::INFINITY;
         let mut converged = false;
         let mut p = vec![0.0; n];
@@ -796,6 +810,20 @@ impl Integrator {
                 need_refresh = true;
                 continue;
             }
+            // A full correction that already meets the stopping test is taken without
+            // evaluating the residual at its end, which only the line search would read: one
+            // residual less per step.
+            let m_full = sys.motion(&p);
+            if small_enough(it, m_full, prev, refreshed_at) {
+                for i in 0..n {
+                    trial[i] = q[i] + p[i];
+                }
+                if sys.admissible(&q, &trial).is_ok() {
+                    std::mem::swap(&mut q, &mut trial);
+                    converged = true;
+                    break;
+                }
+            }
             // Backtracking on Φ (Armijo), with a rounding allowance.
             let slack = 1e-13 * (phi_q.abs() + w.abs());
             let mut alpha = 1.0;
@@ -848,17 +876,7 @@ impl Integrator {
                     s.t, h, refreshed_at
                 );
             }
-            // The remaining error of a contracting iteration is about θ/(1 − θ) of the last
-            // correction; without a rate yet (first iteration) the correction itself must be
-            // well below the bound.
-            let done = alpha == 1.0
-                && if it == 0 || refreshed_at == Some(it) && prev.is_infinite() {
-                    m <= 0.1 * newton_tol
-                } else if theta < 1.0 {
-                    theta / (1.0 - theta) * m <= newton_tol
-                } else {
-                    m <= 1e-3 * newton_tol
-                };
+            let done = alpha == 1.0 && small_enough(it, m, prev, refreshed_at);
             // Material damping: Φ is a model of the step's equations, not their potential, and
             // at rounding level the line search cuts a step whose full length is far below the
             // tolerance; that is converged too.
