@@ -123,9 +123,12 @@ pub struct PathParameters {
     /// tens of shifted tangents. Infinite: every increment solved to the end.
     pub jump_abandon: f64,
     /// Minimizer iterations after which an increment longer than the snap resolution is
-    /// abandoned and cut (default 40; a smooth increment of the Miura-ori ramp takes at most 25
-    /// up to 16×16 elements per facet, the way across a snap tens to hundreds, mostly shifted
-    /// tangents). At the snap resolution the minimizer's own limit applies.
+    /// abandoned and cut (default 60). A smooth increment of the Miura-ori ramp takes at most
+    /// 25 up to 16×16 elements per facet, but some converge slowly within the jump limit (the
+    /// uniform 8×8 mesh at 1 N: 60 iterations); the minimizations that do not converge in 200
+    /// are what this stops (16×16: 698 tangents and 1235 factorizations at 60, 810 and 1413 at
+    /// 40, 1646 and 3291 without; the uniform 8×8 path 1025 iterations at 60, 1103 at 40).
+    /// At the snap resolution the minimizer's own limit applies.
     pub cut_iterations: usize,
 }
 
@@ -146,7 +149,7 @@ impl Default for PathParameters {
             extrapolation_motion: 0.002,
             extrapolation_increment: 0.01,
             jump_abandon: 1.0,
-            cut_iterations: 40,
+            cut_iterations: 60,
         }
     }
 }
