@@ -118,9 +118,11 @@ pub struct PathParameters {
     /// shifted tangents.
     pub extrapolation_increment: f64,
     /// An increment longer than the snap resolution is abandoned as a jump (and cut) as soon
-    /// as an iterate lies farther than this × the jump limit from its predictor (default 2):
-    /// its solution would be discarded anyway, and the minimizer's way across a snap takes
-    /// tens of shifted tangents. Infinite: every increment solved to the end.
+    /// as an accepted iterate lies farther than this × the jump limit from its predictor
+    /// (default 1, the jump test itself): its solution would be discarded anyway, and the
+    /// minimizer's way across a snap takes tens of iterations (10×10: attempts abandoned after
+    /// 38–54 iterations instead of crossing in 60–80; at 2 none was abandoned, the crossings
+    /// end 3.3–4.1 mm from the predictor). Infinite: every increment solved to the end.
     pub jump_abandon: f64,
     /// Minimizer iterations after which an increment longer than the snap resolution is
     /// abandoned and cut (default 60). A smooth increment of the Miura-ori ramp takes at most
@@ -1045,7 +1047,7 @@ impl FlexibleModel {
                     && onward
                     && self.path.uniform_order > 0
                     && ((st - s).abs() - spacing).abs() <= 0.25 * spacing
-                    && (st - s).abs() <= self.path.extrapolation_increment * steps.max
+                    && (st - s).abs() <= self.path.extrapolation_increment * self.input_scale
                     && self.max_node_move(&history[n_h - 2].1, &history[n_h - 1].1)
                         <= self.path.extrapolation_motion * self.layout.size;
                 extrapolated = uniform;

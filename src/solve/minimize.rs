@@ -463,6 +463,9 @@ pub fn minimize<S: EnergySystem>(
         || stale_motion(system, &kept.at, x, &mut xt) > opts.stale_motion;
     let mut mu_next = 0.0;
     let mut reshift = false;
+    // Whether kept.k is the tangent this call assembled at the current x (and λ): only then can
+    // a failed line search from it be retried with a larger shift of the same K.
+    let mut assembled_here = false;
     let mut qn = QuasiNewton::new(opts.quasi_newton);
     let mut qn_base = kept.counters.factorizations;
     let start = if opts.max_travel.is_finite() {
@@ -532,6 +535,8 @@ pub fn minimize<S: EnergySystem>(
                 }
                 Escape::Moved => {
                     report.escapes += 1;
+                    assembled_here = false;
+                    reshift = false;
                     travelled(system, x, &mut xt, it)?;
                     (w, norms) = eval(system, kept, x, lambda, &mut r);
                     stepped = true;
@@ -542,11 +547,12 @@ pub fn minimize<S: EnergySystem>(
         }
         if refresh_next {
             // A larger shift of the fresh tangent at this very point needs no new assembly.
-            let ok = if reshift {
+            let ok = if reshift && assembled_here {
                 kept.factor(system, metric, x, displacement, mu_next, norms.residual)?
             } else {
                 kept.refresh(system, metric, x, lambda, displacement, mu_next)?
             };
+            assembled_here = true;
             if !ok {
                 report.shifted += 1;
             }
@@ -591,6 +597,7 @@ pub fn minimize<S: EnergySystem>(
                 }
             }
             x.copy_from_slice(&xt);
+            assembled_here = false;
             lambda += a * dl;
             (w, norms) = eval(system, kept, x, lambda, &mut r);
             refresh_next = !fresh;
@@ -628,6 +635,7 @@ pub fn minimize<S: EnergySystem>(
                 let ratio = nt.residual / norms.residual.max(f64::MIN_POSITIVE);
                 qn.record(|i| xt[i] - x[i], &r);
                 x.copy_from_slice(&xt);
+                assembled_here = false;
                 lambda += alpha * dl;
                 w = wt;
                 std::mem::swap(&mut r, &mut rt);
@@ -651,7 +659,7 @@ pub fn minimize<S: EnergySystem>(
             // A kept matrix from elsewhere: a new tangent here. A fresh one: a larger shift
             // (a shorter, more gradient-like step).
             refresh_next = true;
-            reshift = fresh;
+            reshift = fresh && assembled_here;
             mu_next = if fresh {
                 (kept.mu * 4.0).max(shift_floor(kept.diag_max, metric, system.pattern()))
             } else {
