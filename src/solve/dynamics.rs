@@ -868,7 +868,7 @@ impl Integrator {
                 need_refresh = true;
                 continue;
             }
-            let m = alpha * sys.motion(&p);
+            let m = alpha * m_full;
             let theta = m / prev;
             if debug {
                 eprintln!(

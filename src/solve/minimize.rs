@@ -461,8 +461,9 @@ pub fn minimize<S: EnergySystem>(
         || kept.at.len() != n
         || kept.displacement != displacement
         || stale_motion(system, &kept.at, x, &mut xt) > opts.stale_motion;
+    // A shift to start the next refresh from: nonzero only after a failed line search from a
+    // fresh matrix.
     let mut mu_next = 0.0;
-    let mut reshift = false;
     // Whether kept.k is the tangent this call assembled at the current x (and λ): only then can
     // a failed line search from it be retried with a larger shift of the same K.
     let mut assembled_here = false;
@@ -536,7 +537,6 @@ pub fn minimize<S: EnergySystem>(
                 Escape::Moved => {
                     report.escapes += 1;
                     assembled_here = false;
-                    reshift = false;
                     travelled(system, x, &mut xt, it)?;
                     (w, norms) = eval(system, kept, x, lambda, &mut r);
                     stepped = true;
@@ -547,7 +547,7 @@ pub fn minimize<S: EnergySystem>(
         }
         if refresh_next {
             // A larger shift of the fresh tangent at this very point needs no new assembly.
-            let ok = if reshift && assembled_here {
+            let ok = if mu_next > 0.0 && assembled_here {
                 kept.factor(system, metric, x, displacement, mu_next, norms.residual)?
             } else {
                 kept.refresh(system, metric, x, lambda, displacement, mu_next)?
@@ -557,7 +557,6 @@ pub fn minimize<S: EnergySystem>(
                 report.shifted += 1;
             }
             refresh_next = false;
-            reshift = false;
         }
         let fresh = kept.at.as_slice() == &x[..];
         // The pair of the last accepted step, where the factor is still the one it was taken
@@ -659,7 +658,6 @@ pub fn minimize<S: EnergySystem>(
             // A kept matrix from elsewhere: a new tangent here. A fresh one: a larger shift
             // (a shorter, more gradient-like step).
             refresh_next = true;
-            reshift = fresh && assembled_here;
             mu_next = if fresh {
                 (kept.mu * 4.0).max(shift_floor(kept.diag_max, metric, system.pattern()))
             } else {
@@ -960,6 +958,21 @@ mod tests {
         }
     }
 
+    /// The metric of the toy's minimizations (the identity, lower CSC).
+    fn toy_metric() -> SparseMatrix {
+        SparseMatrix {
+            values: vec![1.0, 0.0, 1.0],
+        }
+    }
+
+    /// Equilibrium: λ = k(x − y) = b y³ − c y. From the left well (y < 0, bottom y0 = −√(c/b))
+    /// λ(y) has a limit point at y = −√(c/3b), λ* = 2c/3·√(c/3b): just beyond it the left well
+    /// is gone. Returns (λ*, y0).
+    fn limit_point() -> (f64, f64) {
+        let ystar = -(C / (3.0 * B)).sqrt();
+        (B * ystar.powi(3) - C * ystar, -(C / B).sqrt())
+    }
+
     fn opts() -> MinimizeOptions {
         MinimizeOptions {
             tol_residual: 1e-12,
@@ -973,9 +986,7 @@ mod tests {
     fn leaves_a_saddle_that_newton_stays_on() {
         let mut toy = Toy::new();
         let mut solver = SparseSolver::new(&toy.pattern).unwrap();
-        let metric = SparseMatrix {
-            values: vec![1.0, 0.0, 1.0],
-        };
+        let metric = toy_metric();
         // Newton from the symmetric state stays at the unstable y = 0.
         let mut xn = vec![0.0, 0.0];
         newton_solve(
@@ -1015,12 +1026,9 @@ mod tests {
         let toy_snap = |max_travel: f64| {
             let mut toy = Toy::new();
             let mut kept = IterationMatrix::new(&toy.pattern).unwrap();
-            let metric = SparseMatrix {
-                values: vec![1.0, 0.0, 1.0],
-            };
-            let ystar = -(C / (3.0 * B)).sqrt();
-            let l = 1.01 * (B * ystar.powi(3) - C * ystar);
-            let y0 = -(C / B).sqrt();
+            let metric = toy_metric();
+            let (lstar, y0) = limit_point();
+            let l = 1.01 * lstar;
             let mut x = vec![y0, y0];
             let o = MinimizeOptions {
                 max_travel,
@@ -1060,14 +1068,8 @@ mod tests {
     fn snaps_under_force_and_follows_under_displacement_control() {
         let mut toy = Toy::new();
         let mut kept = IterationMatrix::new(&toy.pattern).unwrap();
-        let metric = SparseMatrix {
-            values: vec![1.0, 0.0, 1.0],
-        };
-        // Equilibrium: λ = k(x − y) = b y³ − c y. From the left well (y < 0) λ(y) has a limit
-        // point at y = −√(c/3b), λ* = 2c/3·√(c/3b): just beyond it the left well is gone.
-        let ystar = -(C / (3.0 * B)).sqrt();
-        let lstar = B * ystar.powi(3) - C * ystar;
-        let y0 = -(C / B).sqrt();
+        let metric = toy_metric();
+        let (lstar, y0) = limit_point();
         let mut x = vec![y0, y0];
         let rep = minimize(
             &mut toy,
@@ -1117,9 +1119,7 @@ mod tests {
     #[test]
     fn a_huge_last_shift_does_not_poison_the_next_search() {
         let mut toy = Toy::new();
-        let metric = SparseMatrix {
-            values: vec![1.0, 0.0, 1.0],
-        };
+        let metric = toy_metric();
         let mut kept = IterationMatrix::new(&toy.pattern).unwrap();
         kept.mu_last = 1e40;
         let pd = kept
@@ -1132,9 +1132,7 @@ mod tests {
     #[test]
     fn kept_matrix_serves_many_small_increments_and_certifies_each_solution() {
         let mut toy = Toy::new();
-        let metric = SparseMatrix {
-            values: vec![1.0, 0.0, 1.0],
-        };
+        let metric = toy_metric();
         let y0 = -(C / B).sqrt();
         // Certified every time (stale_motion = 0): one tangent per increment at most, fewer
         // iterations of Newton type than increments × iterations.
