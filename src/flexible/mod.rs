@@ -132,6 +132,23 @@ pub struct PathParameters {
     /// 40, 1646 and 3291 without; the uniform 8×8 path 1025 iterations at 60, 1103 at 40).
     /// At the snap resolution the minimizer's own limit applies.
     pub cut_iterations: usize,
+    /// An increment longer than the snap resolution is also abandoned and cut when its
+    /// minimization is stuck: over 8 iterations the residual fell by less than 1% while no
+    /// step moved the nodes by more than this × size (default 1e-8, 0.5 nm on the unit; see
+    /// [`MinimizeOptions::stall_motion`]). 0: never. On the 16×16 ramp a minimization with
+    /// steps of 1e-8 m and less (shifts of 1e13 to 1e30) ended after 23 iterations instead
+    /// of 60 (698 → 660 tangents, 1235 → 1000 factorizations). At 1e-5 the Z-fold's slow but
+    /// converging shifted crawls (steps of 2e-7 m) were stopped too: 186 → 333 tangents.
+    pub stall_motion: f64,
+    /// An increment abandoned as a jump (`jump_abandon`) after more than this many minimizer
+    /// iterations is retried at the snap resolution rather than at half its length (default
+    /// 10): the minimizer was crawling, as it does across a snap, and a half as long
+    /// increment usually crawls as far again before it is abandoned (16×16: attempts of 52
+    /// and 56 iterations before the snap at 0.79 N was crossed). Abandoned sooner: halved (a
+    /// smooth but curved stretch, which a shorter increment resolves). An increment that
+    /// fails to converge is halved: on the 16×16 ramp, sending those to the snap resolution
+    /// too cost 776 instead of 684 tangents.
+    pub crawl_iterations: usize,
 }
 
 impl Default for PathParameters {
@@ -152,7 +169,21 @@ impl Default for PathParameters {
             extrapolation_increment: 0.01,
             jump_abandon: 1.0,
             cut_iterations: 60,
+            stall_motion: 1e-8,
+            crawl_iterations: 10,
         }
+    }
+}
+
+/// The next increment after one of `increment` was abandoned as a jump after `iterations`
+/// minimizer iterations: half as long, or the snap resolution `snap` when the minimizer was
+/// crawling (more than `crawl_iterations`, [`PathParameters::crawl_iterations`]).
+fn cut_increment(increment: f64, iterations: usize, snap: f64, crawl_iterations: usize) -> f64 {
+    let half = 0.5 * increment.abs();
+    if iterations > crawl_iterations {
+        half.min(snap)
+    } else {
+        half
     }
 }
 
@@ -1089,6 +1120,7 @@ impl FlexibleModel {
             if !displacement && (st - s).abs() > steps.snap {
                 opts.max_travel = self.path.jump_abandon * self.jump_limit();
                 opts.max_iterations = opts.max_iterations.min(self.path.cut_iterations);
+                opts.stall_motion = self.path.stall_motion * self.layout.size;
             }
             let res = minimize(
                 &mut self.sys,
@@ -1109,7 +1141,7 @@ impl FlexibleModel {
                             self.kept.counters
                         );
                     }
-                    ds = 0.5 * (st - s).abs();
+                    ds = cut_increment(st - s, iteration, steps.snap, self.path.crawl_iterations);
                 }
                 Ok(rep) => {
                     iterations += rep.iterations;
@@ -1945,7 +1977,18 @@ impl FlexibleModel {
 
 #[cfg(test)]
 mod tests {
-    use super::extrapolate;
+    use super::{cut_increment, extrapolate};
+
+    #[test]
+    fn a_crawling_jump_is_retried_at_the_snap_resolution() {
+        // Abandoned quickly: halved, whatever its size, in either direction.
+        assert_eq!(cut_increment(0.08, 4, 0.0127, 10), 0.04);
+        assert_eq!(cut_increment(-0.08, 10, 0.0127, 10), 0.04);
+        // After a crawl: the snap resolution, or half when that is shorter.
+        assert_eq!(cut_increment(0.08, 11, 0.0127, 10), 0.0127);
+        assert_eq!(cut_increment(-0.08, 52, 0.0127, 10), 0.0127);
+        assert_eq!(cut_increment(0.02, 52, 0.0127, 10), 0.01);
+    }
 
     #[test]
     fn extrapolation_is_exact_for_polynomials_of_its_degree() {

@@ -119,7 +119,17 @@ pub struct MinimizeOptions {
     /// solution so far from its predictor (a jump it cuts) saves the rest of the iterations:
     /// crossing a snap takes tens of shifted tangents.
     pub max_travel: f64,
+    /// A minimization that can end early (`max_travel` finite) also ends with
+    /// [`SolveError::NotConverged`] when it is stuck: over the last [`STALL_ITERATIONS`]
+    /// iterations the residual fell by less than 1% and no step moved the nodes by more than
+    /// `stall_motion` (m). Default 0 (never). Such a minimization would only end at its
+    /// iteration limit: on the 16×16 Miura-ori ramp one ran 53 iterations with steps of
+    /// 1e-8 m and less, behind shifts of 1e13 to 1e30, before its limit of 60.
+    pub stall_motion: f64,
 }
+
+/// The window of [`MinimizeOptions::stall_motion`].
+pub const STALL_ITERATIONS: usize = 8;
 
 impl Default for MinimizeOptions {
     fn default() -> Self {
@@ -131,6 +141,7 @@ impl Default for MinimizeOptions {
             stale_motion: 0.0,
             quasi_newton: 5,
             max_travel: f64::INFINITY,
+            stall_motion: 0.0,
         }
     }
 }
@@ -488,9 +499,28 @@ pub fn minimize<S: EnergySystem>(
             Ok(())
         }
     };
+    // Per iteration: (residual at its start, node motion of its step).
+    let mut history: std::collections::VecDeque<(f64, f64)> = std::collections::VecDeque::new();
+    let stall_check = opts.stall_motion > 0.0 && !start.is_empty();
     for it in 0..opts.max_iterations {
         report.iterations = it + 1;
         report.residual = norms.residual;
+        if stall_check && history.len() == STALL_ITERATIONS {
+            let (r_first, _) = history[0];
+            let moved = history.iter().map(|h| h.1).fold(0.0, f64::max);
+            if norms.residual > 0.99 * r_first && moved <= opts.stall_motion {
+                return Err(SolveError::NotConverged {
+                    iterations: it,
+                    residual: norms.residual,
+                });
+            }
+        }
+        if stall_check {
+            if history.len() == STALL_ITERATIONS {
+                history.pop_front();
+            }
+            history.push_back((norms.residual, 0.0));
+        }
         if !norms.residual.is_finite() {
             return Err(SolveError::Diverged { iteration: it });
         }
@@ -536,6 +566,9 @@ pub fn minimize<S: EnergySystem>(
                 }
                 Escape::Moved => {
                     report.escapes += 1;
+                    if let Some(h) = history.back_mut() {
+                        h.1 = f64::INFINITY;
+                    }
                     assembled_here = false;
                     travelled(system, x, &mut xt, it)?;
                     (w, norms) = eval(system, kept, x, lambda, &mut r);
@@ -633,6 +666,9 @@ pub fn minimize<S: EnergySystem>(
             if ok {
                 let ratio = nt.residual / norms.residual.max(f64::MIN_POSITIVE);
                 qn.record(|i| xt[i] - x[i], &r);
+                if let Some(h) = history.back_mut() {
+                    h.1 = alpha * system.motion(&p);
+                }
                 x.copy_from_slice(&xt);
                 assembled_here = false;
                 lambda += alpha * dl;
@@ -1061,6 +1097,102 @@ mod tests {
                 assert_eq!(m, motion);
             }
             other => panic!("expected Travelled, got {other:?}"),
+        }
+    }
+
+    /// W(x) = −x with an iteration matrix of 1e20 (a shifted tangent far stiffer than the
+    /// energy): every step is accepted, moves 1e-20 and leaves the residual at 1. With a stall
+    /// motion the minimization ends after the window; without, at its iteration limit.
+    struct Stuck {
+        pattern: SparsePattern,
+        k: [f64; 1],
+        load: Vec<f64>,
+    }
+    impl NonlinearSystem for Stuck {
+        fn num_unknowns(&self) -> usize {
+            1
+        }
+        fn pattern(&self) -> &SparsePattern {
+            &self.pattern
+        }
+        fn residual(&mut self, _x: &[f64], _lambda: f64, r: &mut [f64]) -> ResidualNorms {
+            r[0] = -1.0;
+            ResidualNorms {
+                residual: 1.0,
+                load: 0.0,
+                reaction: 1.0,
+                floor: 0.0,
+            }
+        }
+        fn residual_and_tangent(&mut self, x: &[f64], lambda: f64, r: &mut [f64]) -> ResidualNorms {
+            self.residual(x, lambda, r)
+        }
+        fn tangent_values(&self) -> &[f64] {
+            &self.k
+        }
+    }
+    impl EnergySystem for Stuck {
+        fn internal_energy(&mut self, x: &[f64]) -> f64 {
+            -x[0]
+        }
+        fn load_vector(&self) -> &[f64] {
+            &self.load
+        }
+        fn motion(&self, dx: &[f64]) -> f64 {
+            dx[0].abs()
+        }
+    }
+
+    #[test]
+    fn a_stuck_minimization_ends_early() {
+        let run = |stall_motion: f64| {
+            let mut sys = Stuck {
+                pattern: SparsePattern::new(1, &[vec![Some(0)]]),
+                k: [1e20],
+                load: vec![0.0],
+            };
+            let mut kept = IterationMatrix::new(&sys.pattern).unwrap();
+            let metric = SparseMatrix { values: vec![1.0] };
+            let mut x = vec![0.0];
+            let o = MinimizeOptions {
+                max_iterations: 60,
+                max_travel: 1.0,
+                stall_motion,
+                ..opts()
+            };
+            let res = minimize(
+                &mut sys,
+                &mut kept,
+                &metric,
+                &mut x,
+                Control::Force(0.0),
+                0.0,
+                &o,
+            );
+            (res, x[0])
+        };
+        match run(1e-9) {
+            (
+                Err(SolveError::NotConverged {
+                    iterations,
+                    residual,
+                }),
+                x,
+            ) => {
+                assert_eq!(iterations, STALL_ITERATIONS, "{x}");
+                assert_eq!(residual, 1.0);
+                assert!(x > 0.0 && x < 1e-18, "{x}");
+            }
+            other => panic!("expected a stall, got {other:?}"),
+        }
+        match run(0.0) {
+            (Err(SolveError::NotConverged { iterations, .. }), _) => assert_eq!(iterations, 60),
+            other => panic!("expected the iteration limit, got {other:?}"),
+        }
+        // Steps longer than the stall motion are progress, whatever the residual does.
+        match run(1e-21) {
+            (Err(SolveError::NotConverged { iterations, .. }), _) => assert_eq!(iterations, 60),
+            other => panic!("expected the iteration limit, got {other:?}"),
         }
     }
 
