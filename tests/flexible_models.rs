@@ -369,3 +369,48 @@ fn a_controllers_steps_extrapolate_the_path_and_keep_the_factor() {
     println!("max |drho| {drho:e}, max |dq| {dq:e} m");
     assert!(drho < 1e-8 && dq < 1e-7, "{drho:e} {dq:e}");
 }
+
+/// A restored state replays its next step bit for bit, in the same instance and in a new one,
+/// also where that step needs shifted tangents: the shift search starts where the state says
+/// (its memory is part of the state), not where the instance's earlier steps left it.
+#[test]
+fn a_restored_quasi_static_step_replays_bit_for_bit() {
+    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
+    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
+    sc.mesh.n = 4;
+    let mut m = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
+    let full = sc.actuators[0].full_load;
+    let mut shifted_steps = 0;
+    let bits = |q: &[f64]| q.iter().map(|v| v.to_bits()).collect::<Vec<u64>>();
+    for k in 1..=20 {
+        let f = full * k as f64 / 20.0;
+        let before = m.state().clone();
+        let c0 = m.counters();
+        m.step(&[f], 1.0).unwrap();
+        let c = m.counters().since(&c0);
+        if c.factorizations > c.tangents {
+            shifted_steps += 1;
+        }
+        let first = bits(&m.state().q);
+        // A new instance restored from the state's bytes (an FMU state moved between instances).
+        let mut fresh = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
+        let saved = membrane::simulation::State::from_bytes(&before.to_bytes()).unwrap();
+        fresh.set_state(saved).unwrap();
+        fresh.step(&[f], 1.0).unwrap();
+        assert!(
+            bits(&fresh.state().q) == first,
+            "step {k} (F1 = {f} N) differs in a new instance"
+        );
+        // The same instance, after the step it undoes.
+        let after = m.state().clone();
+        m.set_state(before).unwrap();
+        m.step(&[f], 1.0).unwrap();
+        assert!(
+            bits(&m.state().q) == first,
+            "step {k} (F1 = {f} N) differs on replay"
+        );
+        assert_eq!(m.state().hist, after.hist);
+    }
+    println!("{shifted_steps} of 20 steps needed shifted tangents");
+    assert!(shifted_steps > 0);
+}

@@ -187,6 +187,17 @@ fn cut_increment(increment: f64, iterations: usize, snap: f64, crawl_iterations:
     }
 }
 
+/// [`State::hist`] of a quasi-static step's end: the minimizer's shift memory
+/// ([`IterationMatrix::shift_memory`]), empty when it has none.
+fn quasi_static_history(kept: &IterationMatrix) -> Vec<f64> {
+    let mu = kept.shift_memory();
+    if mu > 0.0 {
+        vec![mu]
+    } else {
+        Vec::new()
+    }
+}
+
 /// The fold angle at one crease couple ([`FlexibleModel::crease_profile`]).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct CreaseSample {
@@ -1480,6 +1491,7 @@ impl FlexibleModel {
         s.inputs.copy_from_slice(u1);
         s.time += h;
         s.lin = self.kept.point().map(<[f64]>::to_vec).unwrap_or_default();
+        s.hist = quasi_static_history(&self.kept);
         s.path.clear();
         self.prior.clear();
         self.force = u1[0];
@@ -1487,6 +1499,10 @@ impl FlexibleModel {
     }
 
     fn ensure_iteration_matrix(&mut self) -> Result<(), StepError> {
+        // The minimizer's shift search starts where the state says, not where the steps before
+        // it left it (a restored state replays bit for bit).
+        self.kept
+            .set_shift_memory(self.state.hist.first().copied().unwrap_or(0.0));
         let lin = if self.state.lin.is_empty() {
             self.state.q.clone()
         } else {
@@ -1552,7 +1568,9 @@ impl Model for FlexibleModel {
                 && (s.hist.is_empty() || s.hist.len() == 4)
                 && s.path.is_empty()
         } else {
-            s.v.is_empty() && s.acc.is_empty() && s.hist.is_empty()
+            s.v.is_empty()
+                && s.acc.is_empty()
+                && (s.hist.is_empty() || (s.hist.len() == 1 && s.hist[0] > 0.0))
         };
         if !shape_ok
             || s.q.len() != n
@@ -1652,6 +1670,7 @@ impl Model for FlexibleModel {
         s.inputs[0] = f1;
         s.time += h;
         s.lin = self.kept.point().map(<[f64]>::to_vec).unwrap_or_default();
+        s.hist = quasi_static_history(&self.kept);
         s.path.clear();
         for (f, x) in std::mem::take(&mut self.prior) {
             s.path.push(f);

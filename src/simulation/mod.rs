@@ -41,7 +41,10 @@ pub struct State {
     /// accelerations a of the generalized-α recursion (empty otherwise).
     pub acc: Vec<f64>,
     /// Flexible dynamics: the integrator's history, `[λ of the accelerations, proposed next
-    /// step (s), step size of the kept iteration matrix (s), E_damping (J)]` (empty otherwise).
+    /// step (s), step size of the kept iteration matrix (s), E_damping (J)]`. Flexible
+    /// quasi-static models: the minimizer's shift memory `[μ]` (the Levenberg–Marquardt shift
+    /// its next search for a positive definite iteration matrix starts from), or empty.
+    /// Empty otherwise.
     pub hist: Vec<f64>,
 }
 

@@ -237,6 +237,18 @@ impl IterationMatrix {
         self.at.clear();
     }
 
+    /// The shift of the last search that needed one (0: none yet), where the next search for a
+    /// shift starts: history that a saved state carries ([`Self::set_shift_memory`]), so that
+    /// a step restarted from it searches as it did the first time.
+    pub fn shift_memory(&self) -> f64 {
+        self.mu_last
+    }
+
+    /// Sets the memory of [`Self::shift_memory`] (a negative or non-finite value: 0).
+    pub fn set_shift_memory(&mut self, mu: f64) {
+        self.mu_last = if mu.is_finite() && mu > 0.0 { mu } else { 0.0 };
+    }
+
     /// Where the kept factor is an unshifted (positive definite) tangent: its x_A.
     pub fn point(&self) -> Option<&[f64]> {
         (!self.at.is_empty() && self.mu == 0.0).then_some(self.at.as_slice())
