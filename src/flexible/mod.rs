@@ -143,11 +143,15 @@ pub struct PathParameters {
     /// An increment abandoned as a jump (`jump_abandon`) after more than this many minimizer
     /// iterations is retried at the snap resolution rather than at half its length (default
     /// 10): the minimizer was crawling, as it does across a snap, and a half as long
-    /// increment usually crawls as far again before it is abandoned (16×16: attempts of 52
-    /// and 56 iterations before the snap at 0.79 N was crossed). Abandoned sooner: halved (a
-    /// smooth but curved stretch, which a shorter increment resolves). An increment that
-    /// fails to converge is halved: on the 16×16 ramp, sending those to the snap resolution
-    /// too cost 776 instead of 684 tangents.
+    /// increment usually crawls as far again before it is abandoned. Abandoned sooner: halved
+    /// (a smooth but curved stretch, which a shorter increment resolves). An increment that
+    /// fails to converge is halved. Measured (`membrane bench --paths`, with the stall exit
+    /// above), tangents / factorizations: 4×4 389/466 → 356/415, 8×8 341/376 unchanged,
+    /// 10×10 638/937 → 459/593 (attempts at the snap near 0.98 N abandoned after 38–54
+    /// iterations, now once instead of two or three times), Z-fold unchanged, 16×16 660/1000
+    /// → 878/1578: its stretch of indefinite tangents at 0.63–0.79 N is crossed by another
+    /// sequence of increments, four of which run 60 iterations without converging. The
+    /// 16×16 figure swings with small changes of these rules (660–878 tangents).
     pub crawl_iterations: usize,
 }
 
@@ -181,7 +185,9 @@ impl Default for PathParameters {
 fn cut_increment(increment: f64, iterations: usize, snap: f64, crawl_iterations: usize) -> f64 {
     let half = 0.5 * increment.abs();
     if iterations > crawl_iterations {
-        half.min(snap)
+        // Just below the resolution, so that the rounding of s + ds − s cannot make the retry
+        // an increment longer than it (which would be abandoned and halved again).
+        half.min(snap * (1.0 - 1e-9))
     } else {
         half
     }
@@ -1152,7 +1158,13 @@ impl FlexibleModel {
                             self.kept.counters
                         );
                     }
-                    ds = cut_increment(st - s, iteration, steps.snap, self.path.crawl_iterations);
+                    // `iteration` is the 0-based index of the iteration that travelled too far.
+                    ds = cut_increment(
+                        st - s,
+                        iteration + 1,
+                        steps.snap,
+                        self.path.crawl_iterations,
+                    );
                 }
                 Ok(rep) => {
                     iterations += rep.iterations;
@@ -2004,9 +2016,18 @@ mod tests {
         assert_eq!(cut_increment(0.08, 4, 0.0127, 10), 0.04);
         assert_eq!(cut_increment(-0.08, 10, 0.0127, 10), 0.04);
         // After a crawl: the snap resolution, or half when that is shorter.
-        assert_eq!(cut_increment(0.08, 11, 0.0127, 10), 0.0127);
-        assert_eq!(cut_increment(-0.08, 52, 0.0127, 10), 0.0127);
-        assert_eq!(cut_increment(0.02, 52, 0.0127, 10), 0.01);
+        let snap = 0.01269;
+        let at = snap * (1.0 - 1e-9);
+        assert_eq!(cut_increment(0.08, 11, snap, 10), at);
+        assert_eq!(cut_increment(-0.08, 52, snap, 10), at);
+        assert_eq!(cut_increment(0.02, 52, snap, 10), 0.01);
+        // The retry is an increment at the snap resolution whatever the rounding of s + ds − s
+        // (the path follower treats longer ones as cuttable).
+        for k in 0..10_000 {
+            let s = 0.001 * k as f64 + 1.234567e-3;
+            let ds = cut_increment(0.08, 52, snap, 10);
+            assert!(((s + ds) - s).abs() <= snap, "at s = {s}");
+        }
     }
 
     #[test]

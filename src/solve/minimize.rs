@@ -119,12 +119,12 @@ pub struct MinimizeOptions {
     /// solution so far from its predictor (a jump it cuts) saves the rest of the iterations:
     /// crossing a snap takes tens of shifted tangents.
     pub max_travel: f64,
-    /// A minimization that can end early (`max_travel` finite) also ends with
-    /// [`SolveError::NotConverged`] when it is stuck: over the last [`STALL_ITERATIONS`]
+    /// A minimization under force control that can end early (`max_travel` finite) also ends
+    /// with [`SolveError::NotConverged`] when it is stuck: over the last [`STALL_ITERATIONS`]
     /// iterations the residual fell by less than 1% and no step moved the nodes by more than
     /// `stall_motion` (m). Default 0 (never). Such a minimization would only end at its
     /// iteration limit: on the 16×16 Miura-ori ramp one ran 53 iterations with steps of
-    /// 1e-8 m and less, behind shifts of 1e13 to 1e30, before its limit of 60.
+    /// 3e-8 m down to 1e-21 m, behind shifts of 1e13 to 1e30, before its limit of 60.
     pub stall_motion: f64,
 }
 
@@ -513,26 +513,10 @@ pub fn minimize<S: EnergySystem>(
     };
     // Per iteration: (residual at its start, node motion of its step).
     let mut history: std::collections::VecDeque<(f64, f64)> = std::collections::VecDeque::new();
-    let stall_check = opts.stall_motion > 0.0 && !start.is_empty();
+    let stall_check = opts.stall_motion > 0.0 && !start.is_empty() && !displacement;
     for it in 0..opts.max_iterations {
         report.iterations = it + 1;
         report.residual = norms.residual;
-        if stall_check && history.len() == STALL_ITERATIONS {
-            let (r_first, _) = history[0];
-            let moved = history.iter().map(|h| h.1).fold(0.0, f64::max);
-            if norms.residual > 0.99 * r_first && moved <= opts.stall_motion {
-                return Err(SolveError::NotConverged {
-                    iterations: it,
-                    residual: norms.residual,
-                });
-            }
-        }
-        if stall_check {
-            if history.len() == STALL_ITERATIONS {
-                history.pop_front();
-            }
-            history.push_back((norms.residual, 0.0));
-        }
         if !norms.residual.is_finite() {
             return Err(SolveError::Diverged { iteration: it });
         }
@@ -589,6 +573,21 @@ pub fn minimize<S: EnergySystem>(
                     continue;
                 }
             }
+        }
+        // Stuck (after the convergence test: a converged iterate is never called stuck).
+        if stall_check {
+            if history.len() == STALL_ITERATIONS {
+                let (r_first, _) = history[0];
+                let moved = history.iter().map(|h| h.1).fold(0.0, f64::max);
+                if norms.residual > 0.99 * r_first && moved <= opts.stall_motion {
+                    return Err(SolveError::NotConverged {
+                        iterations: it,
+                        residual: norms.residual,
+                    });
+                }
+                history.pop_front();
+            }
+            history.push_back((norms.residual, 0.0));
         }
         if refresh_next {
             // A larger shift of the fresh tangent at this very point needs no new assembly.
@@ -1119,6 +1118,9 @@ mod tests {
         pattern: SparsePattern,
         k: [f64; 1],
         load: Vec<f64>,
+        /// The residual norm is `decay^calls` (1: stuck).
+        decay: f64,
+        calls: i32,
     }
     impl NonlinearSystem for Stuck {
         fn num_unknowns(&self) -> usize {
@@ -1128,9 +1130,11 @@ mod tests {
             &self.pattern
         }
         fn residual(&mut self, _x: &[f64], _lambda: f64, r: &mut [f64]) -> ResidualNorms {
-            r[0] = -1.0;
+            let size = self.decay.powi(self.calls);
+            self.calls += 1;
+            r[0] = -size;
             ResidualNorms {
-                residual: 1.0,
+                residual: size,
                 load: 0.0,
                 reaction: 1.0,
                 floor: 0.0,
@@ -1157,18 +1161,20 @@ mod tests {
 
     #[test]
     fn a_stuck_minimization_ends_early() {
-        let run = |stall_motion: f64| {
+        let run_with = |stall_motion: f64, max_travel: f64, decay: f64| {
             let mut sys = Stuck {
                 pattern: SparsePattern::new(1, &[vec![Some(0)]]),
                 k: [1e20],
                 load: vec![0.0],
+                decay,
+                calls: 0,
             };
             let mut kept = IterationMatrix::new(&sys.pattern).unwrap();
             let metric = SparseMatrix { values: vec![1.0] };
             let mut x = vec![0.0];
             let o = MinimizeOptions {
                 max_iterations: 60,
-                max_travel: 1.0,
+                max_travel,
                 stall_motion,
                 ..opts()
             };
@@ -1183,6 +1189,7 @@ mod tests {
             );
             (res, x[0])
         };
+        let run = |stall_motion: f64| run_with(stall_motion, 1.0, 1.0);
         match run(1e-9) {
             (
                 Err(SolveError::NotConverged {
@@ -1203,6 +1210,23 @@ mod tests {
         }
         // Steps longer than the stall motion are progress, whatever the residual does.
         match run(1e-21) {
+            (Err(SolveError::NotConverged { iterations, .. }), _) => assert_eq!(iterations, 60),
+            other => panic!("expected the iteration limit, got {other:?}"),
+        }
+        // A residual that falls by more than 1% over the window is progress too (0.998 per
+        // evaluation, about 3% over 8 iterations); by less (0.9999), it is not.
+        match run_with(1e-9, 1.0, 0.998) {
+            (Err(SolveError::NotConverged { iterations, .. }), _) => assert_eq!(iterations, 60),
+            other => panic!("expected the iteration limit, got {other:?}"),
+        }
+        match run_with(1e-9, 1.0, 0.9999) {
+            (Err(SolveError::NotConverged { iterations, .. }), _) => {
+                assert_eq!(iterations, STALL_ITERATIONS)
+            }
+            other => panic!("expected a stall, got {other:?}"),
+        }
+        // Only a minimization that may end early (a finite max_travel) is called stuck.
+        match run_with(1e-9, f64::INFINITY, 1.0) {
             (Err(SolveError::NotConverged { iterations, .. }), _) => assert_eq!(iterations, 60),
             other => panic!("expected the iteration limit, got {other:?}"),
         }
