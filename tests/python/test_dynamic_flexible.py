@@ -88,7 +88,9 @@ def test_a_sudden_load_deploys_whatever_the_communication_step(miura, make_slave
     its facets passed through each other there and the step was refused); the unit deploys and
     settles, under the scene's damping, at the quasi-static equilibrium of 3 N. Communication
     steps of 1 ms and 0.5 s give the same rho at the common points within 0.01 x the integrator
-    tolerance, closer at the tighter one (measured 1.6e-8 at 1e-4, 9.7e-10 at 1e-5)."""
+    tolerance, closer at the tighter one (measured 1.6e-8 at 1e-4 and 9.7e-10 at 1e-5 on
+    2026-12-18; 5.8e-9 and 4.8e-9 on 2026-12-23, after the Newton stop changes of that day: the
+    unit has settled at these points, and what is left is near the Newton stop)."""
     params = {"fidelity": FLEXIBLE, "mode": DYNAMIC, "mesh": 4}
 
     def run(comm, tol):
@@ -168,7 +170,7 @@ def test_communication_steps_do_not_set_the_dynamics(miura, make_slave):
     """The paper's slope (1.269 N/s) for 2 s on the 2x2 unit, the slope sent as input derivative:
     0.5 s communication steps give the rho(t) of 1 ms steps at the common points within
     0.5 x the integrator tolerance, and closer at the tighter tolerance (measured 5.3e-6 at
-    1e-4 and 2.2e-6 at 1e-5)."""
+    1e-4 and 2.2e-6 at 1e-5 on 2026-12-18; 4.0e-6 and 3.1e-6 on 2026-12-23)."""
     slope = 1.269
 
     def run(comm, tol):
