@@ -285,7 +285,9 @@ fn stress_field_holds_the_peak_output_and_locates_it() {
 /// The Z-fold 10×5 under its full load applied suddenly (50 ms, damped by the default β_K):
 /// with the damping work integrated like W_ext (½(Cv_n + Cv_{n+1})·Δq) the remainder E_num is
 /// a small positive numerical dissipation that shrinks with the integrator tolerance (measured
-/// +6.8e-3 J and +2.0e-3 J of 3.35 J in one 50 ms step; the rule ½h(vᵀCv_n + vᵀCv_{n+1}) made it negative).
+/// +6.8e-3 J and +2.0e-3 J of 3.35 J in one 50 ms step on 2026-12-18, +1.9e-2 J and +2.4e-3 J
+/// on 2026-12-23 after that day's changes of the Newton stop; the rule
+/// ½h(vᵀCv_n + vᵀCv_{n+1}) made it negative).
 #[test]
 fn damping_work_quadrature_leaves_a_positive_numerical_dissipation() {
     let run = |tol: f64| {
