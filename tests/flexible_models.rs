@@ -5,6 +5,14 @@ use membrane::flexible::FlexibleModel;
 use membrane::simulation::Model;
 use membrane::verify::zfold;
 
+/// The Miura-ori scene (its grading) with the flexible model on n × n elements per facet.
+fn flexible_miura(n: u32) -> membrane::Scene {
+    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
+    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
+    sc.mesh.n = n;
+    sc
+}
+
 #[test]
 fn displacement_control_traces_the_load_controlled_path() {
     let sc = zfold::scene(4, 2, 1.0);
@@ -35,9 +43,7 @@ fn displacement_control_traces_the_load_controlled_path() {
 
 #[test]
 fn miura_form_finding_moves_the_rigid_rest_state() {
-    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
-    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
-    sc.mesh.n = 4;
+    let mut sc = flexible_miura(4);
     // Uniform, as measured when written (the default mesh is graded since issue 11; on 4×4 with
     // p = 3 the form-finding residual ends at 2.1e-8).
     sc.mesh.crease_grading = 1.0;
@@ -212,9 +218,7 @@ fn crease_grading_resolves_the_bending_layer_of_the_zfold() {
 /// integral.
 #[test]
 fn graded_crease_couples_carry_their_tributary_length() {
-    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
-    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
-    sc.mesh.n = 6;
+    let mut sc = flexible_miura(6);
     for p in [1.0, 2.0, 3.0] {
         sc.mesh.crease_grading = p;
         let m = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
@@ -298,9 +302,7 @@ fn zfold_mid_crease_matches_the_plane_strain_strip() {
 /// (NaN, `partial`), computed by the FMU on their first read.
 #[test]
 fn cheap_outputs_are_the_outputs_without_the_element_sums() {
-    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
-    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
-    sc.mesh.n = 2;
+    let sc = flexible_miura(2);
     let mut m = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
     m.step(&[3.0], 1.0).unwrap();
     let (full, cheap) = (m.outputs(), m.cheap_outputs());
@@ -322,9 +324,7 @@ fn cheap_outputs_are_the_outputs_without_the_element_sums() {
 /// predictor takes one a step. Both land on the same equilibria, also when the input turns back.
 #[test]
 fn a_controllers_steps_extrapolate_the_path_and_keep_the_factor() {
-    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
-    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
-    sc.mesh.n = 4;
+    let sc = flexible_miura(4);
     let run = |uniform_order: usize| {
         let mut m = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
         m.path.uniform_order = uniform_order;
@@ -375,9 +375,7 @@ fn a_controllers_steps_extrapolate_the_path_and_keep_the_factor() {
 /// (its memory is part of the state), not where the instance's earlier steps left it.
 #[test]
 fn a_restored_quasi_static_step_replays_bit_for_bit() {
-    let mut sc = membrane::Scene::from_toml_str(include_str!("../fmu/scenes/miura.toml")).unwrap();
-    sc.simulation.fidelity = membrane::scene::Fidelity::Flexible;
-    sc.mesh.n = 4;
+    let sc = flexible_miura(4);
     let mut m = FlexibleModel::new(&sc, CreaseLaw::default_law()).unwrap();
     let full = sc.actuators[0].full_load;
     let mut shifted_steps = 0;

@@ -136,8 +136,9 @@ pub struct PathParameters {
     /// minimization is stuck: over 8 iterations the residual fell by less than 1% while no
     /// step moved the nodes by more than this × size (default 1e-8, 0.5 nm on the unit; see
     /// [`MinimizeOptions::stall_motion`]). 0: never. On the 16×16 ramp a minimization with
-    /// steps of 1e-8 m and less (shifts of 1e13 to 1e30) ended after 23 iterations instead
-    /// of 60 (698 → 660 tangents, 1235 → 1000 factorizations). At 1e-5 the Z-fold's slow but
+    /// steps of 3e-8 m down to 1e-21 m (shifts of 1e13 to 1e30) ended after 23 iterations
+    /// instead of 60 (698 → 660 tangents, 1235 → 1000 factorizations, before the crawl rule
+    /// below). At 1e-5 the Z-fold's slow but
     /// converging shifted crawls (steps of 2e-7 m) were stopped too: 186 → 333 tangents.
     pub stall_motion: f64,
     /// An increment abandoned as a jump (`jump_abandon`) after more than this many minimizer

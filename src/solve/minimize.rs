@@ -652,7 +652,8 @@ pub fn minimize<S: EnergySystem>(
         let slope = dot(&r, &p);
         let noise = 1e-12 * w.abs().max(lambda.abs() * dot(&q, x).abs()).max(1e-300);
         let qp = dot(&q, &p);
-        let mut alpha = (opts.max_step / system.motion(&p).max(f64::MIN_POSITIVE)).min(1.0);
+        let p_motion = system.motion(&p);
+        let mut alpha = (opts.max_step / p_motion.max(f64::MIN_POSITIVE)).min(1.0);
         let mut accepted = false;
         for trial in 0..30 {
             for i in 0..n {
@@ -678,7 +679,7 @@ pub fn minimize<S: EnergySystem>(
                 let ratio = nt.residual / norms.residual.max(f64::MIN_POSITIVE);
                 qn.record(|i| xt[i] - x[i], &r);
                 if let Some(h) = history.back_mut() {
-                    h.1 = alpha * system.motion(&p);
+                    h.1 = alpha * p_motion;
                 }
                 x.copy_from_slice(&xt);
                 assembled_here = false;
