@@ -174,6 +174,14 @@ enum Cmd {
         /// factorizations, the time split and the real-time factor.
         #[arg(long)]
         dynamics: Option<String>,
+        /// Instead: communication steps of the flexible Miura-ori unit at a controller's rate
+        /// (F1 from 0.5 N, 1 mN a step) on these meshes, comma-separated, graded and uniform:
+        /// per step the solver's work counters and the wall time split by stage.
+        #[arg(long)]
+        stepping: Option<String>,
+        /// With --stepping: timed steps per run.
+        #[arg(long, default_value_t = 200)]
+        steps: usize,
         /// Instead: long runs under a stationary load cycle through the FMU layer (10^5 rigid
         /// and 10^4 flexible 2x2 steps): time per step and resident memory over the first and
         /// the last window, and the drift of rho per cycle.
@@ -633,6 +641,21 @@ fn run(cli: Cli) -> Result<(), Failure> {
                 &std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("fmu/scenes"),
                 long_scale,
             );
+            spin.finish_and_clear();
+            r.map_err(Failure::Solver)?
+        }
+        Cmd::Bench {
+            repeats,
+            stepping: Some(meshes),
+            steps,
+            ..
+        } => {
+            let meshes: Vec<u32> = meshes
+                .split(',')
+                .map(|m| m.trim().parse().map_err(|_| format!("bad mesh {m:?}")))
+                .collect::<Result<_, String>>()?;
+            let spin = spinner("bench --stepping");
+            let r = membrane::verify::bench::print_stepping_bench(&meshes, steps, repeats);
             spin.finish_and_clear();
             r.map_err(Failure::Solver)?
         }

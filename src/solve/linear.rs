@@ -14,6 +14,12 @@
 //! The kind used is returned so that the caller can report it (an `LDLᵀ`
 //! step means the tangent was not positive definite). Parallelism is always
 //! `Par::Seq`: the crate must never spawn a thread pool.
+//!
+//! The fill-reducing permutation P is applied to the pattern once: the factor is of the
+//! permuted pattern (`SymmetricOrdering::Identity`), and each factorization gathers the values
+//! into it through a fixed map and each solve permutes the right-hand side. (Left to faer, every
+//! numeric factorization permuted the whole matrix anew, structure included: 16% of the
+//! factorization's time on the 8×8 Miura-ori unit, `perf`.)
 
 use faer::dyn_stack::{MemBuffer, MemStack, StackReq};
 use faer::linalg::cholesky::ldlt::factor::LdltRegularization;
@@ -62,7 +68,16 @@ impl std::error::Error for LinearError {}
 /// Sparse symmetric solver bound to one [`SparsePattern`] (lower triangle).
 pub struct SparseSolver {
     n: usize,
+    /// The pattern as given (for the LU fallback).
     symbolic_a: SymbolicSparseColMat<usize>,
+    /// The lower triangle of P A Pᵀ: its entry `map[k]` is entry `k` of the given pattern;
+    /// row/column `inv[i]` of it is row/column `i` of A.
+    symbolic_p: SymbolicSparseColMat<usize>,
+    map: Vec<usize>,
+    inv: Vec<usize>,
+    /// Scratch: the permuted values and right-hand side.
+    p_values: Vec<f64>,
+    p_rhs: Vec<f64>,
     chol: SymbolicCholesky<usize>,
     l_values: Vec<f64>,
     factor_stack: MemBuffer,
@@ -82,10 +97,30 @@ impl SparseSolver {
             None,
             pattern.row_idx.clone(),
         );
-        let chol = factorize_symbolic_cholesky(
+        let amd = factorize_symbolic_cholesky(
             symbolic_a.as_ref(),
             Side::Lower,
             SymmetricOrdering::Amd,
+            Default::default(),
+        )
+        .map_err(|e| LinearError::Symbolic(format!("{e:?}")))?;
+        let inv: Vec<usize> = match amd.perm() {
+            Some(p) => p.arrays().1.to_vec(),
+            None => (0..n).collect(),
+        };
+        drop(amd);
+        let (symbolic_p, map) = permuted_lower(pattern, &inv);
+        // Without an ordering, faer's symbolic analysis reads the upper triangle (whatever the
+        // side argument says); the numeric factorizations read the lower one.
+        let upper = symbolic_p
+            .as_ref()
+            .transpose()
+            .to_col_major()
+            .map_err(|e| LinearError::Symbolic(format!("{e:?}")))?;
+        let chol = factorize_symbolic_cholesky(
+            upper.as_ref(),
+            Side::Lower,
+            SymmetricOrdering::Identity,
             Default::default(),
         )
         .map_err(|e| LinearError::Symbolic(format!("{e:?}")))?;
@@ -99,6 +134,11 @@ impl SparseSolver {
         Ok(SparseSolver {
             n,
             symbolic_a,
+            p_values: vec![0.0; map.len()],
+            p_rhs: vec![0.0; n],
+            symbolic_p,
+            map,
+            inv,
             chol,
             l_values,
             factor_stack,
@@ -125,7 +165,8 @@ impl SparseSolver {
     pub fn factorize_llt(&mut self, values: &[f64]) -> bool {
         self.state = None;
         self.lu = None;
-        let a = SparseColMatRef::new(self.symbolic_a.as_ref(), values);
+        self.gather(values);
+        let a = SparseColMatRef::new(self.symbolic_p.as_ref(), &self.p_values);
         let llt = self.chol.factorize_numeric_llt::<f64>(
             &mut self.l_values,
             a,
@@ -149,7 +190,7 @@ impl SparseSolver {
         if self.factorize_llt(values) {
             return Ok(FactorKind::Cholesky);
         }
-        let a = SparseColMatRef::new(self.symbolic_a.as_ref(), values);
+        let a = SparseColMatRef::new(self.symbolic_p.as_ref(), &self.p_values);
         let ldlt = self.chol.factorize_numeric_ldlt::<f64>(
             &mut self.l_values,
             a,
@@ -176,6 +217,14 @@ impl SparseSolver {
         Ok(FactorKind::Lu)
     }
 
+    /// The values of P A Pᵀ's lower triangle from A's.
+    fn gather(&mut self, values: &[f64]) {
+        assert_eq!(values.len(), self.map.len());
+        for (&m, &v) in self.map.iter().zip(values) {
+            self.p_values[m] = v;
+        }
+    }
+
     fn full_matrix(&self, values: &[f64]) -> SparseColMat<usize, f64> {
         let sa = self.symbolic_a.as_ref();
         let mut trip = Vec::with_capacity(2 * values.len());
@@ -195,7 +244,22 @@ impl SparseSolver {
     pub fn solve_in_place(&mut self, rhs: &mut [f64]) -> Result<(), LinearError> {
         assert_eq!(rhs.len(), self.n);
         let kind = self.state.ok_or(LinearError::NotFactorized)?;
-        let mat = MatMut::from_column_major_slice_mut(rhs, self.n, 1);
+        if kind == FactorKind::Lu {
+            let mat = MatMut::from_column_major_slice_mut(rhs, self.n, 1);
+            self.lu
+                .as_ref()
+                .unwrap()
+                .solve_in_place_with_conj(Conj::No, mat);
+            return if rhs.iter().all(|v| v.is_finite()) {
+                Ok(())
+            } else {
+                Err(LinearError::NonFinite)
+            };
+        }
+        for (&i, &b) in self.inv.iter().zip(rhs.iter()) {
+            self.p_rhs[i] = b;
+        }
+        let mat = MatMut::from_column_major_slice_mut(&mut self.p_rhs, self.n, 1);
         match kind {
             FactorKind::Cholesky => LltRef::new(&self.chol, &self.l_values)
                 .solve_in_place_with_conj(
@@ -210,11 +274,10 @@ impl SparseSolver {
                 Par::Seq,
                 MemStack::new(&mut self.solve_stack),
             ),
-            FactorKind::Lu => self
-                .lu
-                .as_ref()
-                .unwrap()
-                .solve_in_place_with_conj(Conj::No, mat),
+            FactorKind::Lu => unreachable!("solved above"),
+        }
+        for (&i, x) in self.inv.iter().zip(rhs.iter_mut()) {
+            *x = self.p_rhs[i];
         }
         if rhs.iter().all(|v| v.is_finite()) {
             Ok(())
@@ -222,6 +285,41 @@ impl SparseSolver {
             Err(LinearError::NonFinite)
         }
     }
+}
+
+/// The lower triangle of P A Pᵀ (row/column `inv[i]` of it row/column `i` of A) for the
+/// lower-triangle `pattern` of A, rows sorted in each column, and where each of A's entries
+/// goes in it.
+fn permuted_lower(
+    pattern: &SparsePattern,
+    inv: &[usize],
+) -> (SymbolicSparseColMat<usize>, Vec<usize>) {
+    let n = pattern.n;
+    let nnz = pattern.row_idx.len();
+    // (new column, new row, old entry) per entry, in the lower triangle.
+    let mut entries: Vec<(usize, usize, usize)> = Vec::with_capacity(nnz);
+    for j in 0..n {
+        for k in pattern.col_ptr[j]..pattern.col_ptr[j + 1] {
+            let (a, b) = (inv[pattern.row_idx[k]], inv[j]);
+            entries.push((a.min(b), a.max(b), k));
+        }
+    }
+    entries.sort_unstable();
+    let mut col_ptr = vec![0usize; n + 1];
+    let mut row_idx = Vec::with_capacity(nnz);
+    let mut map = vec![0usize; nnz];
+    for (pos, &(c, r, k)) in entries.iter().enumerate() {
+        col_ptr[c + 1] += 1;
+        row_idx.push(r);
+        map[k] = pos;
+    }
+    for j in 0..n {
+        col_ptr[j + 1] += col_ptr[j];
+    }
+    (
+        SymbolicSparseColMat::new_checked(n, n, col_ptr, None, row_idx),
+        map,
+    )
 }
 
 #[cfg(test)]
@@ -274,6 +372,60 @@ mod tests {
         assert!(!s.factorize_llt(&w));
         // No factor is kept after a failure.
         assert_eq!(s.solve_in_place(&mut b), Err(LinearError::NotFactorized));
+    }
+
+    /// A 30 × 30 grid Laplacian with a varying diagonal (shifted by `shift`): AMD permutes it,
+    /// so the solve goes through the permuted pattern and right-hand side.
+    fn grid(shift: f64) -> (SparsePattern, Vec<f64>) {
+        let m = 30;
+        let n = m * m;
+        let mut st: Vec<Vec<Option<usize>>> = Vec::new();
+        for i in 0..m {
+            for j in 0..m {
+                let a = i * m + j;
+                if j + 1 < m {
+                    st.push(vec![Some(a), Some(a + 1)]);
+                }
+                if i + 1 < m {
+                    st.push(vec![Some(a), Some(a + m)]);
+                }
+            }
+        }
+        let p = SparsePattern::new(n, &st);
+        let mut v = vec![0.0; p.nnz()];
+        for a in 0..n {
+            v[p.position(a, a).unwrap()] = 4.0 + shift + 0.01 * (a % 7) as f64;
+            for b in [a + 1, a + m] {
+                if let Some(k) = p.position(b, a) {
+                    v[k] = -1.0 - 0.001 * (b % 5) as f64;
+                }
+            }
+        }
+        (p, v)
+    }
+
+    #[test]
+    fn permuted_factor_solves_the_given_system() {
+        for (shift, kind) in [(0.5, FactorKind::Cholesky), (-3.0, FactorKind::Ldlt)] {
+            let (p, v) = grid(shift);
+            let mut s = SparseSolver::new(&p).unwrap();
+            assert!(
+                s.inv.iter().enumerate().any(|(i, &k)| i != k),
+                "AMD permutes"
+            );
+            assert_eq!(s.factorize(&v).unwrap(), kind);
+            let x0: Vec<f64> = (0..p.n).map(|i| (0.37 * i as f64).sin()).collect();
+            let m = crate::assembly::SparseMatrix { values: v };
+            let mut b = vec![0.0; p.n];
+            m.mul_vec(&p, &x0, &mut b);
+            s.solve_in_place(&mut b).unwrap();
+            let err = b
+                .iter()
+                .zip(&x0)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
+            assert!(err < 1e-10, "shift {shift}: error {err:e}");
+        }
     }
 
     #[test]

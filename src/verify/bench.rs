@@ -440,3 +440,124 @@ pub fn print_dynamics_bench(meshes: &[u32], repeats: usize) -> Result<(), String
     );
     Ok(())
 }
+
+/// One row of the stepping benchmark: communication steps at a controller's rate.
+#[derive(Clone, Debug)]
+pub struct SteppingRow {
+    pub name: String,
+    pub unknowns: usize,
+    /// Timed steps.
+    pub steps: usize,
+    /// Work counters over the timed steps (of the median repeat).
+    pub counters: crate::solve::Counters,
+    /// Newton iterations over the timed steps.
+    pub iterations: usize,
+    /// Median and largest wall time of one step over the timed steps of the median repeat (s).
+    pub median_step: f64,
+    pub max_step: f64,
+    /// Wall time of the timed steps (s).
+    pub total: f64,
+    /// ρ at the end.
+    pub rho: f64,
+}
+
+/// The flexible Miura-ori unit stepped at a controller's rate (the model behind the FMU, without
+/// the FMI layer): F1 ramped from 0 to `f0` in steps of 0.05 N (not timed), then `steps` steps in
+/// which F1 rises by `df` a step (the quasi-static model does not depend on the step's length).
+/// `grading`: the scene's crease grading (None) or this one. Median of `repeats` runs by the
+/// timed steps' total.
+pub fn stepping_bench(
+    n: u32,
+    grading: Option<f64>,
+    f0: f64,
+    df: f64,
+    steps: usize,
+    repeats: usize,
+) -> Result<SteppingRow, String> {
+    use crate::flexible::FlexibleModel;
+    use crate::simulation::Model;
+    let mut sc = crate::Scene::from_toml_str(include_str!("../../fmu/scenes/miura.toml"))
+        .map_err(|e| e.to_string())?;
+    sc.simulation.fidelity = crate::scene::Fidelity::Flexible;
+    sc.mesh.n = n;
+    if let Some(p) = grading {
+        sc.mesh.crease_grading = p;
+    }
+    let law = crate::crease::CreaseLaw::default_law();
+    let mut runs = Vec::new();
+    for _ in 0..repeats.max(1) {
+        let mut m = FlexibleModel::new(&sc, law.clone()).map_err(|e| e.to_string())?;
+        let ramp = ((f0 / 0.05).round() as usize).max(1);
+        for k in 1..=ramp {
+            m.step(&[f0 * k as f64 / ramp as f64], 0.05)
+                .map_err(|e| format!("ramp step {k}: {e}"))?;
+        }
+        let c0 = m.counters();
+        let mut times = Vec::with_capacity(steps);
+        let mut iterations = 0;
+        let mut f = f0;
+        for k in 1..=steps {
+            f += df;
+            let t = Instant::now();
+            m.step(&[f], 1e-3)
+                .map_err(|e| format!("timed step {k}: {e}"))?;
+            times.push(t.elapsed().as_secs_f64());
+            iterations += m.last_iterations;
+        }
+        let counters = m.counters().since(&c0);
+        let total: f64 = times.iter().sum();
+        let max_step = times.iter().copied().fold(0.0, f64::max);
+        times.sort_by(|a, b| a.partial_cmp(b).unwrap());
+        runs.push(SteppingRow {
+            name: format!(
+                "miura {n}x{n}, grading {}",
+                grading.unwrap_or(sc.mesh.crease_grading)
+            ),
+            unknowns: m.state().q.len(),
+            steps,
+            counters,
+            iterations,
+            median_step: times[times.len() / 2],
+            max_step,
+            total,
+            rho: m.outputs().rho,
+        });
+    }
+    runs.sort_by(|a, b| a.total.partial_cmp(&b.total).unwrap());
+    Ok(runs.swap_remove(runs.len() / 2))
+}
+
+/// Prints the stepping benchmark on the given meshes, on the scene's graded meshes and on
+/// uniform ones: per step the work counters and the wall time split by stage.
+pub fn print_stepping_bench(meshes: &[u32], steps: usize, repeats: usize) -> Result<(), String> {
+    println!("F1 from 0.5 N, {steps} steps, dF1 = 1 mN a step; per step: counts, and times in ms");
+    println!("| problem | unknowns | iterations | tangents | factorizations | residuals | solves | assembly | factorization | solve | residuals | rest | median step | max step | rho at end |");
+    println!("|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|");
+    for &n in meshes {
+        for grading in [None, Some(1.0)] {
+            let r = stepping_bench(n, grading, 0.5, 1e-3, steps, repeats)?;
+            let c = &r.counters;
+            let k = r.steps as f64;
+            let rest = r.total - c.assembly - c.factorization - c.solve - c.residual;
+            println!(
+                "| {} | {} | {:.2} | {:.2} | {:.2} | {:.2} | {:.2} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.3} | {:.6} |",
+                r.name,
+                r.unknowns,
+                r.iterations as f64 / k,
+                c.tangents as f64 / k,
+                c.factorizations as f64 / k,
+                c.residuals as f64 / k,
+                c.solves as f64 / k,
+                1e3 * c.assembly / k,
+                1e3 * c.factorization / k,
+                1e3 * c.solve / k,
+                1e3 * c.residual / k,
+                1e3 * rest / k,
+                1e3 * r.median_step,
+                1e3 * r.max_step,
+                r.rho
+            );
+        }
+    }
+    Ok(())
+}
