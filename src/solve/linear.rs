@@ -165,7 +165,11 @@ impl SparseSolver {
     pub fn factorize_llt(&mut self, values: &[f64]) -> bool {
         self.state = None;
         self.lu = None;
-        self.gather(values);
+        // A non-finite matrix (a diverged iterate) never passes as positive definite. (With
+        // finite values a successful LLᵀ is finite: |L_ij| ≤ √A_ii.)
+        if !self.gather(values) {
+            return false;
+        }
         let a = SparseColMatRef::new(self.symbolic_p.as_ref(), &self.p_values);
         let llt = self.chol.factorize_numeric_llt::<f64>(
             &mut self.l_values,
@@ -176,8 +180,7 @@ impl SparseSolver {
             MemStack::new(&mut self.factor_stack),
             Default::default(),
         );
-        // A non-finite matrix (a diverged iterate) never passes as positive definite.
-        let ok = llt.is_ok() && self.l_values.iter().all(|v| v.is_finite());
+        let ok = llt.is_ok();
         if ok {
             self.state = Some(FactorKind::Cholesky);
         }
@@ -217,12 +220,16 @@ impl SparseSolver {
         Ok(FactorKind::Lu)
     }
 
-    /// The values of P A Pᵀ's lower triangle from A's.
-    fn gather(&mut self, values: &[f64]) {
+    /// The values of P A Pᵀ's lower triangle from A's; whether they are all finite.
+    fn gather(&mut self, values: &[f64]) -> bool {
         assert_eq!(values.len(), self.map.len());
+        // v·0 is 0 for a finite v and NaN otherwise, so the sum tells without a branch.
+        let mut nonfinite = 0.0;
         for (&m, &v) in self.map.iter().zip(values) {
             self.p_values[m] = v;
+            nonfinite += v * 0.0;
         }
+        nonfinite == 0.0
     }
 
     fn full_matrix(&self, values: &[f64]) -> SparseColMat<usize, f64> {
@@ -372,6 +379,15 @@ mod tests {
         assert!(!s.factorize_llt(&w));
         // No factor is kept after a failure.
         assert_eq!(s.solve_in_place(&mut b), Err(LinearError::NotFactorized));
+        // Nor does a non-finite matrix pass, wherever the entry sits.
+        for k in 0..v.len() {
+            for bad in [f64::NAN, f64::INFINITY] {
+                let mut u = v.clone();
+                u[k] = bad;
+                assert!(!s.factorize_llt(&u), "entry {k} = {bad}");
+            }
+        }
+        assert!(s.factorize_llt(&v));
     }
 
     /// A 30 × 30 grid Laplacian with a varying diagonal (shifted by `shift`): AMD permutes it,
