@@ -111,8 +111,85 @@ pub fn rows(repeats: usize) -> Vec<BenchRow> {
     vec![strip, plate]
 }
 
+/// Same-run timing of one numeric LLᵀ of a flat plate's tangent (n × n simply supported
+/// square): faer's ordering path, which permutes the matrix at every factorization (this
+/// crate's way before 2026-12-23, fourth session), against [`SparseSolver`]'s pre-permuted
+/// pattern, alternately; (unknowns, nnz(K), nnz(L), median ms of each) over `repeats` (≥ 1)
+/// pairs.
+pub fn factorization_paths(n: usize, repeats: usize) -> (usize, usize, usize, f64, f64) {
+    use crate::solve::newton::NonlinearSystem;
+    use faer::dyn_stack::{MemBuffer, MemStack};
+    use faer::linalg::cholesky::llt::factor::LltRegularization;
+    use faer::sparse::linalg::cholesky::{factorize_symbolic_cholesky, SymmetricOrdering};
+    use faer::sparse::{SparseColMatRef, SymbolicSparseColMat};
+    let p = super::kirchhoff::square_problem(n, EdgeSupport::SimplySupported, 0.0);
+    let mut m = StaticModel::new(&p);
+    let x = m.initial_state();
+    let mut r = vec![0.0; x.len()];
+    m.residual_and_tangent(&x, 0.0, &mut r);
+    let values = m.tangent_values().to_vec();
+    let pat = &m.pattern;
+    let sa = SymbolicSparseColMat::new_checked(
+        pat.n,
+        pat.n,
+        pat.col_ptr.clone(),
+        None,
+        pat.row_idx.clone(),
+    );
+    let chol = factorize_symbolic_cholesky(
+        sa.as_ref(),
+        faer::Side::Lower,
+        SymmetricOrdering::Amd,
+        Default::default(),
+    )
+    .expect("symbolic");
+    let mut l = vec![0.0; chol.len_val()];
+    let mut stack = MemBuffer::new(
+        chol.factorize_numeric_llt_scratch::<f64>(faer::Par::Seq, Default::default()),
+    );
+    let mut s = SparseSolver::new(pat).expect("symbolic");
+    let (mut old, mut new) = (Vec::new(), Vec::new());
+    for _ in 0..repeats.max(1) {
+        let t = Instant::now();
+        chol.factorize_numeric_llt::<f64>(
+            &mut l,
+            SparseColMatRef::new(sa.as_ref(), &values),
+            faer::Side::Lower,
+            LltRegularization::default(),
+            faer::Par::Seq,
+            MemStack::new(&mut stack),
+            Default::default(),
+        )
+        .expect("a flat plate's tangent is positive definite");
+        old.push(t.elapsed().as_secs_f64());
+        let t = Instant::now();
+        assert!(s.factorize_llt(&values));
+        new.push(t.elapsed().as_secs_f64());
+    }
+    old.sort_by(f64::total_cmp);
+    new.sort_by(f64::total_cmp);
+    (
+        pat.n,
+        values.len(),
+        s.factor_nnz(),
+        old[old.len() / 2] * 1e3,
+        new[new.len() / 2] * 1e3,
+    )
+}
+
 /// Prints the table.
 pub fn print_bench(repeats: usize) {
+    println!(
+        "numeric LLT of a flat plate's tangent, alternately (median of {} pairs):",
+        4 * repeats + 1
+    );
+    println!("| plate | unknowns | nnz(K) | nnz(L) | faer permuting [ms] | pre-permuted [ms] |");
+    println!("|---|---|---|---|---|---|");
+    for n in [16, 24, 32] {
+        let (u, k, l, a, b) = factorization_paths(n, 4 * repeats + 1);
+        println!("| {n}x{n} | {u} | {k} | {l} | {a:.3} | {b:.3} |");
+    }
+    println!();
     println!(
         "{:<22} {:>7} {:>9} {:>9} {:>11} {:>11} {:>11} {:>11} {:>6} {:>8} {:>9}",
         "problem",
