@@ -126,6 +126,16 @@ pub struct MinimizeOptions {
     /// iteration limit: on the 16×16 Miura-ori ramp one ran 53 iterations with steps of
     /// 3e-8 m down to 1e-21 m, behind shifts of 1e13 to 1e30, before its limit of 60.
     pub stall_motion: f64,
+    /// A shifted factor (K + μM, μ > 0, where K is not positive definite) serves up to this many
+    /// further iterations while each of its full steps lowers the residual, before a new tangent
+    /// is assembled. Default 4. Such iterations crawl (the residual falls by about 1% per
+    /// iteration where a large shift damps the soft modes), and a new tangent at every one of
+    /// them cost an assembly and two to three LLᵀ attempts of the shift search: on the Z-fold
+    /// 20×10 ramp one increment took 32 tangents and 90 factorizations so (`membrane bench
+    /// --paths`, tangents / factorizations, 0 against 4: Z-fold 186/257 → 158/191, 16×16 878/1578
+    /// → 669/1033, 10×10 459/593 → 482/640, 8×8 341/376 → 341/369, 4×4 356/415 → 356/408;
+    /// 8: 156/181, 629/899, 522/709, 341/369, 356/408).
+    pub shifted_reuse: usize,
 }
 
 /// The window of [`MinimizeOptions::stall_motion`].
@@ -142,6 +152,7 @@ impl Default for MinimizeOptions {
             quasi_newton: 5,
             max_travel: f64::INFINITY,
             stall_motion: 0.0,
+            shifted_reuse: 4,
         }
     }
 }
@@ -492,6 +503,8 @@ pub fn minimize<S: EnergySystem>(
     let mut assembled_here = false;
     let mut qn = QuasiNewton::new(opts.quasi_newton);
     let mut qn_base = kept.counters.factorizations;
+    // Iterations served by the current shifted factor after the one it was made for.
+    let mut shifted_served = 0;
     let start = if opts.max_travel.is_finite() {
         x.to_vec()
     } else {
@@ -590,6 +603,7 @@ pub fn minimize<S: EnergySystem>(
             history.push_back((norms.residual, 0.0));
         }
         if refresh_next {
+            shifted_served = 0;
             // A larger shift of the fresh tangent at this very point needs no new assembly.
             let ok = if mu_next > 0.0 && assembled_here {
                 kept.factor(system, metric, x, displacement, mu_next, norms.residual)?
@@ -689,10 +703,15 @@ pub fn minimize<S: EnergySystem>(
                 norms = nt;
                 accepted = true;
                 // The kept matrix serves while the residual contracts fast (Newton's end game,
-                // small steps); a shifted one only served to get here. The first step from the
-                // start keeps its matrix whatever it did (it removes the predictor's error, the
-                // next step shows whether the matrix still serves).
-                if kept.mu > 0.0 || trial > 0 || (ratio > opts.refresh_ratio && it > 0) {
+                // small steps). A shifted one serves up to `shifted_reuse` more full steps
+                // that lower the residual (a crawl through a region where K is not positive
+                // definite), then a new tangent shows whether K is positive definite again.
+                // The first step from the start keeps its matrix whatever it did (it removes the
+                // predictor's error, the next step shows whether the matrix still serves).
+                let shifted = kept.mu > 0.0;
+                if shifted && trial == 0 && ratio < 1.0 && shifted_served < opts.shifted_reuse {
+                    shifted_served += 1;
+                } else if shifted || trial > 0 || (ratio > opts.refresh_ratio && it > 0) {
                     refresh_next = true;
                     mu_next = 0.0;
                 }
@@ -1028,6 +1047,54 @@ mod tests {
             max_step: 0.2,
             ..MinimizeOptions::default()
         }
+    }
+
+    /// A crawl through the region where K is not positive definite (|y| < √(c/3b)) from
+    /// y = −0.1 in steps of at most 0.01: the shifted factor serves the next iterations, far
+    /// fewer tangents and factorizations than a new tangent at every one in as many
+    /// iterations, the same minimum, certified.
+    #[test]
+    fn a_shifted_factor_serves_a_crawl() {
+        let metric = toy_metric();
+        let run = |reuse: usize| {
+            let mut toy = Toy::new();
+            let mut kept = IterationMatrix::new(&toy.pattern).unwrap();
+            let mut x = vec![-0.2, -0.1];
+            let o = MinimizeOptions {
+                max_step: 0.01,
+                shifted_reuse: reuse,
+                ..opts()
+            };
+            let rep = minimize(
+                &mut toy,
+                &mut kept,
+                &metric,
+                &mut x,
+                Control::Force(0.0),
+                0.0,
+                &o,
+            )
+            .unwrap();
+            assert!(kept.point().is_some(), "certified: {rep:?}");
+            (x, kept.counters, rep)
+        };
+        let (x0, c0, r0) = run(0);
+        let (x4, c4, r4) = run(4);
+        let (_, y0) = limit_point();
+        for x in [&x0, &x4] {
+            assert!(
+                (x[1] - y0).abs() < 1e-9 && (x[0] - y0).abs() < 1e-9,
+                "{x:?}"
+            );
+        }
+        assert!(r0.shifted >= 3, "the crawl is shifted: {r0:?}");
+        // Measured: 41 tangents and 88 factorizations (19 shifted) against 25 and 43, both in 46
+        // iterations.
+        assert!(
+            4 * c4.tangents <= 3 * c0.tangents && 2 * c4.factorizations <= c0.factorizations,
+            "reuse 4: {c4:?} against 0: {c0:?} ({r4:?}, {r0:?})"
+        );
+        assert!(r4.iterations <= r0.iterations + 2, "{r4:?} against {r0:?}");
     }
 
     #[test]
