@@ -83,6 +83,18 @@ fn exit_status_tells_failures_apart() {
     assert_eq!(c, Some(2), "{e}");
     let (c, e) = status(&["run", &scene, "--mesh", "abc"]);
     assert_eq!(c, Some(2), "{e}");
+    // A bench's mesh outside the scene's range, or no timed steps: a failure, not a panic.
+    for args in [
+        &["bench", "--stepping", "0"][..],
+        &["bench", "--stepping", "99999"],
+        &["bench", "--stepping", "2", "--steps", "0"],
+        &["bench", "--paths", "0"],
+        &["bench", "--dynamics", "0"],
+    ] {
+        let (c, e) = status(args);
+        assert_eq!(c, Some(1), "{args:?}: {e}");
+        assert!(!e.contains("panicked"), "{args:?}: {e}");
+    }
     // The quasi-static path to the full load ends at rho = 0.9972: a plan to 0.999 has no path.
     let (c, e) = status(&["plan", &scene, "--rho-end", "0.999"]);
     assert_eq!(c, Some(1), "{e}");

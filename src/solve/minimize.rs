@@ -134,7 +134,8 @@ pub struct MinimizeOptions {
     /// 20×10 ramp one increment took 32 tangents and 90 factorizations so (`membrane bench
     /// --paths`, tangents / factorizations, 0 against 4: Z-fold 186/257 → 158/191, 16×16 878/1578
     /// → 669/1033, 10×10 459/593 → 482/640, 8×8 341/376 → 341/369, 4×4 356/415 → 356/408;
-    /// 8: 156/181, 629/899, 522/709, 341/369, 356/408).
+    /// 8: 156/181, 629/899, 522/709, 341/369, 356/408). The shifted factor of an escape from
+    /// a saddle serves its next step only.
     pub shifted_reuse: usize,
 }
 
@@ -575,6 +576,9 @@ pub fn minimize<S: EnergySystem>(
                 }
                 Escape::Moved => {
                     report.escapes += 1;
+                    // The escape's shifted factor serves its next step only, as before
+                    // `shifted_reuse` (which is for crawls).
+                    shifted_served = opts.shifted_reuse;
                     if let Some(h) = history.back_mut() {
                         h.1 = f64::INFINITY;
                     }

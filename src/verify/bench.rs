@@ -301,6 +301,7 @@ pub fn print_path_bench(
         let mut sc = miura.clone();
         sc.simulation.fidelity = crate::scene::Fidelity::Flexible;
         sc.mesh.n = n;
+        sc.validate().map_err(|e| e.to_string())?;
         rows.push(path_bench(&format!("miura {n}x{n}"), &sc, 20, repeats)?);
         print_path_rows(&rows[rows.len() - 1..], rows.len() == 1);
     }
@@ -448,6 +449,7 @@ pub fn miura_slope_bench(n: u32, repeats: usize) -> Result<DynBenchRow, String> 
     sc.simulation.fidelity = crate::scene::Fidelity::Flexible;
     sc.simulation.mode = crate::scene::Mode::Dynamic;
     sc.mesh.n = n;
+    sc.validate().map_err(|e| e.to_string())?;
     let law = crate::crease::CreaseLaw::default_law();
     let (full, t_end, step): (f64, f64, f64) = (sc.actuators[0].full_load, 10.0, 0.05);
     let mut runs = Vec::new();
@@ -559,6 +561,10 @@ pub fn stepping_bench(
     sc.mesh.n = n;
     if let Some(p) = grading {
         sc.mesh.crease_grading = p;
+    }
+    sc.validate().map_err(|e| e.to_string())?;
+    if steps == 0 {
+        return Err("the stepping bench needs at least one timed step".into());
     }
     let law = crate::crease::CreaseLaw::default_law();
     let mut runs = Vec::new();
