@@ -340,6 +340,14 @@ fn progress(n: u64, what: &str) -> indicatif::ProgressBar {
 
 /// A spinner on stderr with the elapsed time, for a long stage that reports nothing as it goes;
 /// drawn only on a terminal.
+/// A bench's comma-separated mesh sizes (`--paths 4,8`).
+fn mesh_list(meshes: &str) -> Result<Vec<u32>, String> {
+    meshes
+        .split(',')
+        .map(|m| m.trim().parse().map_err(|_| format!("bad mesh {m:?}")))
+        .collect()
+}
+
 fn spinner(what: &str) -> indicatif::ProgressBar {
     let s = indicatif::ProgressBar::new_spinner();
     s.set_style(
@@ -650,10 +658,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             steps,
             ..
         } => {
-            let meshes: Vec<u32> = meshes
-                .split(',')
-                .map(|m| m.trim().parse().map_err(|_| format!("bad mesh {m:?}")))
-                .collect::<Result<_, String>>()?;
+            let meshes = mesh_list(&meshes)?;
             let spin = spinner("bench --stepping");
             let r = membrane::verify::bench::print_stepping_bench(&meshes, steps, repeats);
             spin.finish_and_clear();
@@ -690,10 +695,7 @@ fn run(cli: Cli) -> Result<(), Failure> {
             sheet,
             ..
         } => {
-            let meshes: Vec<u32> = meshes
-                .split(',')
-                .map(|m| m.trim().parse().map_err(|_| format!("bad mesh {m:?}")))
-                .collect::<Result<_, String>>()?;
+            let meshes = mesh_list(&meshes)?;
             let spin = spinner("bench --paths");
             let r = membrane::verify::bench::print_path_bench(&meshes, !no_zfold, sheet, repeats);
             spin.finish_and_clear();

@@ -252,39 +252,36 @@ impl SparseSolver {
         assert_eq!(rhs.len(), self.n);
         let kind = self.state.ok_or(LinearError::NotFactorized)?;
         if kind == FactorKind::Lu {
+            // The LU is of A itself, unpermuted.
             let mat = MatMut::from_column_major_slice_mut(rhs, self.n, 1);
             self.lu
                 .as_ref()
                 .unwrap()
                 .solve_in_place_with_conj(Conj::No, mat);
-            return if rhs.iter().all(|v| v.is_finite()) {
-                Ok(())
-            } else {
-                Err(LinearError::NonFinite)
-            };
-        }
-        for (&i, &b) in self.inv.iter().zip(rhs.iter()) {
-            self.p_rhs[i] = b;
-        }
-        let mat = MatMut::from_column_major_slice_mut(&mut self.p_rhs, self.n, 1);
-        match kind {
-            FactorKind::Cholesky => LltRef::new(&self.chol, &self.l_values)
-                .solve_in_place_with_conj(
+        } else {
+            for (&i, &b) in self.inv.iter().zip(rhs.iter()) {
+                self.p_rhs[i] = b;
+            }
+            let mat = MatMut::from_column_major_slice_mut(&mut self.p_rhs, self.n, 1);
+            let stack = MemStack::new(&mut self.solve_stack);
+            if kind == FactorKind::Cholesky {
+                LltRef::new(&self.chol, &self.l_values).solve_in_place_with_conj(
                     Conj::No,
                     mat,
                     Par::Seq,
-                    MemStack::new(&mut self.solve_stack),
-                ),
-            FactorKind::Ldlt => LdltRef::new(&self.chol, &self.l_values).solve_in_place_with_conj(
-                Conj::No,
-                mat,
-                Par::Seq,
-                MemStack::new(&mut self.solve_stack),
-            ),
-            FactorKind::Lu => unreachable!("solved above"),
-        }
-        for (&i, x) in self.inv.iter().zip(rhs.iter_mut()) {
-            *x = self.p_rhs[i];
+                    stack,
+                );
+            } else {
+                LdltRef::new(&self.chol, &self.l_values).solve_in_place_with_conj(
+                    Conj::No,
+                    mat,
+                    Par::Seq,
+                    stack,
+                );
+            }
+            for (&i, x) in self.inv.iter().zip(rhs.iter_mut()) {
+                *x = self.p_rhs[i];
+            }
         }
         if rhs.iter().all(|v| v.is_finite()) {
             Ok(())

@@ -242,6 +242,18 @@ pub struct PathBenchRow {
     pub total: f64,
 }
 
+/// The shipped Miura-ori unit (fmu/scenes/miura.toml), flexible, on an `n × n` mesh, with
+/// `edit` applied, validated (a mesh out of range is an error, not a panic in the mesh builder).
+fn flexible_miura(n: u32, edit: impl FnOnce(&mut crate::Scene)) -> Result<crate::Scene, String> {
+    let mut sc = crate::Scene::from_toml_str(include_str!("../../fmu/scenes/miura.toml"))
+        .map_err(|e| e.to_string())?;
+    sc.simulation.fidelity = crate::scene::Fidelity::Flexible;
+    sc.mesh.n = n;
+    edit(&mut sc);
+    sc.validate().map_err(|e| e.to_string())?;
+    Ok(sc)
+}
+
 /// Times the quasi-static ramp of `scene` (flexible) to its full load in `steps` steps,
 /// `repeats` times; the row of the median run.
 pub fn path_bench(
@@ -294,14 +306,9 @@ pub fn print_path_bench(
     sheet: bool,
     repeats: usize,
 ) -> Result<(), String> {
-    let miura = crate::Scene::from_toml_str(include_str!("../../fmu/scenes/miura.toml"))
-        .map_err(|e| e.to_string())?;
     let mut rows = Vec::new();
     for &n in meshes {
-        let mut sc = miura.clone();
-        sc.simulation.fidelity = crate::scene::Fidelity::Flexible;
-        sc.mesh.n = n;
-        sc.validate().map_err(|e| e.to_string())?;
+        let sc = flexible_miura(n, |_| {})?;
         rows.push(path_bench(&format!("miura {n}x{n}"), &sc, 20, repeats)?);
         print_path_rows(&rows[rows.len() - 1..], rows.len() == 1);
     }
@@ -444,12 +451,7 @@ pub fn falling_plate_bench(t_end: f64, repeats: usize, adaptive: bool) -> DynBen
 pub fn miura_slope_bench(n: u32, repeats: usize) -> Result<DynBenchRow, String> {
     use crate::flexible::FlexibleModel;
     use crate::simulation::Model;
-    let mut sc = crate::Scene::from_toml_str(include_str!("../../fmu/scenes/miura.toml"))
-        .map_err(|e| e.to_string())?;
-    sc.simulation.fidelity = crate::scene::Fidelity::Flexible;
-    sc.simulation.mode = crate::scene::Mode::Dynamic;
-    sc.mesh.n = n;
-    sc.validate().map_err(|e| e.to_string())?;
+    let sc = flexible_miura(n, |sc| sc.simulation.mode = crate::scene::Mode::Dynamic)?;
     let law = crate::crease::CreaseLaw::default_law();
     let (full, t_end, step): (f64, f64, f64) = (sc.actuators[0].full_load, 10.0, 0.05);
     let mut runs = Vec::new();
@@ -555,14 +557,11 @@ pub fn stepping_bench(
 ) -> Result<SteppingRow, String> {
     use crate::flexible::FlexibleModel;
     use crate::simulation::Model;
-    let mut sc = crate::Scene::from_toml_str(include_str!("../../fmu/scenes/miura.toml"))
-        .map_err(|e| e.to_string())?;
-    sc.simulation.fidelity = crate::scene::Fidelity::Flexible;
-    sc.mesh.n = n;
-    if let Some(p) = grading {
-        sc.mesh.crease_grading = p;
-    }
-    sc.validate().map_err(|e| e.to_string())?;
+    let sc = flexible_miura(n, |sc| {
+        if let Some(p) = grading {
+            sc.mesh.crease_grading = p;
+        }
+    })?;
     if steps == 0 {
         return Err("the stepping bench needs at least one timed step".into());
     }
