@@ -320,8 +320,11 @@ fn cheap_outputs_are_the_outputs_without_the_element_sums() {
 /// A controller's steps (1 ms, F1 rising by 1 mN a step from 0.5 N) start from the cubic
 /// through the last path points (`PathParameters::uniform_order`) and converge with the kept
 /// factor: about one tangent in three steps (the first steps before the points are evenly
-/// spaced, and the certifications of stability every `stale_motion`), where the tangent
-/// predictor takes one a step. Both land on the same equilibria, also when the input turns back.
+/// spaced, and the certifications of stability every `stale_motion`). From the tangent
+/// predictor the kept factor now serves too (it is judged by its corrections,
+/// `MinimizeOptions::contraction`; before that the tangent predictor took a tangent a step),
+/// at about 2.6 times the residuals. Both land on the same equilibria, also when the input
+/// turns back.
 #[test]
 fn a_controllers_steps_extrapolate_the_path_and_keep_the_factor() {
     let sc = flexible_miura(4);
@@ -354,11 +357,12 @@ fn a_controllers_steps_extrapolate_the_path_and_keep_the_factor() {
     let (t3, r3, rho3, q3) = run(3);
     let (t0, r0, rho0, q0) = run(0);
     println!("30 steps: {t3} tangents, {r3} residuals extrapolated; {t0}, {r0} with the tangent predictor");
+    // Measured: 10 tangents and 107 residuals against 10 and 280.
     assert!(
-        t3 <= 12 && 2 * t3 < t0,
+        t3 <= 12 && t3 <= t0,
         "{t3} tangents in 30 steps against {t0}"
     );
-    assert!(t0 >= 25, "the tangent predictor took {t0} tangents");
+    assert!(2 * r3 < r0, "{r3} residuals in 30 steps against {r0}");
     let max_diff = |a: &[f64], b: &[f64]| {
         a.iter()
             .zip(b)

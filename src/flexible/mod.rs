@@ -49,7 +49,19 @@ pub struct FormFinding {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PathParameters {
     /// Largest node motion of an accepted increment, × size (default 0.1); a longer increment
-    /// is cut in half. The next increment aims at half of it.
+    /// is cut in half. The next increment aims at half of it. It also sets how densely a
+    /// recorded path (`membrane study`, `membrane plan`) samples the steep start. Measured at
+    /// 0.2 (`membrane bench --paths`, tangents / factorizations, 0.1 against 0.2): 4×4 356/408
+    /// → 287/347, 6×6 308/325 → 238/279, 8×8 341/369 → 285/351, 10×10 482/640 → 391/531, 16×16
+    /// 669/1033 → 525/784, Z-fold 20×10 158/191 → 158/205, the same equilibria (where
+    /// `scripts/compare_paths.py` flagged a difference, a direct run in small steps to that
+    /// load reaches the new path's point: the old path's linear interpolation was off); but
+    /// the sparser recorded paths interpolate worse: the plan from the 4×4 path replays within
+    /// 5.5e-3 of its line instead of 4.0e-3, and 16 instead of 24 of 25 displacement-driven
+    /// points lie within 5e-4 of the interpolated force-driven path (`tests/flexible_models.rs`;
+    /// at 0.15: 5.5e-3). Exact Newton from the tangent predictor (a new tangent every iteration,
+    /// full steps) takes 3, 4, 5 and 7 tangents to the tolerance for increments that move the
+    /// 8×8 unit's nodes by 0.5, 1.0, 1.9 and 3.6 mm, and leaves the stable region at 5.5 mm.
     pub max_motion: f64,
     /// Largest distance, × size, of an increment's solution from its predictor (default 0.05):
     /// farther, the path is not smooth over the increment (a jump), which is cut in half

@@ -137,6 +137,22 @@ pub struct MinimizeOptions {
     /// 8: 156/181, 629/899, 522/709, 341/369, 356/408). The shifted factor of an escape from
     /// a saddle serves its next step only.
     pub shifted_reuse: usize,
+    /// Natural monotonicity test (Deuflhard's simplified Newton correction, in the factor's
+    /// energy norm) for the factor a call starts with: a full step with it whose residual fell
+    /// by less than `refresh_ratio` keeps the factor when the next correction with it is short,
+    /// √(r₊ᵀA⁻¹r₊) ≤ `contraction` × √(rᵀA⁻¹r) (r, r₊ the residuals before and after the step),
+    /// and else a new tangent is assembled as before. The residual's norm weighs the membranes'
+    /// stiff forces; a step along a soft mode raises them to second order while the
+    /// energy-norm correction, what Newton's convergence is about, shrinks. Default 0.5 (0:
+    /// off). Only until the call assembles its first tangent: the small steps of a
+    /// controller's loop, which start from the kept factor. Measured (`membrane bench
+    /// --stepping 4,8`, tangents per 1 mN step, off against 0.5): 4×4 uniform 0.81 → 0.55,
+    /// 8×8 graded 0.61 → 0.53, 8×8 uniform 1.09 → 0.77, 4×4 graded 0.30 → 0.30; 0.25 and 0.75:
+    /// 0.60, 0.57, 0.86 and 0.54, 0.55, 0.74. For every iterate (the ramps' increments, which
+    /// start with a new tangent) it moved the ramps' work by −15% to +11% per mesh
+    /// (`membrane bench --paths`, tangents: 4×4 356 → 302, 8×8 341 → 333, 10×10 482 → 427,
+    /// 16×16 669 → 736, Z-fold 20×10 158 → 176).
+    pub contraction: f64,
 }
 
 /// The window of [`MinimizeOptions::stall_motion`].
@@ -154,6 +170,7 @@ impl Default for MinimizeOptions {
             max_travel: f64::INFINITY,
             stall_motion: 0.0,
             shifted_reuse: 4,
+            contraction: 0.5,
         }
     }
 }
@@ -506,6 +523,11 @@ pub fn minimize<S: EnergySystem>(
     let mut qn_base = kept.counters.factorizations;
     // Iterations served by the current shifted factor after the one it was made for.
     let mut shifted_served = 0;
+    // The energy-norm length √(−rᵀp) of the last full step with the factor the call started
+    // with, when its residual fell slowly: the next correction decides whether it serves
+    // (`contraction`).
+    let mut pending_contraction: Option<f64> = None;
+    let call_tangents = kept.counters.tangents;
     let start = if opts.max_travel.is_finite() {
         x.to_vec()
     } else {
@@ -579,6 +601,7 @@ pub fn minimize<S: EnergySystem>(
                     // The escape's shifted factor serves its next step only, as before
                     // `shifted_reuse` (which is for crawls).
                     shifted_served = opts.shifted_reuse;
+                    pending_contraction = None;
                     if let Some(h) = history.back_mut() {
                         h.1 = f64::INFINITY;
                     }
@@ -606,33 +629,48 @@ pub fn minimize<S: EnergySystem>(
             }
             history.push_back((norms.residual, 0.0));
         }
-        if refresh_next {
-            shifted_served = 0;
-            // A larger shift of the fresh tangent at this very point needs no new assembly.
-            let ok = if mu_next > 0.0 && assembled_here {
-                kept.factor(system, metric, x, displacement, mu_next, norms.residual)?
-            } else {
-                kept.refresh(system, metric, x, lambda, displacement, mu_next)?
-            };
-            assembled_here = true;
-            if !ok {
-                report.shifted += 1;
+        let (fresh, dl) = loop {
+            if refresh_next {
+                shifted_served = 0;
+                // A larger shift of the fresh tangent at this very point needs no new assembly.
+                let ok = if mu_next > 0.0 && assembled_here {
+                    kept.factor(system, metric, x, displacement, mu_next, norms.residual)?
+                } else {
+                    kept.refresh(system, metric, x, lambda, displacement, mu_next)?
+                };
+                assembled_here = true;
+                if !ok {
+                    report.shifted += 1;
+                }
+                refresh_next = false;
             }
-            refresh_next = false;
-        }
-        let fresh = kept.at.as_slice() == &x[..];
-        // The pair of the last accepted step, where the factor is still the one it was taken
-        // with (force control, unshifted).
-        if kept.counters.factorizations != qn_base || displacement || kept.mu > 0.0 {
-            qn.clear();
-            qn_base = kept.counters.factorizations;
-        } else {
-            qn.update(&r);
-        }
-        // Step p = −A⁻¹r, under displacement control with the bordering that keeps Qᵀx = U
-        // (under force control with the BFGS corrections of the kept factor).
-        let dl = direction(kept, &mut qn, &r, &q, g, displacement, &mut p)
-            .ok_or(SolveError::Diverged { iteration: it })??;
+            let fresh = kept.at.as_slice() == &x[..];
+            // The pair of the last accepted step, where the factor is still the one it was
+            // taken with (force control, unshifted).
+            if kept.counters.factorizations != qn_base || displacement || kept.mu > 0.0 {
+                qn.clear();
+                qn_base = kept.counters.factorizations;
+            } else {
+                qn.update(&r);
+            }
+            // Step p = −A⁻¹r, under displacement control with the bordering that keeps
+            // Qᵀx = U (under force control with the BFGS corrections of the kept factor).
+            let dl = direction(kept, &mut qn, &r, &q, g, displacement, &mut p)
+                .ok_or(SolveError::Diverged { iteration: it })??;
+            // The natural monotonicity test: the correction too long, a new tangent here (the
+            // solve just made is dropped).
+            if let Some(before) = pending_contraction.take() {
+                let after = (-dot(&r, &p)).max(0.0).sqrt();
+                // (A NaN is not short.)
+                let short = after <= opts.contraction * before;
+                if !short {
+                    refresh_next = true;
+                    mu_next = 0.0;
+                    continue;
+                }
+            }
+            break (fresh, dl);
+        };
         stepped = true;
         // The load-factor change of the step: A = K + μM + kq·QQᵀ and QᵀΔx = −g give
         // (K + μM)Δx = −r + (dl + kq·g)Q.
@@ -712,12 +750,26 @@ pub fn minimize<S: EnergySystem>(
                 // definite), then a new tangent shows whether K is positive definite again.
                 // The first step from the start keeps its matrix whatever it did (it removes the
                 // predictor's error, the next step shows whether the matrix still serves).
+                // A full step with the factor the call started with whose residual fell slowly
+                // leaves the decision to the next correction (`contraction`).
                 let shifted = kept.mu > 0.0;
+                let natural = opts.contraction > 0.0
+                    && !displacement
+                    && alpha == 1.0
+                    && slope < 0.0
+                    && kept.counters.tangents == call_tangents;
                 if shifted && trial == 0 && ratio < 1.0 && shifted_served < opts.shifted_reuse {
                     shifted_served += 1;
-                } else if shifted || trial > 0 || (ratio > opts.refresh_ratio && it > 0) {
+                } else if shifted || trial > 0 {
                     refresh_next = true;
                     mu_next = 0.0;
+                } else if ratio > opts.refresh_ratio && it > 0 {
+                    if natural {
+                        pending_contraction = Some((-slope).sqrt());
+                    } else {
+                        refresh_next = true;
+                        mu_next = 0.0;
+                    }
                 }
                 break;
             }
@@ -1424,5 +1476,113 @@ mod tests {
             lazy.counters,
             kept.counters
         );
+    }
+
+    /// W(u, v) = ½k_s(u + ½a v²)² + ½k_b v², loaded on v: a stiff "membrane" u whose stretch
+    /// u + ½a v² a turn v of the soft "fold" makes at second order. The equilibrium is
+    /// u = −½a v², v = λ/k_b.
+    struct Fold {
+        pattern: SparsePattern,
+        k: [f64; 3],
+        load: Vec<f64>,
+    }
+    const FOLD_KS: f64 = 1e6;
+    const FOLD_KB: f64 = 1.0;
+    const FOLD_A: f64 = 1.0;
+    impl Fold {
+        fn new() -> Fold {
+            Fold {
+                pattern: SparsePattern::new(2, &[vec![Some(0), Some(1)]]),
+                k: [0.0; 3],
+                load: vec![0.0, 1.0],
+            }
+        }
+        fn stretch(x: &[f64]) -> f64 {
+            x[0] + 0.5 * FOLD_A * x[1] * x[1]
+        }
+    }
+    impl NonlinearSystem for Fold {
+        fn num_unknowns(&self) -> usize {
+            2
+        }
+        fn pattern(&self) -> &SparsePattern {
+            &self.pattern
+        }
+        fn residual(&mut self, x: &[f64], lambda: f64, r: &mut [f64]) -> ResidualNorms {
+            let e = Fold::stretch(x);
+            r[0] = FOLD_KS * e;
+            r[1] = FOLD_KS * e * FOLD_A * x[1] + FOLD_KB * x[1] - lambda;
+            ResidualNorms {
+                residual: dot(r, r).sqrt(),
+                load: lambda.abs(),
+                reaction: 1.0,
+                floor: 0.0,
+            }
+        }
+        fn residual_and_tangent(&mut self, x: &[f64], lambda: f64, r: &mut [f64]) -> ResidualNorms {
+            let (e, v) = (Fold::stretch(x), x[1]);
+            self.k = [
+                FOLD_KS,
+                FOLD_KS * FOLD_A * v,
+                FOLD_KS * (FOLD_A * v).powi(2) + FOLD_KS * e * FOLD_A + FOLD_KB,
+            ];
+            self.residual(x, lambda, r)
+        }
+        fn tangent_values(&self) -> &[f64] {
+            &self.k
+        }
+    }
+    impl EnergySystem for Fold {
+        fn internal_energy(&mut self, x: &[f64]) -> f64 {
+            0.5 * FOLD_KS * Fold::stretch(x).powi(2) + 0.5 * FOLD_KB * x[1] * x[1]
+        }
+        fn load_vector(&self) -> &[f64] {
+            &self.load
+        }
+        fn motion(&self, dx: &[f64]) -> f64 {
+            dx[0].abs().max(dx[1].abs())
+        }
+    }
+
+    /// Small load steps of the fold from the kept factor (a controller's loop): each step's
+    /// straight start stretches the stiff "membrane" at second order, so the residual falls
+    /// slowly or rises while the energy-norm corrections shrink. Judged by the residual alone
+    /// every step assembles a tangent; by the natural monotonicity test the kept factor serves
+    /// most of them. The same equilibria.
+    #[test]
+    fn a_kept_factor_judged_by_its_corrections_serves_small_steps_of_a_fold() {
+        let metric = toy_metric();
+        let run = |contraction: f64| {
+            let mut sys = Fold::new();
+            let mut kept = IterationMatrix::new(&sys.pattern).unwrap();
+            let v0 = 0.3;
+            let mut x = vec![-0.5 * FOLD_A * v0 * v0, v0];
+            let o = MinimizeOptions {
+                stale_motion: 1.0,
+                contraction,
+                tol_residual: 1e-10,
+                ..opts()
+            };
+            for i in 0..=20 {
+                let l = FOLD_KB * v0 + 3e-4 * i as f64;
+                minimize(
+                    &mut sys,
+                    &mut kept,
+                    &metric,
+                    &mut x,
+                    Control::Force(l),
+                    l,
+                    &o,
+                )
+                .unwrap();
+                assert!((x[1] - l / FOLD_KB).abs() < 1e-9, "{x:?} at {l}");
+                assert!(Fold::stretch(&x).abs() < 1e-12, "{x:?} at {l}");
+            }
+            kept.counters
+        };
+        let (off, on) = (run(0.0), run(0.5));
+        // Measured: 21 tangents (one a step) against 6.
+        assert!(off.tangents >= 20, "{off:?}");
+        assert!(3 * on.tangents <= off.tangents, "{on:?} against {off:?}");
     }
 }
