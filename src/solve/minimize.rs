@@ -1018,31 +1018,34 @@ mod tests {
     use crate::assembly::SparsePattern;
     use crate::solve::newton::{newton_solve, NewtonOptions, ResidualNorms};
 
-    /// W(x, y) = ½k(x − y)² + ¼b y⁴ − ½c y²: a spring x–y in series with a double well in y,
-    /// loaded on x. y = 0 is a saddle of Π for small loads; the minima are at y² ≈ c/b.
-    struct Toy {
+    /// A two-unknown energy for the tests: W(x), its gradient and its Hessian (lower CSC
+    /// (0,0), (1,0), (1,1)), loaded by λ·`load`.
+    struct TwoDof {
         pattern: SparsePattern,
         k: [f64; 3],
         load: Vec<f64>,
+        energy: fn(&[f64]) -> f64,
+        grad: fn(&[f64]) -> [f64; 2],
+        hessian: fn(&[f64]) -> [f64; 3],
     }
-    const KS: f64 = 10.0;
-    const B: f64 = 4.0;
-    const C: f64 = 1.0;
-
-    impl Toy {
-        fn new() -> Toy {
-            Toy {
+    impl TwoDof {
+        fn new(
+            load: [f64; 2],
+            energy: fn(&[f64]) -> f64,
+            grad: fn(&[f64]) -> [f64; 2],
+            hessian: fn(&[f64]) -> [f64; 3],
+        ) -> TwoDof {
+            TwoDof {
                 pattern: SparsePattern::new(2, &[vec![Some(0), Some(1)]]),
                 k: [0.0; 3],
-                load: vec![1.0, 0.0],
+                load: load.to_vec(),
+                energy,
+                grad,
+                hessian,
             }
         }
-        fn grad(x: &[f64]) -> [f64; 2] {
-            let s = KS * (x[0] - x[1]);
-            [s, -s + B * x[1].powi(3) - C * x[1]]
-        }
     }
-    impl NonlinearSystem for Toy {
+    impl NonlinearSystem for TwoDof {
         fn num_unknowns(&self) -> usize {
             2
         }
@@ -1050,9 +1053,9 @@ mod tests {
             &self.pattern
         }
         fn residual(&mut self, x: &[f64], lambda: f64, r: &mut [f64]) -> ResidualNorms {
-            let g = Toy::grad(x);
-            r[0] = g[0] - lambda;
-            r[1] = g[1];
+            let g = (self.grad)(x);
+            r[0] = g[0] - lambda * self.load[0];
+            r[1] = g[1] - lambda * self.load[1];
             ResidualNorms {
                 residual: dot(r, r).sqrt(),
                 load: lambda.abs(),
@@ -1061,17 +1064,16 @@ mod tests {
             }
         }
         fn residual_and_tangent(&mut self, x: &[f64], lambda: f64, r: &mut [f64]) -> ResidualNorms {
-            // Lower CSC of [[k, −k], [−k, k + 3b y² − c]]: (0,0), (1,0), (1,1).
-            self.k = [KS, -KS, KS + 3.0 * B * x[1] * x[1] - C];
+            self.k = (self.hessian)(x);
             self.residual(x, lambda, r)
         }
         fn tangent_values(&self) -> &[f64] {
             &self.k
         }
     }
-    impl EnergySystem for Toy {
+    impl EnergySystem for TwoDof {
         fn internal_energy(&mut self, x: &[f64]) -> f64 {
-            0.5 * KS * (x[0] - x[1]).powi(2) + 0.25 * B * x[1].powi(4) - 0.5 * C * x[1].powi(2)
+            (self.energy)(x)
         }
         fn load_vector(&self) -> &[f64] {
             &self.load
@@ -1079,6 +1081,23 @@ mod tests {
         fn motion(&self, dx: &[f64]) -> f64 {
             dx[0].abs().max(dx[1].abs())
         }
+    }
+
+    /// W(x, y) = ½k(x − y)² + ¼b y⁴ − ½c y²: a spring x–y in series with a double well in y,
+    /// loaded on x. y = 0 is a saddle of Π for small loads; the minima are at y² ≈ c/b.
+    const KS: f64 = 10.0;
+    const B: f64 = 4.0;
+    const C: f64 = 1.0;
+    fn toy() -> TwoDof {
+        TwoDof::new(
+            [1.0, 0.0],
+            |x| 0.5 * KS * (x[0] - x[1]).powi(2) + 0.25 * B * x[1].powi(4) - 0.5 * C * x[1].powi(2),
+            |x| {
+                let s = KS * (x[0] - x[1]);
+                [s, -s + B * x[1].powi(3) - C * x[1]]
+            },
+            |x| [KS, -KS, KS + 3.0 * B * x[1] * x[1] - C],
+        )
     }
 
     /// The metric of the toy's minimizations (the identity, lower CSC).
@@ -1113,7 +1132,7 @@ mod tests {
     fn a_shifted_factor_serves_a_crawl() {
         let metric = toy_metric();
         let run = |reuse: usize| {
-            let mut toy = Toy::new();
+            let mut toy = toy();
             let mut kept = IterationMatrix::new(&toy.pattern).unwrap();
             let mut x = vec![-0.2, -0.1];
             let o = MinimizeOptions {
@@ -1155,7 +1174,7 @@ mod tests {
 
     #[test]
     fn leaves_a_saddle_that_newton_stays_on() {
-        let mut toy = Toy::new();
+        let mut toy = toy();
         let mut solver = SparseSolver::new(&toy.pattern).unwrap();
         let metric = toy_metric();
         // Newton from the symmetric state stays at the unstable y = 0.
@@ -1195,7 +1214,7 @@ mod tests {
     #[test]
     fn a_minimization_that_travels_too_far_ends_early() {
         let toy_snap = |max_travel: f64| {
-            let mut toy = Toy::new();
+            let mut toy = toy();
             let mut kept = IterationMatrix::new(&toy.pattern).unwrap();
             let metric = toy_metric();
             let (lstar, y0) = limit_point();
@@ -1358,7 +1377,7 @@ mod tests {
 
     #[test]
     fn snaps_under_force_and_follows_under_displacement_control() {
-        let mut toy = Toy::new();
+        let mut toy = toy();
         let mut kept = IterationMatrix::new(&toy.pattern).unwrap();
         let metric = toy_metric();
         let (lstar, y0) = limit_point();
@@ -1410,7 +1429,7 @@ mod tests {
     /// small shift although the last one was 1e40.
     #[test]
     fn a_huge_last_shift_does_not_poison_the_next_search() {
-        let mut toy = Toy::new();
+        let mut toy = toy();
         let metric = toy_metric();
         let mut kept = IterationMatrix::new(&toy.pattern).unwrap();
         kept.mu_last = 1e40;
@@ -1423,7 +1442,7 @@ mod tests {
 
     #[test]
     fn kept_matrix_serves_many_small_increments_and_certifies_each_solution() {
-        let mut toy = Toy::new();
+        let mut toy = toy();
         let metric = toy_metric();
         let y0 = -(C / B).sqrt();
         // Certified every time (stale_motion = 0): one tangent per increment at most, fewer
@@ -1481,67 +1500,29 @@ mod tests {
     /// W(u, v) = ½k_s(u + ½a v²)² + ½k_b v², loaded on v: a stiff "membrane" u whose stretch
     /// u + ½a v² a turn v of the soft "fold" makes at second order. The equilibrium is
     /// u = −½a v², v = λ/k_b.
-    struct Fold {
-        pattern: SparsePattern,
-        k: [f64; 3],
-        load: Vec<f64>,
-    }
     const FOLD_KS: f64 = 1e6;
     const FOLD_KB: f64 = 1.0;
     const FOLD_A: f64 = 1.0;
-    impl Fold {
-        fn new() -> Fold {
-            Fold {
-                pattern: SparsePattern::new(2, &[vec![Some(0), Some(1)]]),
-                k: [0.0; 3],
-                load: vec![0.0, 1.0],
-            }
-        }
-        fn stretch(x: &[f64]) -> f64 {
-            x[0] + 0.5 * FOLD_A * x[1] * x[1]
-        }
+    fn fold_stretch(x: &[f64]) -> f64 {
+        x[0] + 0.5 * FOLD_A * x[1] * x[1]
     }
-    impl NonlinearSystem for Fold {
-        fn num_unknowns(&self) -> usize {
-            2
-        }
-        fn pattern(&self) -> &SparsePattern {
-            &self.pattern
-        }
-        fn residual(&mut self, x: &[f64], lambda: f64, r: &mut [f64]) -> ResidualNorms {
-            let e = Fold::stretch(x);
-            r[0] = FOLD_KS * e;
-            r[1] = FOLD_KS * e * FOLD_A * x[1] + FOLD_KB * x[1] - lambda;
-            ResidualNorms {
-                residual: dot(r, r).sqrt(),
-                load: lambda.abs(),
-                reaction: 1.0,
-                floor: 0.0,
-            }
-        }
-        fn residual_and_tangent(&mut self, x: &[f64], lambda: f64, r: &mut [f64]) -> ResidualNorms {
-            let (e, v) = (Fold::stretch(x), x[1]);
-            self.k = [
-                FOLD_KS,
-                FOLD_KS * FOLD_A * v,
-                FOLD_KS * (FOLD_A * v).powi(2) + FOLD_KS * e * FOLD_A + FOLD_KB,
-            ];
-            self.residual(x, lambda, r)
-        }
-        fn tangent_values(&self) -> &[f64] {
-            &self.k
-        }
-    }
-    impl EnergySystem for Fold {
-        fn internal_energy(&mut self, x: &[f64]) -> f64 {
-            0.5 * FOLD_KS * Fold::stretch(x).powi(2) + 0.5 * FOLD_KB * x[1] * x[1]
-        }
-        fn load_vector(&self) -> &[f64] {
-            &self.load
-        }
-        fn motion(&self, dx: &[f64]) -> f64 {
-            dx[0].abs().max(dx[1].abs())
-        }
+    fn fold() -> TwoDof {
+        TwoDof::new(
+            [0.0, 1.0],
+            |x| 0.5 * FOLD_KS * fold_stretch(x).powi(2) + 0.5 * FOLD_KB * x[1] * x[1],
+            |x| {
+                let e = fold_stretch(x);
+                [FOLD_KS * e, FOLD_KS * e * FOLD_A * x[1] + FOLD_KB * x[1]]
+            },
+            |x| {
+                let (e, v) = (fold_stretch(x), x[1]);
+                [
+                    FOLD_KS,
+                    FOLD_KS * FOLD_A * v,
+                    FOLD_KS * (FOLD_A * v).powi(2) + FOLD_KS * e * FOLD_A + FOLD_KB,
+                ]
+            },
+        )
     }
 
     /// Small load steps of the fold from the kept factor (a controller's loop): each step's
@@ -1553,7 +1534,7 @@ mod tests {
     fn a_kept_factor_judged_by_its_corrections_serves_small_steps_of_a_fold() {
         let metric = toy_metric();
         let run = |contraction: f64| {
-            let mut sys = Fold::new();
+            let mut sys = fold();
             let mut kept = IterationMatrix::new(&sys.pattern).unwrap();
             let v0 = 0.3;
             let mut x = vec![-0.5 * FOLD_A * v0 * v0, v0];
@@ -1576,7 +1557,7 @@ mod tests {
                 )
                 .unwrap();
                 assert!((x[1] - l / FOLD_KB).abs() < 1e-9, "{x:?} at {l}");
-                assert!(Fold::stretch(&x).abs() < 1e-12, "{x:?} at {l}");
+                assert!(fold_stretch(&x).abs() < 1e-12, "{x:?} at {l}");
             }
             kept.counters
         };
