@@ -14,8 +14,9 @@
 //!   kept factor is corrected by the BFGS pairs of the call's accepted steps,
 //!   [`super::quasi_newton`]), and the tangent is
 //!   re-assembled and refactorized only when the residual contracts by less than
-//!   [`MinimizeOptions::refresh_ratio`] per iteration, a line search fails, or at the solution
-//!   to certify stability;
+//!   [`MinimizeOptions::refresh_ratio`] per iteration (for the factor a call starts with:
+//!   and the next correction is not short, [`MinimizeOptions::contraction`]), a line search
+//!   fails, or at the solution to certify stability;
 //! * a step is accepted when Π falls by a fair share of its predicted decrease (Armijo
 //!   backtracking; the energy and the residual of a trial point come from one pass over the
 //!   elements, so the accepted trial's residual is the next iteration's);
@@ -101,8 +102,9 @@ pub struct MinimizeOptions {
     /// Largest node motion of one step (m); longer steps are scaled down. Default ∞.
     pub max_step: f64,
     /// A step that reduces the residual norm by less than this factor (or needs a shorter
-    /// step than the full one) is followed by a new tangent; after a faster one the matrix is
-    /// kept. Default 0.5: the end game of Newton's method and the small steps of a
+    /// step than the full one) is followed by a new tangent (with the factor a call starts
+    /// with, unless the next correction is short: [`Self::contraction`]); after a faster one
+    /// the matrix is kept. Default 0.5: the end game of Newton's method and the small steps of a
     /// controller's loop, where a quasi-Newton iteration (one residual, one solve) gains a bit
     /// or more at a tenth of a tangent's cost.
     pub refresh_ratio: f64,
@@ -140,7 +142,9 @@ pub struct MinimizeOptions {
     /// Natural monotonicity test (Deuflhard's simplified Newton correction, in the factor's
     /// energy norm) for the factor a call starts with: a full step with it whose residual fell
     /// by less than `refresh_ratio` keeps the factor when the next correction with it is short,
-    /// √(r₊ᵀA⁻¹r₊) ≤ `contraction` × √(rᵀA⁻¹r) (r, r₊ the residuals before and after the step),
+    /// √(−r₊ᵀp₊) ≤ `contraction` × √(−rᵀp) (r, r₊ the residuals before and after the step, p,
+    /// p₊ the directions from them: √(rᵀA⁻¹r) without BFGS pairs; with them each in the
+    /// inverse corrected by the pairs of its iteration, the next one holding one pair more),
     /// and else a new tangent is assembled as before. The residual's norm weighs the membranes'
     /// stiff forces; a step along a soft mode raises them to second order while the
     /// energy-norm correction, what Newton's convergence is about, shrinks. Default 0.5 (0:
@@ -660,9 +664,9 @@ pub fn minimize<S: EnergySystem>(
             // The natural monotonicity test: the correction too long, a new tangent here (the
             // solve just made is dropped).
             if let Some(before) = pending_contraction.take() {
-                let after = (-dot(&r, &p)).max(0.0).sqrt();
-                // (A NaN is not short.)
-                let short = after <= opts.contraction * before;
+                // A NaN, or a direction that is not one of descent, is not short.
+                let after2 = -dot(&r, &p);
+                let short = after2 >= 0.0 && after2.sqrt() <= opts.contraction * before;
                 if !short {
                     refresh_next = true;
                     mu_next = 0.0;
@@ -1561,9 +1565,13 @@ mod tests {
             }
             kept.counters
         };
-        let (off, on) = (run(0.0), run(0.5));
+        let (off, on, strict) = (run(0.0), run(0.5), run(1e-6));
         // Measured: 21 tangents (one a step) against 6.
         assert!(off.tangents >= 20, "{off:?}");
         assert!(3 * on.tangents <= off.tangents, "{on:?} against {off:?}");
+        // A test no correction passes: every such step assembles its tangent as without the
+        // test, after the one solve that judged the kept factor, and lands as well (above).
+        assert_eq!(strict.tangents, off.tangents, "{strict:?} against {off:?}");
+        assert!(strict.solves > off.solves, "{strict:?} against {off:?}");
     }
 }
