@@ -338,8 +338,6 @@ fn progress(n: u64, what: &str) -> indicatif::ProgressBar {
     bar
 }
 
-/// A spinner on stderr with the elapsed time, for a long stage that reports nothing as it goes;
-/// drawn only on a terminal.
 /// A bench's comma-separated mesh sizes (`--paths 4,8`).
 fn mesh_list(meshes: &str) -> Result<Vec<u32>, String> {
     meshes
@@ -348,6 +346,8 @@ fn mesh_list(meshes: &str) -> Result<Vec<u32>, String> {
         .collect()
 }
 
+/// A spinner on stderr with the elapsed time, for a long stage that reports nothing as it goes;
+/// drawn only on a terminal.
 fn spinner(what: &str) -> indicatif::ProgressBar {
     let s = indicatif::ProgressBar::new_spinner();
     s.set_style(
