@@ -9,7 +9,8 @@ Times, median of --repeats runs each, release builds, one process at a time:
   * FMU stepping at a controller's rate (scripts/bench_stepping.py: 1 ms steps, dF1 = 1 mN, from
     0.5 N) through fmpy on both builds' MiuraOri.fmu (this tree's on uniform meshes, as the old
     commit's, and on the scene's graded meshes).
-Prints one table with old, new and the ratio. Run it with nothing else on the machine.
+Old and new runs alternate (old, new, old, ...). Prints one table with old, new and the ratio.
+Run it with nothing else on the machine.
 
 Usage: .venv/bin/python scripts/bench_compare.py [--old 92c496b] [--meshes 4,8] [--repeats 3]
 """
@@ -28,13 +29,20 @@ def sh(cmd, cwd=ROOT, **kw):
     return subprocess.run(cmd, cwd=cwd, check=True, **kw)
 
 
-def timed(cmd, cwd, repeats):
-    ts = []
+def once(cmd, cwd):
+    t = time.perf_counter()
+    subprocess.run(cmd, cwd=cwd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    return time.perf_counter() - t
+
+
+def alternately(runs, repeats):
+    """Median wall time of each (cmd, cwd) in `runs`, run in turn `repeats` times (old, new, old,
+    new, ...), so that a drift of the machine's speed during the run falls on both sides."""
+    ts = [[] for _ in runs]
     for _ in range(repeats):
-        t = time.perf_counter()
-        subprocess.run(cmd, cwd=cwd, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-        ts.append(time.perf_counter() - t)
-    return statistics.median(ts)
+        for t, (cmd, cwd) in zip(ts, runs):
+            t.append(once(cmd, cwd))
+    return [statistics.median(t) for t in ts]
 
 
 def main():
@@ -67,15 +75,17 @@ def main():
     for n in a.meshes.split(","):
         cmd = ["./target/release/membrane", "study", "fmu/scenes/miura.toml", "--meshes", n,
                "--out", "target/bench/study"]
-        t_old = timed(cmd, old, a.repeats)
-        t_new = timed(cmd, ROOT, a.repeats)
-        rows.append((f"Miura-ori {n}x{n} ramp to 12.69 N [s]", t_old, t_new))
+        t_old, t_new = alternately([(cmd, old), (cmd, ROOT)], a.repeats)
+        rows.append((f"Miura-ori {n}x{n} ramp to 12.69 N, uniform [s]", t_old, t_new))
         print(rows[-1], flush=True)
     cmd = ["./target/release/membrane", "run", "fmu/scenes/zfold.toml", "--fidelity", "flexible",
            "--mesh", "20x10", "--time", "20", "--step", "1"]
-    rows.append(("Z-fold 20x10 ramp to 1.46 N/mm [s]", timed(cmd, old, a.repeats),
-                 timed(cmd, ROOT, a.repeats)))
-    print(rows[-1], flush=True)
+    # The old commit's Z-fold mesh is uniform; the scene grades it (p = 2.5) since issue 11.
+    t_old, t_uniform, t_graded = alternately(
+        [(cmd, old), (cmd + ["--crease-grading", "1"], ROOT), (cmd, ROOT)], a.repeats)
+    rows.append(("Z-fold 20x10 ramp to 1.46 N/mm, uniform [s]", t_old, t_uniform))
+    rows.append(("Z-fold 20x10 ramp to 1.46 N/mm, scene grading p = 2.5 [s]", t_old, t_graded))
+    print(rows[-2:], flush=True)
     out = subprocess.run(
         [sys.executable, "scripts/bench_stepping.py", str(old / "target/fmu/MiuraOri.fmu"),
          str(uniform / "MiuraOri.fmu"), str(ROOT / "target/fmu/MiuraOri.fmu"),

@@ -4,8 +4,9 @@
 For each FMU given and each mesh: instantiate (flexible, quasi-static), ramp F1 from 0 to --from
 (default 0.5 N) in 0.05 N steps (not timed), then time --steps steps of --h (default 1 ms) in which
 F1 rises by --df (default 1 mN) a step. Prints a table of the median, mean and maximum wall time per
-step (ms) over the timed steps, and the final rho. Run on two builds' FMUs side by side to quote a
-speed-up as a ratio measured in the same run.
+step (ms) over the timed steps, and the final rho. The FMUs given are instantiated side by side in
+this process and take their timed steps in turn (old, new, old, new, ...), so that a ratio between
+two builds' FMUs is measured in the same machine state.
 
 Usage: python scripts/bench_stepping.py FMU [FMU ...] [--meshes 4,8] [--steps 200]
 """
@@ -19,43 +20,50 @@ import tempfile
 import time
 
 
-def run(path: str, mesh: int, f0: float, df: float, h: float, steps: int):
-    import fmpy
-    from fmpy.fmi2 import FMU2Slave
+class Stepper:
+    """One instance of the FMU at `path`, ramped to F1 = f0 on the given mesh (not timed)."""
 
-    unzipdir = tempfile.mkdtemp()
-    try:
-        fmpy.extract(path, unzipdir)
-        md = fmpy.read_model_description(unzipdir)
-        vr = {v.name: v.valueReference for v in md.modelVariables}
-        fmu = FMU2Slave(guid=md.guid, unzipDirectory=unzipdir,
-                        modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
+    def __init__(self, path: str, mesh: int, f0: float):
+        import fmpy
+        from fmpy.fmi2 import FMU2Slave
+
+        self.unzipdir = tempfile.mkdtemp()
+        fmpy.extract(path, self.unzipdir)
+        md = fmpy.read_model_description(self.unzipdir)
+        self.vr = {v.name: v.valueReference for v in md.modelVariables}
+        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=self.unzipdir,
+                             modelIdentifier=md.coSimulation.modelIdentifier,
+                             instanceName="bench")
+        fmu, vr = self.fmu, self.vr
         fmu.instantiate(loggingOn=False)
         fmu.setupExperiment(startTime=0.0)
         fmu.enterInitializationMode()
         fmu.setInteger([vr["fidelity"], vr["mode"], vr["mesh"]], [2, 1, mesh])
         fmu.exitInitializationMode()
-        t, f = 0.0, 0.0
+        self.t, self.f = 0.0, 0.0
         ramp = max(1, round(f0 / 0.05))
         for k in range(ramp):
-            f = f0 * (k + 1) / ramp
-            fmu.setReal([vr["F1"]], [f])
-            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=0.05)
-            t += 0.05
-        times = []
-        for _ in range(steps):
-            f += df
-            fmu.setReal([vr["F1"]], [f])
-            t0 = time.perf_counter()
-            fmu.doStep(currentCommunicationPoint=t, communicationStepSize=h)
-            times.append(time.perf_counter() - t0)
-            t += h
-        rho = fmu.getReal([vr["rho"]])[0]
-        fmu.terminate()
-        fmu.freeInstance()
-        return times, rho
-    finally:
-        shutil.rmtree(unzipdir, ignore_errors=True)
+            self.f = f0 * (k + 1) / ramp
+            fmu.setReal([vr["F1"]], [self.f])
+            fmu.doStep(currentCommunicationPoint=self.t, communicationStepSize=0.05)
+            self.t += 0.05
+        self.times = []
+
+    def step(self, df: float, h: float):
+        """One timed communication step of h with F1 raised by df."""
+        self.f += df
+        self.fmu.setReal([self.vr["F1"]], [self.f])
+        t0 = time.perf_counter()
+        self.fmu.doStep(currentCommunicationPoint=self.t, communicationStepSize=h)
+        self.times.append(time.perf_counter() - t0)
+        self.t += h
+
+    def close(self) -> float:
+        rho = self.fmu.getReal([self.vr["rho"]])[0]
+        self.fmu.terminate()
+        self.fmu.freeInstance()
+        shutil.rmtree(self.unzipdir, ignore_errors=True)
+        return rho
 
 
 def main():
@@ -71,9 +79,15 @@ def main():
     print("| FMU | mesh | median [ms] | mean [ms] | max [ms] | rho at end |")
     print("|---|---|---|---|---|---|")
     for mesh in [int(m) for m in a.meshes.split(",")]:
-        for path in a.fmus:
-            times, rho = run(path, mesh, a.f0, a.df, a.h, a.steps)
-            ms = [x * 1e3 for x in times]
+        steppers = [Stepper(path, mesh, a.f0) for path in a.fmus]
+        # The FMUs take their steps in turn (the order rotating), so that a drift of the
+        # machine's speed falls on all of them alike.
+        for k in range(a.steps):
+            for i in range(len(steppers)):
+                steppers[(i + k) % len(steppers)].step(a.df, a.h)
+        for path, st in zip(a.fmus, steppers):
+            rho = st.close()
+            ms = [x * 1e3 for x in st.times]
             print(f"| {path} | {mesh}x{mesh} | {statistics.median(ms):.2f} | "
                   f"{statistics.fmean(ms):.2f} | {max(ms):.2f} | {rho:.6f} |", flush=True)
 
