@@ -9,7 +9,7 @@ Times, median of --repeats runs each, release builds, one process at a time:
   * FMU stepping at a controller's rate (scripts/bench_stepping.py: 1 ms steps, dF1 = 1 mN, from
     0.5 N) through fmpy on both builds' MiuraOri.fmu (this tree's on uniform meshes, as the old
     commit's, and on the scene's graded meshes).
-Old and new runs alternate (old, new, old, ...). Prints one table with old, new and the ratio.
+Old and new runs alternate (old, new; new, old; ...). Prints one table with old, new and the ratio.
 Run it with nothing else on the machine.
 
 Usage: .venv/bin/python scripts/bench_compare.py [--old 92c496b] [--meshes 4,8] [--repeats 3]
@@ -36,12 +36,15 @@ def once(cmd, cwd):
 
 
 def alternately(runs, repeats):
-    """Median wall time of each (cmd, cwd) in `runs`, run in turn `repeats` times (old, new, old,
-    new, ...), so that a drift of the machine's speed during the run falls on both sides."""
+    """Median wall time of each (cmd, cwd) in `runs`, run in turn `repeats` times, the first of
+    each round rotating (old, new; new, old; ...), so that a drift of the machine's speed during
+    the run, and any advantage of going first, fall on all sides alike."""
     ts = [[] for _ in runs]
-    for _ in range(repeats):
-        for t, (cmd, cwd) in zip(ts, runs):
-            t.append(once(cmd, cwd))
+    for k in range(repeats):
+        for i in range(len(runs)):
+            j = (i + k) % len(runs)
+            cmd, cwd = runs[j]
+            ts[j].append(once(cmd, cwd))
     return [statistics.median(t) for t in ts]
 
 
@@ -98,10 +101,11 @@ def main():
         if len(cells) == 6 and cells[1].endswith(tuple("0123456789")) and "x" in cells[1]:
             med.setdefault(cells[1], []).append(float(cells[2]))
     for mesh, (o, nw, graded) in med.items():
-        rows.append((f"FMU step at 1 ms / 1 mN, {mesh}, median [ms]", o, nw))
+        rows.append((f"FMU step at 1 ms / 1 mN, {mesh}, uniform, median [ms]", o, nw))
         rows.append((f"FMU step at 1 ms / 1 mN, {mesh}, scene grading p = 3, median [ms]", o,
                      graded))
-    print(f"\nold = {a.old} (worktree target/bench/old), new = this tree; median of {a.repeats}")
+    print(f"\nold = {a.old} (worktree target/bench/old), new = this tree; ramps: median of "
+          f"{a.repeats} runs each; FMU steps: median over {a.steps} steps")
     print("| case | old | new | speed-up |")
     print("|---|---|---|---|")
     for name, o, nw in rows:

@@ -28,6 +28,14 @@ class Stepper:
         from fmpy.fmi2 import FMU2Slave
 
         self.unzipdir = tempfile.mkdtemp()
+        self.fmu = None
+        try:
+            self._start(path, mesh, f0, fmpy, FMU2Slave)
+        except BaseException:
+            self.close()
+            raise
+
+    def _start(self, path, mesh, f0, fmpy, FMU2Slave):
         fmpy.extract(path, self.unzipdir)
         md = fmpy.read_model_description(self.unzipdir)
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
@@ -36,6 +44,7 @@ class Stepper:
                              instanceName="bench")
         fmu, vr = self.fmu, self.vr
         fmu.instantiate(loggingOn=False)
+        self.instantiated = True
         fmu.setupExperiment(startTime=0.0)
         fmu.enterInitializationMode()
         fmu.setInteger([vr["fidelity"], vr["mode"], vr["mesh"]], [2, 1, mesh])
@@ -58,11 +67,19 @@ class Stepper:
         self.times.append(time.perf_counter() - t0)
         self.t += h
 
-    def close(self) -> float:
-        rho = self.fmu.getReal([self.vr["rho"]])[0]
-        self.fmu.terminate()
-        self.fmu.freeInstance()
-        shutil.rmtree(self.unzipdir, ignore_errors=True)
+    def close(self) -> float | None:
+        """Frees the instance (also after a failed start or step); rho at the end, if any."""
+        rho = None
+        try:
+            if self.fmu is not None and getattr(self, "instantiated", False):
+                try:
+                    rho = self.fmu.getReal([self.vr["rho"]])[0]
+                    self.fmu.terminate()
+                finally:
+                    self.fmu.freeInstance()
+        finally:
+            self.fmu = None
+            shutil.rmtree(self.unzipdir, ignore_errors=True)
         return rho
 
 
@@ -79,12 +96,20 @@ def main():
     print("| FMU | mesh | median [ms] | mean [ms] | max [ms] | rho at end |")
     print("|---|---|---|---|---|---|")
     for mesh in [int(m) for m in a.meshes.split(",")]:
-        steppers = [Stepper(path, mesh, a.f0) for path in a.fmus]
-        # The FMUs take their steps in turn (the order rotating), so that a drift of the
-        # machine's speed falls on all of them alike.
-        for k in range(a.steps):
-            for i in range(len(steppers)):
-                steppers[(i + k) % len(steppers)].step(a.df, a.h)
+        steppers = []
+        try:
+            for path in a.fmus:
+                steppers.append(Stepper(path, mesh, a.f0))
+            # The FMUs take their steps in turn (the order rotating), so that a drift of the
+            # machine's speed falls on all of them alike. (Each step then starts with caches
+            # the others' steps have used: times are not those of an FMU stepped alone.)
+            for k in range(a.steps):
+                for i in range(len(steppers)):
+                    steppers[(i + k) % len(steppers)].step(a.df, a.h)
+        except BaseException:
+            for st in steppers:
+                st.close()
+            raise
         for path, st in zip(a.fmus, steppers):
             rho = st.close()
             ms = [x * 1e3 for x in st.times]
