@@ -1440,9 +1440,6 @@ impl FlexibleModel {
         self.kept.counters
     }
 
-    /// Makes the kept iteration matrix the one of the state: the tangent at `State::lin`, or at
-    /// the state itself when it has none. Deterministic, so that a restored state continues
-    /// exactly as the original did.
     /// A quasi-static step of several actuators (force control): the inputs move linearly from
     /// the last ones u0 to `u1`, the load Q(u0) + λ·(Q(u1) − Q(u0)) with λ from 0 to 1 (the dead
     /// part held by [`StaticModel::set_loads`]), followed as the one-input path is. The path
@@ -1523,6 +1520,11 @@ impl FlexibleModel {
         Ok(())
     }
 
+    /// Makes the kept iteration matrix the one of the state: the tangent at `State::lin`, or at
+    /// the state itself when it has none. Deterministic, so that a restored state continues
+    /// exactly as the original did. Quasi-static steps only: there `State::hist` holds the
+    /// minimizer's shift memory ([`quasi_static_history`]); a dynamic model's `hist` is the
+    /// integrator's (and such a model has one actuator, so it never reaches `step_inputs`).
     fn ensure_iteration_matrix(&mut self) -> Result<(), StepError> {
         // The minimizer's shift search starts where the state says, not where the steps before
         // it left it (a restored state replays bit for bit).
