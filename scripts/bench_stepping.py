@@ -24,27 +24,26 @@ class Stepper:
     """One instance of the FMU at `path`, ramped to F1 = f0 on the given mesh (not timed)."""
 
     def __init__(self, path: str, mesh: int, f0: float):
-        import fmpy
-        from fmpy.fmi2 import FMU2Slave
-
         self.unzipdir = tempfile.mkdtemp()
         self.fmu = None
         try:
-            self._start(path, mesh, f0, fmpy, FMU2Slave)
+            self._start(path, mesh, f0)
         except BaseException:
             self.close()
             raise
 
-    def _start(self, path, mesh, f0, fmpy, FMU2Slave):
+    def _start(self, path: str, mesh: int, f0: float):
+        import fmpy
+        from fmpy.fmi2 import FMU2Slave
+
         fmpy.extract(path, self.unzipdir)
         md = fmpy.read_model_description(self.unzipdir)
         self.vr = {v.name: v.valueReference for v in md.modelVariables}
-        self.fmu = FMU2Slave(guid=md.guid, unzipDirectory=self.unzipdir,
-                             modelIdentifier=md.coSimulation.modelIdentifier,
-                             instanceName="bench")
-        fmu, vr = self.fmu, self.vr
+        fmu = FMU2Slave(guid=md.guid, unzipDirectory=self.unzipdir,
+                        modelIdentifier=md.coSimulation.modelIdentifier, instanceName="bench")
         fmu.instantiate(loggingOn=False)
-        self.instantiated = True
+        # Kept once instantiated: from here on close() frees it.
+        self.fmu, vr = fmu, self.vr
         fmu.setupExperiment(startTime=0.0)
         fmu.enterInitializationMode()
         fmu.setInteger([vr["fidelity"], vr["mode"], vr["mesh"]], [2, 1, mesh])
@@ -71,7 +70,7 @@ class Stepper:
         """Frees the instance (also after a failed start or step); rho at the end, if any."""
         rho = None
         try:
-            if self.fmu is not None and getattr(self, "instantiated", False):
+            if self.fmu is not None:
                 try:
                     rho = self.fmu.getReal([self.vr["rho"]])[0]
                     self.fmu.terminate()
